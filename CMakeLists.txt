@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.22)
+project(voxnav VERSION 0.1.0 LANGUAGES CXX)
+
+# voxnav: navigation in indoor voxel models.
+# Modules are static libraries (voxnav::core, voxnav::io, ...) built from explicit source lists;
+# the heavy dependencies (PCL, Embree, OpenCV, assimp) are linked PRIVATE by the modules that wrap
+# them, so only those few translation units pay their compile cost.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VOXNAV_BUILD_TESTS "Build the gtest suites" ON)
+option(VOXNAV_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(VOXNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(VoxnavOptions)
+include(VoxnavModule)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(modules/core)
+add_subdirectory(modules/io)
+add_subdirectory(modules/builders)
+add_subdirectory(modules/render)
+add_subdirectory(apps/voxnav)
+
+if(VOXNAV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(VOXNAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,10 @@
+voxnav_add_module(core
+  SOURCES
+    src/errors.cpp
+    src/grid_geometry.cpp
+    src/memory.cpp
+    src/point_set.cpp
+    src/progress.cpp
+    src/sparse_grid.cpp
+    src/voxel_class.cpp
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads)

@@ -1,0 +1,31 @@
+#include <voxnav/core/errors.h>
+
+#include <voxnav/core/memory.h>
+
+namespace voxnav {
+namespace {
+std::string locate(const std::string& file, int line, int column) {
+  std::string s = file;
+  if (line > 0) {
+    s += ":" + std::to_string(line);
+    if (column > 0) s += ":" + std::to_string(column);
+  }
+  return s;
+}
+}  // namespace
+
+InputError::InputError(std::string file, const std::string& message, int line, int column)
+    : std::runtime_error(locate(file, line, column) + ": " + message),
+      file_(std::move(file)),
+      message_(message),
+      line_(line),
+      column_(column) {}
+
+MemoryLimitError::MemoryLimitError(const std::string& what, std::size_t requestedBytes, std::size_t limitBytes)
+    : std::runtime_error(what + " needs " + formatBytes(requestedBytes) + " (" + std::to_string(requestedBytes) +
+                         " bytes), more than the memory limit of " + formatBytes(limitBytes) +
+                         " (set with --max-memory)"),
+      requested_(requestedBytes),
+      limit_(limitBytes) {}
+
+}  // namespace voxnav

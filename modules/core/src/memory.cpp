@@ -1,0 +1,102 @@
+#include <voxnav/core/memory.h>
+
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+#include <voxnav/core/errors.h>
+
+namespace voxnav {
+namespace {
+std::atomic<std::size_t> g_limit{0};  // 0 = default
+
+std::size_t defaultLimit() {
+  const std::size_t phys = physicalMemoryBytes();
+  return phys == 0 ? std::numeric_limits<std::size_t>::max() : phys / 4 * 3;
+}
+}  // namespace
+
+std::size_t physicalMemoryBytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || pageSize <= 0) return 0;
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(pageSize);
+}
+
+std::size_t memoryLimit() {
+  const std::size_t l = g_limit.load(std::memory_order_relaxed);
+  return l == 0 ? defaultLimit() : l;
+}
+
+void setMemoryLimit(std::size_t bytes) { g_limit.store(bytes, std::memory_order_relaxed); }
+
+void requireMemory(std::size_t bytes, const std::string& what) {
+  const std::size_t limit = memoryLimit();
+  if (bytes > limit) throw MemoryLimitError(what, bytes, limit);
+}
+
+std::size_t checkedBytes(std::size_t elementCount, std::size_t elementSize, const std::string& what) {
+  if (elementSize != 0 && elementCount > std::numeric_limits<std::size_t>::max() / elementSize) {
+    throw MemoryLimitError(what, std::numeric_limits<std::size_t>::max(), memoryLimit());
+  }
+  return elementCount * elementSize;
+}
+
+std::size_t parseByteSize(const std::string& text) {
+  std::size_t pos = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &pos);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("not a memory size: '" + text + "' (expected e.g. 512M, 2G, 1.5GiB)");
+  }
+  std::string unit;
+  for (std::size_t i = pos; i < text.size(); ++i) {
+    if (!std::isspace(static_cast<unsigned char>(text[i]))) unit += static_cast<char>(std::toupper(text[i]));
+  }
+  double scale = 1.0;
+  if (unit.empty() || unit == "B") scale = 1.0;
+  else if (unit == "K" || unit == "KB" || unit == "KIB") scale = 1024.0;
+  else if (unit == "M" || unit == "MB" || unit == "MIB") scale = 1024.0 * 1024.0;
+  else if (unit == "G" || unit == "GB" || unit == "GIB") scale = 1024.0 * 1024.0 * 1024.0;
+  else if (unit == "T" || unit == "TB" || unit == "TIB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  else throw std::invalid_argument("unknown memory unit '" + unit + "' in '" + text + "' (use K, M, G or T)");
+  const double bytes = value * scale;
+  if (!(bytes >= 0.0) || !std::isfinite(bytes) || bytes > 1.8e19) {
+    throw std::invalid_argument("memory size out of range: '" + text + "'");
+  }
+  return static_cast<std::size_t>(bytes);
+}
+
+std::string formatBytes(std::size_t bytes) {
+  const char* units[] = {"B", "KB", "MB", "GB", "TB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024.0 && u < 4) {
+    v /= 1024.0;
+    ++u;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.2f %s", v, units[u]);
+  return buf;
+}
+
+std::size_t peakResidentBytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;  // value is in kB
+    }
+  }
+  return 0;
+}
+
+}  // namespace voxnav

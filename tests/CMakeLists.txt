@@ -1,0 +1,6 @@
+# One gtest executable per module; each module's tests live in tests/<module>/.
+foreach(dir core io builders render cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,59 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <voxnav/core/dense_grid.h>
+#include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
+
+using namespace voxnav;
+
+namespace {
+/// Restores the default budget when a test ends, so tests stay independent.
+struct LimitGuard {
+  explicit LimitGuard(std::size_t bytes) { setMemoryLimit(bytes); }
+  ~LimitGuard() { setMemoryLimit(0); }
+};
+}  // namespace
+
+TEST(MemoryLimit, GridAboveTheLimitIsRefusedBeforeAllocating) {
+  LimitGuard guard(1024 * 1024);  // 1 MiB
+  // 519 x 674 x 196 floats would be 274 MB; the constructor must throw before allocating.
+  const std::size_t before = peakResidentBytes();
+  try {
+    DenseGrid<float> g(GridGeometry({519, 674, 196}, {0, 0, 0}, 0.0455));
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_EQ(e.requestedBytes(), std::size_t{519} * 674 * 196 * 4);
+    EXPECT_EQ(e.limitBytes(), 1024u * 1024u);
+    EXPECT_NE(std::string(e.what()).find("274"), std::string::npos) << e.what();
+  }
+  // Nothing near 274 MB was touched (peak RSS grows by far less than the grid would take).
+  EXPECT_LT(peakResidentBytes(), before + 64u * 1024u * 1024u);
+}
+
+TEST(MemoryLimit, GridWithinTheLimitIsAllocated) {
+  LimitGuard guard(1024 * 1024);
+  DenseGrid<std::uint8_t> g(GridGeometry({100, 100, 100}, {0, 0, 0}, 0.05));
+  EXPECT_EQ(g.size(), 1000000u);
+}
+
+TEST(MemoryLimit, OverflowingSizeIsRefused) {
+  EXPECT_THROW((void)checkedBytes(~std::size_t{0} / 2, 4, "x"), MemoryLimitError);
+}
+
+TEST(MemoryLimit, ParsesSizesWithUnits) {
+  EXPECT_EQ(parseByteSize("512M"), 512u * 1024 * 1024);
+  EXPECT_EQ(parseByteSize("2G"), 2ull * 1024 * 1024 * 1024);
+  EXPECT_EQ(parseByteSize("1.5GiB"), 1536ull * 1024 * 1024);
+  EXPECT_EQ(parseByteSize("4096"), 4096u);
+  EXPECT_THROW((void)parseByteSize("lots"), std::invalid_argument);
+  EXPECT_THROW((void)parseByteSize("3X"), std::invalid_argument);
+  EXPECT_EQ(formatBytes(1536), "1.50 KB");
+}
+
+TEST(InputError, NamesFileLineAndColumn) {
+  const InputError e("a.boxes", "expected a number", 3, 14);
+  EXPECT_STREQ(e.what(), "a.boxes:3:14: expected a number");
+  EXPECT_STREQ(InputError("m.nrrd", "truncated").what(), "m.nrrd: truncated");
+}
