@@ -1,1 +1,4 @@
-# owned by the builders module
+voxnav_add_module(builders
+  SOURCES
+    src/box_script.cpp
+  PUBLIC_DEPS voxnav::core)

@@ -1,0 +1,101 @@
+#pragma once
+/// \file box_script.h
+/// \brief Box scripts: models written by hand as the paper's apartment was, as a sequence of
+///        axis-aligned boxes OR-ed into (`add`) or SUBTRACTed from (`sub`) a voxel grid.
+///
+/// The language (grammar and examples in docs/formats.md):
+/// \code
+///   # a room with a window, 5 cm voxels
+///   grid(size = (6, 4, 3), voxel = 5cm)
+///   let t = 0.2                                  # variables, numbers with units (m cm mm ft in)
+///   add box((0, 0, 0), (6, 4, t))                # floor slab: two opposite corners in metres
+///   part wall_x(x0, x1, y, h, sill = 0.9)        # a reusable part with a default argument
+///     add box((x0, y, t), (x1, y + t, h))
+///     sub box((x0 + 1, y, sill), (x0 + 2.2, y + t, 2.1))   # the window opening
+///   end
+///   use wall_x(0, 6, 0, 3)
+///   add stairs(start = (1, 1, t), direction = "+x", rise = 0.2, tread = 0.25, width = 1, count = 4)
+///   for i = 0 to 3
+///     add box((4 + i * 0.5, 3, t), (4.3 + i * 0.5, 3.3, 0.65))
+///   end
+///   include "furniture.boxes"                    # relative to this file
+/// \endcode
+///
+/// A voxel belongs to a box when its centre lies in the half-open box [min, max) (per axis), so
+/// boxes that share a face never overlap and a box whose edges sit on voxel boundaries covers
+/// exactly the voxels between them. Operations apply in script order.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <voxnav/core/grid_geometry.h>
+#include <voxnav/core/voxel_class.h>
+
+namespace voxnav {
+
+/// Where a statement stands in a script (1-based line and column).
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+/// One box operation after the script has been evaluated: world metres, min <= max per axis.
+struct BoxOperation {
+  bool subtract = false;
+  Eigen::Vector3d min{0, 0, 0};
+  Eigen::Vector3d max{0, 0, 0};
+  SourceLocation where;
+};
+
+/// The evaluated script: the grid and the boxes in order.
+struct BoxProgram {
+  GridGeometry geometry;
+  std::vector<BoxOperation> operations;
+  std::vector<std::string> files;  ///< the script and every file it included, in order of first use
+};
+
+/// Parses and evaluates a box script. Throws InputError("file:line:column: message") for any
+/// lexical, syntax or evaluation error (the first one found).
+/// \param[in] text   the script
+/// \param[in] name   the file name used in messages and to resolve `include` (relative to its directory)
+[[nodiscard]] BoxProgram evaluateBoxScript(const std::string& text, const std::string& name);
+/// Reads `path` and evaluates it; InputError naming the file when it cannot be read.
+[[nodiscard]] BoxProgram evaluateBoxScriptFile(const std::string& path);
+
+/// Rasterizes the operations into a model (0 air, 1 hard), in order. Boxes partly outside the
+/// grid are clipped. Cost: O(voxels covered by the boxes), rows filled with memset-like runs.
+/// \param[out] clippedBoxes when not null, the number of boxes that reached outside the grid
+[[nodiscard]] VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes = nullptr);
+
+/// The operator form (style.md): set the script, compute the model.
+class BoxScriptBuilder {
+ public:
+  void setInputFile(const std::string& path) {
+    path_ = path;
+    text_.clear();
+    haveText_ = false;
+  }
+  void setScript(const std::string& text, const std::string& name = "<script>") {
+    text_ = text;
+    path_ = name;
+    haveText_ = true;
+  }
+  /// Evaluates and rasterizes. Throws std::logic_error("BoxScriptBuilder: ...") when no script was
+  /// set, InputError for errors in the script, MemoryLimitError when the grid would not fit.
+  void compute(VoxelModel& model);
+  /// The evaluated program of the last compute().
+  [[nodiscard]] const BoxProgram& program() const { return program_; }
+  [[nodiscard]] std::size_t clippedBoxes() const { return clipped_; }
+
+ private:
+  std::string path_, text_;
+  bool haveText_ = false;
+  BoxProgram program_;
+  std::size_t clipped_ = 0;
+};
+
+}  // namespace voxnav
