@@ -478,7 +478,9 @@ struct PartDef {
 
 class Evaluator {
  public:
-  explicit Evaluator(BoxProgram& program) : program_(program) { frames_.emplace_back(); }
+  Evaluator(BoxProgram& program, BoxScriptReader reader) : program_(program), reader_(std::move(reader)) {
+    frames_.emplace_back();
+  }
 
   void runFile(const std::string& text, const std::string& file, int depth) {
     if (std::find(includeStack_.begin(), includeStack_.end(), file) != includeStack_.end()) {
@@ -522,13 +524,11 @@ class Evaluator {
         const std::filesystem::path base = std::filesystem::path(file).parent_path();
         const std::filesystem::path target = std::filesystem::path(s.name).is_absolute() ? std::filesystem::path(s.name)
                                                                                            : base / s.name;
-        std::ifstream in(target, std::ios::binary);
-        if (!in) error(file, s.line, s.column, "cannot open included file '" + target.string() + "'");
-        std::ostringstream text;
-        text << in.rdbuf();
+        const std::optional<std::string> text = reader_(target.lexically_normal().string());
+        if (!text) error(file, s.line, s.column, "cannot open included file '" + target.string() + "'");
         includeLine_ = s.line;
         includeColumn_ = s.column;
-        runFile(text.str(), target.lexically_normal().string(), depth + 1);
+        runFile(*text, target.lexically_normal().string(), depth + 1);
         break;
       }
     }
@@ -800,6 +800,7 @@ class Evaluator {
 
  private:
   BoxProgram& program_;
+  BoxScriptReader reader_;
   std::vector<std::map<std::string, Value>> frames_;  // [0] global, back() current part call
   std::map<std::string, PartDef> parts_;
   std::vector<std::shared_ptr<Block>> blocks_;
@@ -811,21 +812,27 @@ class Evaluator {
 
 }  // namespace
 
-BoxProgram evaluateBoxScript(const std::string& text, const std::string& name) {
+static std::optional<std::string> readFromDisk(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return text.str();
+}
+
+BoxProgram evaluateBoxScript(const std::string& text, const std::string& name, const BoxScriptReader& reader) {
   BoxProgram program;
-  Evaluator ev(program);
+  Evaluator ev(program, reader ? reader : BoxScriptReader(readFromDisk));
   ev.runFile(text, name, 0);
   if (!ev.gridDefined()) throw InputError(name, "the script defines no grid (add a 'grid(...)' statement)");
   return program;
 }
 
 BoxProgram evaluateBoxScriptFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open box script");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, "error reading box script");
-  return evaluateBoxScript(text.str(), path);
+  const std::optional<std::string> text = readFromDisk(path);
+  if (!text) throw InputError(path, "cannot open box script");
+  return evaluateBoxScript(*text, path);
 }
 
 VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) {

@@ -25,7 +25,9 @@
 /// boxes that share a face never overlap and a box whose edges sit on voxel boundaries covers
 /// exactly the voxels between them. Operations apply in script order.
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,11 +60,17 @@ struct BoxProgram {
   std::vector<std::string> files;  ///< the script and every file it included, in order of first use
 };
 
+/// Reads an included file: its text, or nullopt when it cannot be read. The default reads from
+/// disk; the demo passes one that serves the scripts embedded in the program.
+using BoxScriptReader = std::function<std::optional<std::string>(const std::string& path)>;
+
 /// Parses and evaluates a box script. Throws InputError("file:line:column: message") for any
 /// lexical, syntax or evaluation error (the first one found).
 /// \param[in] text   the script
 /// \param[in] name   the file name used in messages and to resolve `include` (relative to its directory)
-[[nodiscard]] BoxProgram evaluateBoxScript(const std::string& text, const std::string& name);
+/// \param[in] reader how `include`d files are read (default: from disk)
+[[nodiscard]] BoxProgram evaluateBoxScript(const std::string& text, const std::string& name,
+                                           const BoxScriptReader& reader = {});
 /// Reads `path` and evaluates it; InputError naming the file when it cannot be read.
 [[nodiscard]] BoxProgram evaluateBoxScriptFile(const std::string& path);
 
