@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
-project(voxnav VERSION 0.1.0 LANGUAGES CXX)
+# C is enabled only because VTK (pulled in by PCL's io) looks for MPI::MPI_C.
+project(voxnav VERSION 0.1.0 LANGUAGES C CXX)
 
 # voxnav: navigation in indoor voxel models.
 # Modules are static libraries (voxnav::core, voxnav::io, ...) built from explicit source lists;
