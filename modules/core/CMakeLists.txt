@@ -7,4 +7,5 @@ voxnav_add_module(core
     src/progress.cpp
     src/sparse_grid.cpp
     src/voxel_class.cpp
+    src/voxel_surface.cpp
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads)

@@ -1,0 +1,18 @@
+# Google Benchmark programs (configured with -DVOXNAV_BUILD_BENCH=ON; the top level does
+# find_package(benchmark)). Add a bench with one voxnav_add_bench() call below.
+
+# voxnav_add_bench(NAME SOURCES ... DEPS ...): one benchmark executable linked with
+# benchmark::benchmark_main unless a source defines main (then pass NO_MAIN).
+function(voxnav_add_bench NAME)
+  cmake_parse_arguments(ARG "NO_MAIN" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  if(ARG_NO_MAIN)
+    target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark voxnav_warnings)
+  else()
+    target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main voxnav_warnings)
+  endif()
+endfunction()
+
+voxnav_add_bench(bench_nrrd SOURCES bench_nrrd.cpp DEPS voxnav::io)
+voxnav_add_bench(bench_build SOURCES bench_build.cpp DEPS voxnav::builders)
+target_compile_definitions(bench_build PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

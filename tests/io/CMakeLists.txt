@@ -1,0 +1,3 @@
+voxnav_add_test(test_io
+  SOURCES test_atomic_file.cpp test_nrrd.cpp test_cloud_export.cpp test_mesh_export.cpp
+  DEPS voxnav::io)
