@@ -1,1 +1,30 @@
-add_executable(voxnav main.cpp)
+# The `voxnav` command-line program: one source file per command.
+
+# The dataset scripts are compiled in, so `voxnav demo` needs no files beside the program.
+set(VOXNAV_EMBEDDED_FILES apartment/apartment.boxes)
+set(embed_deps "")
+foreach(f IN LISTS VOXNAV_EMBEDDED_FILES)
+  list(APPEND embed_deps ${PROJECT_SOURCE_DIR}/datasets/${f})
+endforeach()
+set(embedded_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_datasets.cpp)
+string(REPLACE ";" "\\;" embed_list "${VOXNAV_EMBEDDED_FILES}")
+add_custom_command(
+  OUTPUT ${embedded_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${embedded_cpp} -DROOT=${PROJECT_SOURCE_DIR}/datasets
+          "-DFILES=${embed_list}" -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_datasets.cmake
+  DEPENDS ${embed_deps} ${CMAKE_CURRENT_SOURCE_DIR}/embed_datasets.cmake
+  COMMENT "Embedding datasets into voxnav")
+
+add_executable(voxnav
+  main.cpp
+  cli.cpp
+  cmd_build.cpp
+  cmd_demo.cpp
+  cmd_info.cpp
+  cmd_render.cpp
+  render_inputs.cpp
+  ${embedded_cpp})
+target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(voxnav PRIVATE
+  voxnav::core voxnav::io voxnav::builders voxnav::render
+  CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)

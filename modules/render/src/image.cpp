@@ -1,0 +1,26 @@
+// Image storage. PNG writing is in opencv_backend.cpp with the module's other OpenCV code.
+
+#include <voxnav/render/image.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <voxnav/core/memory.h>
+
+namespace voxnav {
+
+Image::Image(int w, int h, Rgb fill) : width(w), height(h) {
+  if (w < 0 || h < 0) {
+    throw std::invalid_argument("Image: negative size " + std::to_string(w) + " x " + std::to_string(h));
+  }
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  requireMemory(checkedBytes(n, sizeof(Rgb), "Image"),
+                "an image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
+  pixels.assign(n, fill);
+}
+
+std::size_t Image::count(Rgb c) const {
+  return static_cast<std::size_t>(std::count(pixels.begin(), pixels.end(), c));
+}
+
+}  // namespace voxnav

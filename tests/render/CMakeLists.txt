@@ -1,0 +1,4 @@
+# The tests read PNGs back with OpenCV, so they link its codecs directly.
+voxnav_add_test(test_render
+  SOURCES test_image.cpp test_oblique.cpp test_plan.cpp test_gallery.cpp
+  DEPS voxnav::render opencv_core opencv_imgcodecs)
