@@ -36,6 +36,7 @@ add_subdirectory(modules/core)
 add_subdirectory(modules/io)
 add_subdirectory(modules/builders)
 add_subdirectory(modules/render)
+add_subdirectory(modules/navigation)
 add_subdirectory(apps/voxnav)
 
 if(VOXNAV_BUILD_TESTS)

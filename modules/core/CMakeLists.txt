@@ -1,5 +1,6 @@
 voxnav_add_module(core
   SOURCES
+    src/column_runs.cpp
     src/errors.cpp
     src/grid_geometry.cpp
     src/memory.cpp

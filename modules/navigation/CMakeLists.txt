@@ -1,0 +1,7 @@
+voxnav_add_module(navigation
+  SOURCES
+    src/actor.cpp
+    src/connected_components.cpp
+    src/distance_field.cpp
+    src/navigable_space.cpp
+  PUBLIC_DEPS voxnav::core)

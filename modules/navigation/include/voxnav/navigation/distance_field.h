@@ -1,0 +1,119 @@
+#pragma once
+/// \file distance_field.h
+/// \brief DistanceField: the distance from every navigable voxel to the nearest exit, through the
+///        navigable space (the paper's distance transform with obstacles, section 3).
+///
+/// Sources are the navigable floor and layer (NavigableSpaceResult::space); every other voxel is an
+/// obstacle. Exits are world points, each snapped to the nearest navigable floor voxel within a
+/// tolerance. Two metrics:
+///  - Chamfer345 (default, the paper's): Borgefors' chamfer weights 3 (face), 4 (edge), 5 (corner)
+///    neighbours, distance = weight sum * voxelSize / 3. The result equals, voxel for voxel, the
+///    paper's two-pass chamfer transform iterated until it is stable (the tests hold that
+///    reference), because that fixpoint is the shortest path in the 26-neighbour graph of the
+///    sources with these integer weights, which is what is computed here directly: Dijkstra with a
+///    bucket queue (Dial), O(navigable voxels), no sweeps over the grid. It overestimates the
+///    Euclidean geodesic by up to about 9% (along (2,1,1): 8/3 voxels against sqrt 6; along
+///    (2,1,0): 7/3 against sqrt 5, +4.3%).
+///  - Accurate: the 5x5x5 neighbourhood (98 moves: every (dx,dy,dz) with |d| <= 2 and gcd 1), each
+///    weighted by its Euclidean length times 0.98645, a move allowed only when every voxel its
+///    segment crosses is navigable. The factor balances the in-plane error: in the floor plane the
+///    distances stay within +-1.4% of the Euclidean geodesic (the worst directions lie halfway
+///    between (1,0) and (2,1)); strongly oblique 3D directions, which only occur over short
+///    ranges in a thin layer, can read up to +3.5%. Dijkstra with a binary heap,
+///    O(n log n * 98).
+/// Several exits at once: every voxel gets the distance to its nearest exit and that exit's index;
+/// ties go to the lower index. Voxels no exit reaches are +inf with exit kNoExit.
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <voxnav/core/column_runs.h>
+#include <voxnav/core/dense_grid.h>
+#include <voxnav/navigation/navigable_space.h>
+
+namespace voxnav {
+
+enum class DistanceMetric { Chamfer345, Accurate };
+
+/// "chamfer" / "accurate" and back (std::invalid_argument for other names).
+[[nodiscard]] const char* distanceMetricName(DistanceMetric m);
+[[nodiscard]] DistanceMetric parseDistanceMetric(const std::string& name);
+
+constexpr std::uint16_t kNoExit = std::numeric_limits<std::uint16_t>::max();
+
+struct ExitPoint {
+  Eigen::Vector3d position{0, 0, 0};  ///< world (m)
+  std::string name;
+};
+
+struct DistanceFieldResult {
+  GridGeometry geometry;
+  DistanceMetric metric = DistanceMetric::Chamfer345;
+  ColumnRuns space;                   ///< the voxels the field is defined on (a copy of the navigable space)
+  std::vector<std::uint8_t> kind;     ///< per space voxel: NavLabel::Floor or NavLabel::Layer
+  std::vector<float> distance;        ///< per space voxel: metres to the nearest exit, +inf when unreachable
+  std::vector<std::uint16_t> nearestExit;  ///< per space voxel: exit index, kNoExit when unreachable
+  std::vector<std::uint32_t> chamfer;  ///< Chamfer345 only: the exact integer distances (units of voxelSize / 3)
+  std::vector<ExitPoint> exits;
+  std::vector<Eigen::Vector3i> exitVoxels;  ///< the floor voxel each exit snapped to
+  std::size_t reachable = 0, unreachable = 0;
+  float maxDistance = 0.0f;  ///< over reachable voxels (m)
+  double seconds = 0.0;
+
+  /// Distance (m) at voxel (x,y,z): +inf outside the space or when unreachable.
+  [[nodiscard]] float at(int x, int y, int z) const {
+    const std::uint32_t i = space.find(x, y, z);
+    return i == ColumnRuns::npos ? std::numeric_limits<float>::infinity() : distance[i];
+  }
+  /// Dense float32 grid of distances (m): +inf where undefined (4 bytes per grid voxel).
+  [[nodiscard]] DenseGrid<float> denseDistance() const;
+  /// Dense nearest-exit grid: 0 where undefined, exit k as k + 1.
+  [[nodiscard]] DenseGrid<std::uint16_t> denseNearestExit() const;
+  /// Calls f(z, slice) for z = 0 .. nz-1 with the distances of that slice (+inf where undefined),
+  /// so a field can be written without holding a dense grid.
+  void forEachDistanceSlice(const std::function<void(int z, const std::vector<float>& slice)>& f) const;
+};
+
+class DistanceField {
+ public:
+  void setInputSpace(std::shared_ptr<const NavigableSpaceResult> space) { space_ = std::move(space); }
+  void addExit(const Eigen::Vector3d& position, const std::string& name = "") { exits_.push_back({position, name}); }
+  void clearExits() { exits_.clear(); }
+  /// How far (m) an exit point may lie from the navigable floor voxel it snaps to (default 1.0).
+  void setSnapTolerance(double metres) { tolerance_ = metres; }
+  void setMetric(DistanceMetric m) { metric_ = m; }
+
+  /// Validates, snaps the exits, computes. Throws std::logic_error without input or exits, and
+  /// std::invalid_argument naming the exit when an exit is farther than the tolerance from the
+  /// navigable floor.
+  void compute(DistanceFieldResult& result);
+  [[nodiscard]] const char* className() const { return "DistanceField"; }
+
+ private:
+  std::shared_ptr<const NavigableSpaceResult> space_;
+  std::vector<ExitPoint> exits_;
+  double tolerance_ = 1.0;
+  DistanceMetric metric_ = DistanceMetric::Chamfer345;
+};
+
+/// The moves of a metric: offsets, weights (in voxels, Euclidean-like) and, for the accurate
+/// metric, the intermediate voxels a move's segment crosses (which must be navigable too).
+struct MoveSet {
+  struct Move {
+    Eigen::Vector3i d;
+    float weight;  ///< length in voxels (chamfer: 1, 4/3, 5/3)
+    std::uint32_t chamferWeight;  ///< 3, 4, 5 for Chamfer345; 0 otherwise
+    std::vector<Eigen::Vector3i> crossed;
+  };
+  std::vector<Move> moves;
+  [[nodiscard]] static const MoveSet& of(DistanceMetric metric);
+};
+
+/// The Accurate metric's scale factor applied to Euclidean move lengths.
+constexpr double kAccurateScale = 0.98645;
+
+}  // namespace voxnav

@@ -1,0 +1,295 @@
+/// \file navigable_space.cpp
+/// \brief The paper's navigable space (section 3) without a 3D convolution.
+///
+/// What: floor candidates (hard voxels under which the actor's kernel is free), the layer above
+/// them, its connected components, and the kept component's floor and layer.
+///
+/// How (Actor mode): one sweep from the top slice down. Per column two integers are kept: the
+/// lowest blocking voxel at or above z + 1 (the stick's bottom) and at or above z + stick + 1 (the
+/// cylinder's bottom); moving down one slice updates each in O(1). In slice z, a hard voxel passes
+/// the stick test when the first is above z + stick; a column's cylinder is blocked when the second
+/// is at most z + stick + cylinderHeight. The disk test ORs that flag over a digital disk: the disk
+/// is decomposed into rows dy = -R..R of half-width w(dy), and row prefix sums of the flag answer
+/// each row in O(1), so a candidate costs 2R+1 lookups instead of the kernel's 2,144 taps. The
+/// prefix sums of a slice are built only when the slice has a hard voxel that passed the stick test.
+/// Layers become vertical runs (ColumnRuns), labelled by union-find over runs
+/// (labelRunComponents): the cost after the sweep is O(candidates), not O(grid voxels).
+///
+/// Time O(grid voxels + candidates * (2R+1)); memory O(columns) + O(candidates).
+/// Reference: Gorte, Zlatanova, Fadli, "Navigation in indoor voxel models", section 3.
+
+#include <voxnav/navigation/navigable_space.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace voxnav {
+namespace {
+
+constexpr int kNone = std::numeric_limits<int>::max();
+
+/// Whether voxel values block and are floors, and what lies outside the grid.
+struct Classes {
+  ClassScheme scheme;
+  bool outsideBlocks;
+  [[nodiscard]] bool blocks(std::uint8_t v) const { return isBlocking(v, scheme); }
+  [[nodiscard]] bool floor(std::uint8_t v) const { return isHard(v, scheme); }
+};
+
+std::vector<Eigen::Vector3i> actorCandidates(const VoxelModel& model, const Classes& cls, const ActorKernel& k) {
+  const GridGeometry& g = model.geometry();
+  const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
+  const int S = k.stick, top = k.air(), R = k.reach();
+  const std::size_t columns = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  const std::uint8_t* v = model.data();
+  const std::size_t slice = columns;
+  auto blockAt = [&](std::size_t c, int z) {
+    return z >= nz ? cls.outsideBlocks : cls.blocks(v[c + slice * static_cast<std::size_t>(z)]);
+  };
+  // Next blocking voxel at or above the stick's bottom (z + 1) and the cylinder's bottom (z + S + 1).
+  std::vector<int> nbAxis(columns, cls.outsideBlocks ? nz : kNone);
+  std::vector<int> nbCyl(columns, cls.outsideBlocks ? nz + S : kNone);
+  // Padded prefix sums over the "cylinder blocked" flag: rows y = -R .. ny + R - 1, columns x = -R .. nx + R - 1.
+  const int pw = nx + 2 * R + 1, ph = ny + 2 * R;
+  std::vector<std::int32_t> prefix(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph), 0);
+  const std::int32_t outsideFlag = cls.outsideBlocks ? 1 : 0;
+  std::vector<Eigen::Vector3i> out;
+  std::vector<std::uint8_t> axisOk(columns, 0);
+  for (int z = nz - 1; z >= 0; --z) {
+    const std::uint8_t* s = v + slice * static_cast<std::size_t>(z);
+    bool any = false;
+    for (std::size_t c = 0; c < columns; ++c) {
+      const bool ok = cls.floor(s[c]) && nbAxis[c] > z + S;
+      axisOk[c] = ok ? 1 : 0;
+      any = any || ok;
+    }
+    if (any) {
+      const int limit = z + top;  // the cylinder spans z + S + 1 .. z + top
+      for (int py = 0; py < ph; ++py) {
+        const int y = py - R;
+        std::int32_t* row = prefix.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(pw);
+        row[0] = 0;
+        for (int px = 0; px + 1 < pw; ++px) {
+          const int x = px - R;
+          std::int32_t flag;
+          if (x < 0 || y < 0 || x >= nx || y >= ny) flag = outsideFlag;
+          else flag = nbCyl[static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(y)] <= limit ? 1 : 0;
+          row[px + 1] = row[px] + flag;
+        }
+      }
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x) {
+          const std::size_t c = static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(y);
+          if (!axisOk[c]) continue;
+          bool blocked = false;
+          for (int dy = -R; dy <= R && !blocked; ++dy) {
+            const int w = k.halfWidth[static_cast<std::size_t>(dy + R)];
+            const std::int32_t* row = prefix.data() + static_cast<std::size_t>(y + dy + R) * static_cast<std::size_t>(pw);
+            // padded column of x - w is x - w + R; the sum over [x - w, x + w] is row[x + w + R + 1] - row[x - w + R]
+            blocked = row[x + w + R + 1] - row[x - w + R] > 0;
+          }
+          if (!blocked) out.emplace_back(x, y, z);
+        }
+      }
+    }
+    // Move the two levels down by one voxel for slice z - 1.
+    for (std::size_t c = 0; c < columns; ++c) {
+      if (cls.blocks(s[c])) nbAxis[c] = z;
+      if (blockAt(c, z + S)) nbCyl[c] = z + S;
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3i> airLayerCandidates(const VoxelModel& model, const Classes& cls) {
+  const GridGeometry& g = model.geometry();
+  const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
+  std::vector<Eigen::Vector3i> out;
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        if (!cls.floor(model.at(x, y, z))) continue;
+        const bool above = z + 1 < nz ? cls.blocks(model.at(x, y, z + 1)) : cls.outsideBlocks;
+        if (!above) out.emplace_back(x, y, z);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3i> findFloorCandidates(const VoxelModel& model, ClassScheme scheme, const ActorKernel& kernel,
+                                                 NavigableSpace::Mode mode) {
+  const Classes cls{scheme, scheme == ClassScheme::Carved};
+  std::vector<Eigen::Vector3i> c =
+      mode == NavigableSpace::Mode::Actor ? actorCandidates(model, cls, kernel) : airLayerCandidates(model, cls);
+  const long nx = model.dims().x();
+  std::sort(c.begin(), c.end(), [nx](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    const long ca = a.x() + nx * a.y(), cb = b.x() + nx * b.y();
+    return ca != cb ? ca < cb : a.z() < b.z();
+  });
+  return c;
+}
+
+void NavigableSpace::compute(NavigableSpaceResult& result) {
+  requireInput();
+  const auto start = std::chrono::steady_clock::now();
+  const VoxelModel& model = *inputGrid();
+  const GridGeometry& g = model.geometry();
+  ActorKernel kernel;
+  try {
+    kernel = ActorKernel::of(actor_, g.voxelSize);
+  } catch (const std::invalid_argument& e) {
+    badParameter(e.what());
+  }
+  if (keep_ == Keep::ContainingSeed && (!seed_.allFinite() || !(seedTolerance_ >= 0.0))) badParameter("invalid seed point or tolerance");
+  if (keep_ == Keep::AllAboveSize && !(minArea_ >= 0.0)) badParameter("minimum area must be >= 0");
+  const Classes cls{classScheme(), classScheme() == ClassScheme::Carved};
+  const int nz = g.dims.z();
+
+  const std::vector<Eigen::Vector3i> candidates = findFloorCandidates(model, classScheme(), kernel, mode_);
+
+  // Layers as runs above each candidate: up to `layer` voxels, stopping at the first blocking one.
+  ColumnRuns layers(g);
+  std::vector<int> floorZ;  // per layer run
+  floorZ.reserve(candidates.size());
+  for (const Eigen::Vector3i& c : candidates) {
+    int z1 = c.z() + 1;
+    const int limit = std::min(nz, c.z() + 1 + kernel.layer);
+    while (z1 < limit && !cls.blocks(model.at(c.x(), c.y(), z1))) ++z1;
+    if (z1 == c.z() + 1) continue;  // no air above inside the grid: no layer, cannot connect
+    const std::size_t before = layers.runCount();
+    layers.append(c.x(), c.y(), c.z() + 1, z1);
+    if (layers.runCount() == before) {
+      throw std::logic_error("NavigableSpace: internal: touching layer runs in one column");
+    }
+    floorZ.push_back(c.z());
+  }
+  layers.finish();
+
+  std::vector<std::uint32_t> runLabel;
+  const std::vector<std::size_t> sizes = labelRunComponents(layers, conn_, runLabel);
+  std::vector<LayerComponent> comps(sizes.size());
+  for (std::size_t k = 0; k < sizes.size(); ++k) comps[k].layerVoxels = sizes[k];
+  std::vector<bool> seen(sizes.size(), false);
+  layers.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+    const std::uint32_t r = static_cast<std::uint32_t>(&run - layers.runs().data());
+    LayerComponent& comp = comps[runLabel[r] - 1];
+    ++comp.floorVoxels;
+    if (!seen[runLabel[r] - 1]) {
+      seen[runLabel[r] - 1] = true;
+      comp.someFloorVoxel = {x, y, floorZ[r]};
+    }
+  });
+
+  // Which components to keep.
+  const double cellArea = g.voxelSize * g.voxelSize;
+  if (keep_ == Keep::Largest) {
+    if (!comps.empty()) comps[0].kept = true;
+  } else if (keep_ == Keep::AllAboveSize) {
+    for (auto& c : comps) c.kept = static_cast<double>(c.floorVoxels) * cellArea >= minArea_;
+  } else {
+    // The component of the floor or layer voxel nearest to the seed, within the tolerance.
+    const Eigen::Vector3i sv = g.voxelOf(seed_);
+    const int reach = static_cast<int>(std::ceil(seedTolerance_ / g.voxelSize)) + 1;
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t bestRun = ColumnRuns::npos;
+    for (int y = std::max(0, sv.y() - reach); y <= std::min(g.dims.y() - 1, sv.y() + reach); ++y) {
+      for (int x = std::max(0, sv.x() - reach); x <= std::min(g.dims.x() - 1, sv.x() + reach); ++x) {
+        for (std::uint32_t r = layers.columnBegin(x, y); r < layers.columnEnd(x, y); ++r) {
+          const auto& run = layers.runs()[r];
+          const int z = std::clamp(sv.z(), floorZ[r], run.z1 - 1);
+          const double d = (g.center({x, y, z}) - seed_).norm();
+          if (d < best) {
+            best = d;
+            bestRun = r;
+          }
+        }
+      }
+    }
+    if (bestRun == ColumnRuns::npos || best > seedTolerance_ + 0.5 * std::sqrt(3.0) * g.voxelSize) {
+      throw std::invalid_argument("NavigableSpace: the seed point (" + std::to_string(seed_.x()) + ", " +
+                                  std::to_string(seed_.y()) + ", " + std::to_string(seed_.z()) +
+                                  ") is not within " + std::to_string(seedTolerance_) +
+                                  " m of any navigable floor or layer voxel");
+    }
+    comps[runLabel[bestRun] - 1].kept = true;
+  }
+
+  // The kept and the rejected space: floor voxel + layer per run.
+  NavigableSpaceResult r;
+  r.geometry = g;
+  r.kernel = kernel;
+  r.space = ColumnRuns(g);
+  r.rejected = ColumnRuns(g);
+  layers.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+    const std::uint32_t i = static_cast<std::uint32_t>(&run - layers.runs().data());
+    const bool kept = comps[runLabel[i] - 1].kept;
+    ColumnRuns& dst = kept ? r.space : r.rejected;
+    std::vector<std::uint8_t>& kinds = kept ? r.kind : r.rejectedKind;
+    dst.append(x, y, floorZ[i], run.z1);
+    kinds.push_back(static_cast<std::uint8_t>(kept ? NavLabel::Floor : NavLabel::RejectedFloor));
+    kinds.insert(kinds.end(), static_cast<std::size_t>(run.z1 - run.z0),
+                 static_cast<std::uint8_t>(kept ? NavLabel::Layer : NavLabel::RejectedLayer));
+    if (kept) {
+      ++r.floorVoxels;
+      r.layerVoxels += static_cast<std::size_t>(run.z1 - run.z0);
+    }
+  });
+  r.space.finish();
+  r.rejected.finish();
+  r.components = std::move(comps);
+  r.candidates = candidates.size();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result = std::move(r);
+}
+
+std::vector<Eigen::Vector3i> NavigableSpaceResult::floor() const {
+  std::vector<Eigen::Vector3i> out;
+  out.reserve(floorVoxels);
+  space.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+    for (int z = run.z0; z < run.z1; ++z) {
+      if (kind[run.first + static_cast<std::uint32_t>(z - run.z0)] == static_cast<std::uint8_t>(NavLabel::Floor)) {
+        out.emplace_back(x, y, z);
+      }
+    }
+  });
+  return out;
+}
+
+DenseGrid<std::uint8_t> NavigableSpaceResult::labels() const {
+  DenseGrid<std::uint8_t> out(geometry, static_cast<std::uint8_t>(NavLabel::None));
+  auto paint = [&](const ColumnRuns& set, const std::vector<std::uint8_t>& kinds) {
+    set.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+      for (int z = run.z0; z < run.z1; ++z) out.at(x, y, z) = kinds[run.first + static_cast<std::uint32_t>(z - run.z0)];
+    });
+  };
+  paint(rejected, rejectedKind);
+  paint(space, kind);
+  return out;
+}
+
+std::vector<StoreyArea> NavigableSpaceResult::storeys(double minShare) const {
+  std::map<int, std::size_t> perZ;
+  for (const auto& v : floor()) ++perZ[v.z()];
+  const double cell = geometry.voxelSize * geometry.voxelSize;
+  std::vector<StoreyArea> out;
+  StoreyArea rest{std::numeric_limits<double>::quiet_NaN(), 0, 0.0};
+  for (const auto& [z, n] : perZ) {
+    if (static_cast<double>(n) >= minShare * static_cast<double>(floorVoxels)) {
+      out.push_back({geometry.origin.z() + (z + 1) * geometry.voxelSize, n, static_cast<double>(n) * cell});
+    } else {
+      rest.voxels += n;
+      rest.area += static_cast<double>(n) * cell;
+    }
+  }
+  if (rest.voxels > 0) out.push_back(rest);
+  return out;
+}
+
+}  // namespace voxnav
