@@ -21,10 +21,12 @@ add_executable(voxnav
   cmd_build.cpp
   cmd_demo.cpp
   cmd_info.cpp
+  cmd_navigate.cpp
+  navigation_job.cpp
   cmd_render.cpp
   render_inputs.cpp
   ${embedded_cpp})
 target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE
-  voxnav::core voxnav::io voxnav::builders voxnav::render
+  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render
   CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)

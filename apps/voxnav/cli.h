@@ -49,6 +49,7 @@ Command addBuildCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
 Command addDemoCommand(CLI::App& app);
+Command addNavigateCommand(CLI::App& app);
 
 /// "X,Y,Z" in metres -> vector; throws std::invalid_argument naming the option.
 [[nodiscard]] Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);

@@ -2,6 +2,7 @@
 /// \brief `voxnav demo [-o DIR]`: the main job on the embedded apartment, with pictures and a
 ///        report. Each later capability (navigation, scanning, carving) adds its steps here.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 
 #include "cli.h"
 #include "embedded_datasets.h"
+#include "navigation_job.h"
 
 namespace voxnav::cli {
 namespace {
@@ -31,10 +33,12 @@ struct DemoDataset {
   std::string name;
   std::string script;  ///< path relative to datasets/
   std::vector<Storey> storeys;
+  std::vector<ExitPoint> exits;  ///< datasets/<name>/README.md documents them
 };
 
 DemoDataset apartment() {
-  return {"apartment", "apartment/apartment.boxes", {{"ground floor", 0.10}, {"upper floor", 2.50}}};
+  return {"apartment", "apartment/apartment.boxes", {{"ground floor", 0.10}, {"upper floor", 2.50}},
+          {{{10.125, 5.125, 0.10}, "entrance"}}};
 }
 
 struct DemoOptions {
@@ -138,6 +142,58 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   report.line("Files: `" + ds.name + ".nrrd` (the model, opens in 3D Slicer / ParaView), `" + ds.name +
               "_hard.pcd` (hard-voxel centres), `" + ds.name + "_surface.ply` (voxel surface mesh for MeshLab, "
               "CloudCompare, Blender).");
+  report.line();
+
+  // 3. Navigation (the paper's section 3): navigable space, distances from the exits, 20 routes.
+  NavigationOptions nav;
+  nav.exits = ds.exits;
+  nav.randomSources = 20;
+  nav.seed = 1;
+  nav.prefix = "nav_";
+  const NavigationOutcome navOut = runNavigation(model, ClassScheme::Model, nav, o.outDir);
+  const nlohmann::json& ns = navOut.summary;
+  steps["navigation"] = ns["seconds"];
+  const NavigableSpaceResult& space = *navOut.space;
+  report.line("## Navigation (section 3 of the paper)");
+  report.line();
+  report.line("Actor: the paper's pedestrian, 1.80 m high, 0.20 m clearance, steps up to 0.25 m, a 0.30 m layer. At " +
+              fmt("%.0f", g.voxelSize * 100) + " cm its kernel is a " + std::to_string(space.kernel.stick) +
+              "-voxel stick under a cylinder " + std::to_string(space.kernel.cylinderHeight) + " voxels high and " +
+              std::to_string(2 * space.kernel.reach() + 1) + " voxels across (" + std::to_string(space.kernel.taps()) +
+              " taps), and a " + std::to_string(space.kernel.layer) + "-voxel layer.");
+  report.line();
+  report.line("| | |");
+  report.line("|---|---|");
+  report.line("| floor candidates | " + std::to_string(space.candidates) + " voxels |");
+  report.line("| layer components | " + std::to_string(space.components.size()) + " found, the largest kept (" +
+              std::to_string(space.components.empty() ? 0 : space.components[0].layerVoxels) + " layer voxels) |");
+  report.line("| navigable floor | " + fmt("%.2f", space.floorArea()) + " m² (" + std::to_string(space.floorVoxels) + " voxels) |");
+  for (const auto& s : space.storeys()) {
+    report.line("| &nbsp;&nbsp;" + (std::isfinite(s.floorZ) ? "at z = " + fmt("%.2f", s.floorZ) + " m" : std::string("other levels (stairs)")) +
+                " | " + fmt("%.2f", s.area) + " m² |");
+  }
+  report.line("| exit | " + ds.exits[0].name + " at (" + fmt("%.3f", ds.exits[0].position.x()) + ", " +
+              fmt("%.3f", ds.exits[0].position.y()) + ", " + fmt("%.3f", ds.exits[0].position.z()) + ") |");
+  report.line("| farthest navigable voxel from the exit | " + fmt("%.2f", navOut.field->maxDistance) + " m (chamfer <3,4,5>) |");
+  report.line("| time: navigable space / distance field / 20 routes | " + fmt("%.3f", ns["seconds"]["navigable_space"].get<double>()) +
+              " s / " + fmt("%.3f", ns["seconds"]["distance_field"].get<double>()) + " s / " +
+              fmt("%.3f", ns["seconds"]["routes"].get<double>()) + " s |");
+  report.line();
+  report.line("Routes from 20 random navigable floor voxels (seed 1): the descent through the field and its");
+  report.line("line-of-sight smoothed version.");
+  report.line();
+  report.line("| route | from (m) | field distance (m) | descent length (m) | smoothed length (m) |");
+  report.line("|---|---|---|---|---|");
+  for (std::size_t k = 0; k < navOut.routes.size(); ++k) {
+    const Route& r = navOut.routes[k];
+    report.line("| " + std::to_string(k) + " | (" + fmt("%.2f", r.from.x()) + ", " + fmt("%.2f", r.from.y()) + ", " +
+                fmt("%.2f", r.from.z()) + ") | " + fmt("%.2f", r.fieldDistance) + " | " + fmt("%.2f", r.length) + " | " +
+                fmt("%.2f", r.smoothedLength) + " |");
+  }
+  report.line();
+  for (const auto& p : navOut.pictures) report.line("![" + p + "](" + p + ")");
+  pictures.insert(pictures.end(), navOut.pictures.begin(), navOut.pictures.end());
+  report.line();
   report.write(out("report.md"));
 
   ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh and report.md to " + o.outDir);
@@ -148,6 +204,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   ctx.summary["hard_voxels"] = hard;
   ctx.summary["boxes"] = program.operations.size();
   ctx.summary["pictures"] = pictures;
+  ctx.summary["navigation"] = ns;
   ctx.summary["seconds"] = steps;
 }
 
@@ -155,7 +212,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
 
 Command addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
-  CLI::App* c = app.add_subcommand("demo", "The main job on the embedded apartment: build, pictures, report.md");
+  CLI::App* c = app.add_subcommand("demo", "The main job on the embedded apartment: build, navigate, route; pictures and report.md");
   c->add_option("-o,--output", o->outDir, "Directory for the results")->capture_default_str();
   return {c, [o](Context& ctx) { runDemo(ctx, *o); }};
 }

@@ -4,4 +4,5 @@ voxnav_add_module(navigation
     src/connected_components.cpp
     src/distance_field.cpp
     src/navigable_space.cpp
+    src/routes.cpp
   PUBLIC_DEPS voxnav::core)

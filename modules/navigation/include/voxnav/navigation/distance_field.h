@@ -11,9 +11,9 @@
 ///    paper's two-pass chamfer transform iterated until it is stable (the tests hold that
 ///    reference), because that fixpoint is the shortest path in the 26-neighbour graph of the
 ///    sources with these integer weights, which is what is computed here directly: Dijkstra with a
-///    bucket queue (Dial), O(navigable voxels), no sweeps over the grid. It overestimates the
-///    Euclidean geodesic by up to about 9% (along (2,1,1): 8/3 voxels against sqrt 6; along
-///    (2,1,0): 7/3 against sqrt 5, +4.3%).
+///    bucket queue (Dial), O(navigable voxels), no sweeps over the grid. Against the Euclidean
+///    geodesic it reads short along diagonals (4/3 voxels against sqrt 2 along (1,1,0), -5.7%)
+///    and long between them (8/3 against sqrt 6 along (2,1,1), +8.9%).
 ///  - Accurate: the 5x5x5 neighbourhood (98 moves: every (dx,dy,dz) with |d| <= 2 and gcd 1), each
 ///    weighted by its Euclidean length times 0.98645, a move allowed only when every voxel its
 ///    segment crosses is navigable. The factor balances the in-plane error: in the floor plane the

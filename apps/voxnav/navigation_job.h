@@ -1,0 +1,52 @@
+#pragma once
+/// \file navigation_job.h
+/// \brief The navigation pipeline of `voxnav navigate` and `voxnav demo`: navigable space,
+///        distance field, routes, their files and pictures, and a summary.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <voxnav/navigation/distance_field.h>
+#include <voxnav/navigation/navigable_space.h>
+#include <voxnav/navigation/routes.h>
+
+namespace voxnav::cli {
+
+struct NavigationOptions {
+  Actor actor = Actor::pedestrian();
+  NavigableSpace::Mode mode = NavigableSpace::Mode::Actor;
+  Connectivity connectivity = Connectivity::Face6;
+  std::string keep = "largest";  ///< largest | seed | all
+  Eigen::Vector3d seedPoint{0, 0, 0};
+  double minArea = 1.0;  ///< keep = all: m^2
+  DistanceMetric metric = DistanceMetric::Chamfer345;
+  double snap = 1.0;
+  std::vector<ExitPoint> exits;
+  std::vector<Eigen::Vector3d> from;
+  std::size_t randomSources = 0;
+  std::uint64_t seed = 1;
+  bool pictures = true;
+  std::string prefix;  ///< file name prefix inside the output directory
+};
+
+struct NavigationOutcome {
+  std::shared_ptr<NavigableSpaceResult> space;
+  std::shared_ptr<DistanceFieldResult> field;
+  std::vector<Route> routes;
+  std::vector<std::string> files;     ///< written, relative to the output directory
+  std::vector<std::string> pictures;  ///< written PNGs, relative to the output directory
+  nlohmann::json summary;
+};
+
+/// Runs the pipeline on `model` and writes its outputs into `outDir`.
+[[nodiscard]] NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o,
+                                              const std::string& outDir);
+
+/// Routes as GeoJSON (3D LineStrings, descent and smoothed, plus the exits as Points) and CSV.
+void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field);
+void writeRoutesCsv(const std::string& path, const std::vector<Route>& routes);
+
+}  // namespace voxnav::cli

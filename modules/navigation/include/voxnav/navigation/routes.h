@@ -1,0 +1,67 @@
+#pragma once
+/// \file routes.h
+/// \brief Routes out: from any point, "swim downstream" through a distance field to its exit
+///        (the paper's final step), plus a line-of-sight smoothed version.
+///
+/// Descent: from the source voxel, step to the neighbour (the field's own moves) with the smallest
+/// distance, which is always strictly smaller because the field is a shortest-path distance;
+/// equal distances go to the first move in MoveSet order, so routes are deterministic. The route
+/// ends on an exit voxel (distance 0). The polyline is at standing height: each voxel is replaced by
+/// the top surface of the navigable floor voxel of its column, at the voxel's x, y centre.
+///
+/// Smoothing: greedy string pulling. From the current point, the route jumps to the farthest later
+/// point that is in line of sight, i.e. the segment between them, lifted by half a voxel, runs
+/// through navigable voxels only (sampled every quarter voxel). A shortcut replaces a sub-path by a
+/// straight segment between its ends, so the smoothed route is never longer.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <voxnav/navigation/distance_field.h>
+
+namespace voxnav {
+
+struct Route {
+  Eigen::Vector3d from{0, 0, 0};        ///< the requested start (m)
+  bool reached = false;                 ///< false when the start is not on reachable navigable space
+  Eigen::Vector3i sourceVoxel{0, 0, 0};
+  int exit = -1;                        ///< index of the exit reached
+  float fieldDistance = 0.0f;           ///< the field's value at the source (m)
+  std::vector<Eigen::Vector3i> voxels;  ///< the descent, source to exit
+  std::vector<Eigen::Vector3d> points;  ///< polyline at standing height (m), source to exit
+  std::vector<Eigen::Vector3d> smoothed;  ///< the line-of-sight shortened polyline
+  double length = 0.0;                  ///< of points (m)
+  double smoothedLength = 0.0;          ///< of smoothed (m), <= length
+};
+
+class RoutePlanner {
+ public:
+  void setInputField(std::shared_ptr<const DistanceFieldResult> field) { field_ = std::move(field); }
+  /// How far (m) a start may be from the nearest reachable navigable voxel (default 1.0).
+  void setSnapTolerance(double metres) { tolerance_ = metres; }
+
+  /// The route from `from` (m). A start farther than the tolerance from reachable space gives a
+  /// route with reached == false (not an exception: a batch of sources may hold a few of those).
+  [[nodiscard]] Route route(const Eigen::Vector3d& from) const;
+  [[nodiscard]] std::vector<Route> routes(const std::vector<Eigen::Vector3d>& from) const;
+  /// `count` starts drawn uniformly from the reachable navigable floor voxels with a
+  /// std::mt19937_64 seeded with `seed` (the same seed gives the same starts everywhere), at standing height.
+  [[nodiscard]] std::vector<Eigen::Vector3d> randomSources(std::size_t count, std::uint64_t seed) const;
+  [[nodiscard]] const char* className() const { return "RoutePlanner"; }
+
+ private:
+  void requireField() const;
+  std::shared_ptr<const DistanceFieldResult> field_;
+  double tolerance_ = 1.0;
+};
+
+/// The standing point (m) of space voxel v: the top of the navigable floor voxel of its column
+/// at or below v, at v's x, y centre.
+[[nodiscard]] Eigen::Vector3d standingPoint(const DistanceFieldResult& field, const Eigen::Vector3i& v);
+
+/// True when the segment a-b (m, at standing height) lifted by half a voxel runs through navigable
+/// voxels of the field's space only.
+[[nodiscard]] bool lineOfSight(const DistanceFieldResult& field, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+}  // namespace voxnav
