@@ -29,8 +29,10 @@ NavigationOptions toOptions(const NavigateArgs& a) {
   if (std::isfinite(a.clearance)) o.actor.clearance = a.clearance;
   if (std::isfinite(a.maxStep)) o.actor.maxStep = a.maxStep;
   if (std::isfinite(a.layer)) o.actor.layerThickness = a.layer;
-  o.actor.validate();
   o.mode = a.mode == "air-layer" ? NavigableSpace::Mode::AirLayer : NavigableSpace::Mode::Actor;
+  // The air-layer mode tests no steps (only the layer is used): do not hold the layer to the step.
+  if (o.mode == NavigableSpace::Mode::AirLayer && !std::isfinite(a.maxStep)) o.actor.maxStep = 0.0;
+  o.actor.validate();
   o.connectivity = static_cast<Connectivity>(a.connectivity);
   o.keep = a.keep;
   if (a.keep == "seed") {

@@ -23,6 +23,8 @@ void Actor::validate() const {
   if (!(clearance >= 0.0) || !std::isfinite(clearance)) throw std::invalid_argument("Actor: clearance must be >= 0");
   if (!(maxStep >= 0.0) || !std::isfinite(maxStep)) throw std::invalid_argument("Actor: maximum step must be >= 0");
   if (maxStep >= height) throw std::invalid_argument("Actor: maximum step must be below the height");
+  // The layer must reach above the step, or the layers on two floors one step apart cannot touch.
+  if (layerThickness <= maxStep) throw std::invalid_argument("Actor: layer thickness must be above the maximum step");
 }
 
 int ActorKernel::diskArea() const {

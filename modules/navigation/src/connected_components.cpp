@@ -6,13 +6,15 @@
 /// second pass resolves roots. Runs: the same over runs instead of voxels; two runs in
 /// neighbouring columns touch when their z intervals overlap (face) or overlap after growing one
 /// by a voxel (edge/corner), found by a merge of the two columns' sorted runs. Labels are then
-/// renumbered by decreasing size, ties by first voxel, so they do not depend on the traversal.
+/// renumbered by decreasing size, ties by first voxel in x-fastest linear order, so they do not
+/// depend on the traversal and the dense and run labellings of one set give the same labels.
 /// Union-find uses path halving and union by index, O(n alpha(n)).
 /// Reference: Wu, Otoo, Suzuki, "Optimizing two-pass connected-component labeling", 2009.
 
 #include <voxnav/navigation/connected_components.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -38,17 +40,26 @@ struct UnionFind {
   }
 };
 
-/// Renumbers roots 1..K by decreasing size, ties by the root's index (its first element).
-/// `sizeOf(i)` is the weight of element i; returns sizes and writes label per element.
-template <typename SizeOf>
-std::vector<std::size_t> renumber(UnionFind& uf, std::size_t n, SizeOf sizeOf, std::vector<std::uint32_t>& label) {
+/// Renumbers roots 1..K by decreasing size, ties by the smallest `orderOf(i)` over the component's
+/// elements (its first voxel in x-fastest linear order). `sizeOf(i)` is the weight of element i;
+/// returns the sizes and writes the label of every element.
+template <typename SizeOf, typename OrderOf>
+std::vector<std::size_t> renumber(UnionFind& uf, std::size_t n, SizeOf sizeOf, OrderOf orderOf,
+                                  std::vector<std::uint32_t>& label) {
   std::vector<std::size_t> rootSize(n, 0);
-  for (std::size_t i = 0; i < n; ++i) rootSize[uf.find(static_cast<std::uint32_t>(i))] += sizeOf(i);
+  std::vector<std::uint64_t> rootFirst(n, std::numeric_limits<std::uint64_t>::max());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t r = uf.find(static_cast<std::uint32_t>(i));
+    rootSize[r] += sizeOf(i);
+    rootFirst[r] = std::min<std::uint64_t>(rootFirst[r], orderOf(i));
+  }
   std::vector<std::uint32_t> roots;
   for (std::size_t i = 0; i < n; ++i) {
     if (uf.parent[i] == i) roots.push_back(static_cast<std::uint32_t>(i));
   }
-  std::stable_sort(roots.begin(), roots.end(), [&](std::uint32_t a, std::uint32_t b) { return rootSize[a] > rootSize[b]; });
+  std::sort(roots.begin(), roots.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return rootSize[a] != rootSize[b] ? rootSize[a] > rootSize[b] : rootFirst[a] < rootFirst[b];
+  });
   std::vector<std::uint32_t> rootLabel(n, 0);
   std::vector<std::size_t> sizes;
   for (std::size_t k = 0; k < roots.size(); ++k) {
@@ -108,7 +119,8 @@ std::vector<std::size_t> labelComponents(const DenseGrid<std::uint8_t>& mask, Co
     }
   }
   std::vector<std::uint32_t> label;
-  const auto sizes = renumber(uf, n, [](std::size_t) { return std::size_t{1}; }, label);
+  // Compact indices follow the raster order, so the smallest index of a component is its first voxel.
+  const auto sizes = renumber(uf, n, [](std::size_t) { return std::size_t{1}; }, [](std::size_t i) { return std::uint64_t{i}; }, label);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     if (labels[i] != 0) labels[i] = label[labels[i] - 1];
   }
@@ -151,7 +163,14 @@ std::vector<std::size_t> labelRunComponents(const ColumnRuns& set, Connectivity 
       }
     }
   }
-  return renumber(uf, runs.size(), [&](std::size_t r) { return static_cast<std::size_t>(runs[r].z1 - runs[r].z0); }, runLabel);
+  // A run's first voxel in linear order is its bottom voxel: x + nx * (y + ny * z0).
+  std::vector<std::uint64_t> runFirst(runs.size());
+  set.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+    runFirst[static_cast<std::size_t>(&run - runs.data())] = set.geometry().index(x, y, run.z0);
+  });
+  return renumber(
+      uf, runs.size(), [&](std::size_t r) { return static_cast<std::size_t>(runs[r].z1 - runs[r].z0); },
+      [&](std::size_t r) { return runFirst[r]; }, runLabel);
 }
 
 void ConnectedComponents::compute(DenseGrid<std::uint32_t>& labels) {

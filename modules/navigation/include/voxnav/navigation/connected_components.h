@@ -30,7 +30,8 @@ std::vector<std::size_t> labelComponents(const DenseGrid<std::uint8_t>& mask, Co
 
 /// Components of the runs of `set`: runs are connected when they share a face (Face6: horizontally
 /// neighbouring columns whose z ranges overlap, or touching runs of one column), an edge or a corner.
-/// \param[out] runLabel label (1..K) of each run of set.runs().
+/// \param[out] runLabel label (1..K) of each run of set.runs(); the same labels labelComponents()
+///                      gives the voxels of the set (same order: size, then first voxel).
 /// \return the voxel count of component k at index k-1, non-increasing.
 /// Cost: O(runs) time and memory, independent of the grid's volume.
 std::vector<std::size_t> labelRunComponents(const ColumnRuns& set, Connectivity conn, std::vector<std::uint32_t>& runLabel);
