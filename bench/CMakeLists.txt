@@ -18,3 +18,20 @@ voxnav_add_bench(bench_build SOURCES bench_build.cpp DEPS voxnav::builders)
 target_compile_definitions(bench_build PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 voxnav_add_bench(bench_render SOURCES bench_render.cpp DEPS voxnav::builders voxnav::render)
 target_compile_definitions(bench_render PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Navigation: NavigableSpace against the direct convolution and against Recast (Debian's
+# librecast-dev has no CMake config; without it the bench is skipped).
+find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation)
+find_library(RECAST_LIBRARY Recast)
+if(RECAST_INCLUDE_DIR AND RECAST_LIBRARY)
+  voxnav_add_bench(bench_navigation NO_MAIN
+    SOURCES bench_navigation.cpp recast_walkable.cpp
+    DEPS voxnav::navigation voxnav::builders)
+  target_include_directories(bench_navigation SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
+  target_link_libraries(bench_navigation PRIVATE ${RECAST_LIBRARY})
+  target_compile_definitions(bench_navigation PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "Recast (librecast-dev) not found: bench_navigation is not built")
+endif()
+voxnav_add_bench(bench_distance SOURCES bench_distance.cpp DEPS voxnav::builders voxnav::navigation)
+target_compile_definitions(bench_distance PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -184,34 +184,58 @@ void DistanceField::compute(DistanceFieldResult& result) {
     std::vector<std::uint32_t>& dist = r.chamfer;
     dist.assign(n, kInf);
     std::vector<std::uint16_t>& label = r.nearestExit;
-    // Dial's buckets: keys in the queue lie within [current, current + 5].
-    std::vector<std::uint32_t> bucket[6];
+    const int nx = g.dims.x(), ny = g.dims.y();
+    const std::vector<ColumnRuns::Run>& runs = space.runs();
+    // Dial's buckets: keys in the queue lie within [current, current + 5]. Entries carry their
+    // voxel's coordinates, which saves a random access per pop.
+    struct Entry {
+      std::uint32_t i;
+      Coord c;
+    };
+    std::vector<Entry> bucket[6];
     for (std::size_t e = 0; e < exitIndex.size(); ++e) {
       const std::uint32_t i = exitIndex[e];
       if (dist[i] == 0 && label[i] <= e) continue;  // two exits on one voxel: the lower index
       dist[i] = 0;
       label[i] = static_cast<std::uint16_t>(e);
-      bucket[0].push_back(i);
+      bucket[0].push_back({i, coord[i]});
     }
     std::size_t pending = bucket[0].size();
     for (std::uint32_t key = 0; pending > 0; ++key) {
-      std::vector<std::uint32_t>& b = bucket[key % 6];
-      // Equal keys with a lower exit label may be pushed into the bucket being processed.
+      std::vector<Entry>& b = bucket[key % 6];
       for (std::size_t k = 0; k < b.size(); ++k) {
-        const std::uint32_t i = b[k];
+        const std::uint32_t i = b[k].i;
         --pending;
         if (dist[i] != key) continue;  // stale entry
-        const Coord c = coord[i];
+        const Coord c = b[k].c;
         const std::uint16_t li = label[i];
-        for (const auto& m : moves.moves) {
-          const std::uint32_t j = space.find(c.x + m.d.x(), c.y + m.d.y(), c.z + m.d.z());
-          if (j == ColumnRuns::npos) continue;
-          const std::uint32_t nd = key + m.chamferWeight;
-          if (nd < dist[j] || (nd == dist[j] && li < label[j])) {
-            dist[j] = nd;
-            label[j] = li;
-            bucket[nd % 6].push_back(j);
-            ++pending;
+        // The 26 neighbours, column by column: 9 column lookups instead of 26 finds.
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = c.y + dy;
+          if (y < 0 || y >= ny) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = c.x + dx;
+            if (x < 0 || x >= nx) continue;
+            const std::uint32_t horizontal = static_cast<std::uint32_t>((dx != 0) + (dy != 0));
+            const int zlo = c.z - 1, zhi = c.z + 1;
+            for (std::uint32_t q = space.columnBegin(x, y), qe = space.columnEnd(x, y); q < qe; ++q) {
+              const ColumnRuns::Run& run = runs[q];
+              if (run.z1 <= zlo) continue;
+              if (run.z0 > zhi) break;
+              for (int z = std::max(zlo, run.z0), zEnd = std::min(zhi, run.z1 - 1); z <= zEnd; ++z) {
+                const std::uint32_t steps = horizontal + (z != c.z ? 1u : 0u);
+                if (steps == 0) continue;  // the voxel itself
+                const std::uint32_t j = run.first + static_cast<std::uint32_t>(z - run.z0);
+                const std::uint32_t nd = key + 2 + steps;  // 3 face, 4 edge, 5 corner
+                if (nd < dist[j] || (nd == dist[j] && li < label[j])) {
+                  dist[j] = nd;
+                  label[j] = li;
+                  bucket[nd % 6].push_back({j, Coord{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                                                     static_cast<std::uint16_t>(z)}});
+                  ++pending;
+                }
+              }
+            }
           }
         }
       }
