@@ -259,10 +259,12 @@ void measurePeak(const char* name, const std::function<VoxelModel()>& build,
     const std::string note = step(model);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::size_t peak = voxnav::peakResidentBytes();
-    std::printf("  %-36s %6.1f M voxels  resident before %7.1f MB  peak %7.1f MB = %5.2f B/voxel  (+%5.2f B/voxel)%s  %.3f s once: %s\n",
-                name, voxels / 1e6, static_cast<double>(before) / 1048576.0, static_cast<double>(peak) / 1048576.0,
-                static_cast<double>(peak) / voxels, (static_cast<double>(peak) - static_cast<double>(before)) / voxels,
-                reset ? "" : " [peak not reset]", seconds, note.c_str());
+    std::printf(
+        "  %-36s %6.1f M voxels  resident before %7.1f MB  peak %7.1f MB = %5.2f B/voxel  (+%5.2f B/voxel)%s  %.3f s "
+        "once: %s\n",
+        name, voxels / 1e6, static_cast<double>(before) / 1048576.0, static_cast<double>(peak) / 1048576.0,
+        static_cast<double>(peak) / voxels, (static_cast<double>(peak) - static_cast<double>(before)) / voxels,
+        reset ? "" : " [peak not reset]", seconds, note.c_str());
   });
 }
 
@@ -272,8 +274,8 @@ std::string navigate(const ModelPtr& model) {
   voxnav::NavigableSpaceResult r;
   nav.compute(r);
   char buf[160];
-  std::snprintf(buf, sizeof buf, "floor %.1f m^2, %zu candidates, %zu components, %.3f s", r.floorArea(),
-                r.candidates, r.components.size(), r.seconds);
+  std::snprintf(buf, sizeof buf, "floor %.1f m^2, %zu candidates, %zu components, %.3f s", r.floorArea(), r.candidates,
+                r.components.size(), r.seconds);
   return buf;
 }
 
@@ -321,8 +323,10 @@ void memoryReport() {
     nav.compute(r);
     std::printf("  office: %s; navigable floor %.2f m^2:", model->geometry().describe().c_str(), r.floorArea());
     for (const auto& s : r.storeys()) {
-      if (std::isnan(s.floorZ)) std::printf("  stairs/other %.2f m^2", s.area);
-      else std::printf("  z %.3f m: %.2f m^2", s.floorZ, s.area);
+      if (std::isnan(s.floorZ))
+        std::printf("  stairs/other %.2f m^2", s.area);
+      else
+        std::printf("  z %.3f m: %.2f m^2", s.floorZ, s.area);
     }
     std::printf("\n");
   });
@@ -351,15 +355,18 @@ void requireAgreement(const VoxelModel& m, voxnav::bench::DirectMode mode, const
 bool cropChecked = false;
 void checkCrop(bool print = false) {
   if (cropChecked) return;
-  requireAgreement(*apartmentCrop(), voxnav::bench::DirectMode::FullConvolution, "apartment crop, full convolution", print);
-  requireAgreement(*apartmentCrop(), voxnav::bench::DirectMode::StopAtFirstBlocked, "apartment crop, first blocked tap", print);
+  requireAgreement(*apartmentCrop(), voxnav::bench::DirectMode::FullConvolution, "apartment crop, full convolution",
+                   print);
+  requireAgreement(*apartmentCrop(), voxnav::bench::DirectMode::StopAtFirstBlocked, "apartment crop, first blocked tap",
+                   print);
   cropChecked = true;
 }
 
 void agreementReport() {
   std::printf("Floor candidates: findFloorCandidates vs the direct convolution (abort on any difference)\n");
   checkCrop(true);
-  requireAgreement(*apartment(), voxnav::bench::DirectMode::StopAtFirstBlocked, "whole apartment, first blocked tap", true);
+  requireAgreement(*apartment(), voxnav::bench::DirectMode::StopAtFirstBlocked, "whole apartment, first blocked tap",
+                   true);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -394,7 +401,8 @@ void recastReport() {
     }
     return static_cast<int>(levels.size());  // stairs / other
   };
-  const std::size_t nb = levels.size() + 1, columns = static_cast<std::size_t>(g.dims.x()) * static_cast<std::size_t>(g.dims.y());
+  const std::size_t nb = levels.size() + 1,
+                    columns = static_cast<std::size_t>(g.dims.x()) * static_cast<std::size_t>(g.dims.y());
   std::vector<std::vector<std::uint8_t>> inOurs(nb, std::vector<std::uint8_t>(columns, 0)), inRecast = inOurs;
   std::vector<std::size_t> nOurs(nb, 0), nRecast(nb, 0);
   for (const Eigen::Vector3i& v : ours.floor()) {
@@ -410,10 +418,11 @@ void recastReport() {
     ++recastHeights[sp.floorCell];
   }
 
-  std::printf("Apartment: our navigable floor vs Recast's walkable spans (cs = ch = %.2f m, walkableHeight %d, climb %d, "
-              "radius %d; %zu triangles, %zu marked walkable)\n",
-              s, rw.parameters().walkableHeight, rw.parameters().walkableClimb, rw.parameters().walkableRadius,
-              rc.triangles, rc.walkableTriangles);
+  std::printf(
+      "Apartment: our navigable floor vs Recast's walkable spans (cs = ch = %.2f m, walkableHeight %d, climb %d, "
+      "radius %d; %zu triangles, %zu marked walkable)\n",
+      s, rw.parameters().walkableHeight, rw.parameters().walkableClimb, rw.parameters().walkableRadius, rc.triangles,
+      rc.walkableTriangles);
   std::printf("  %-26s %10s %10s %10s %10s %10s\n", "level (floor height)", "ours m^2", "Recast m^2", "both m^2",
               "ours only", "Recast only");
   for (std::size_t b = 0; b < nb; ++b) {
@@ -425,8 +434,11 @@ void recastReport() {
       recastOnly += !o && r ? 1 : 0;
     }
     char label[64];
-    if (b < levels.size()) std::snprintf(label, sizeof label, "%s %.2f m +- %.3f", b + 1 == levels.size() ? "roof" : "storey", levels[b], window);
-    else std::snprintf(label, sizeof label, "stairs / other");
+    if (b < levels.size())
+      std::snprintf(label, sizeof label, "%s %.2f m +- %.3f", b + 1 == levels.size() ? "roof" : "storey", levels[b],
+                    window);
+    else
+      std::snprintf(label, sizeof label, "stairs / other");
     std::printf("  %-26s %10.2f %10.2f %10.2f %10.2f %10.2f\n", label, static_cast<double>(nOurs[b]) * cell,
                 static_cast<double>(nRecast[b]) * cell, static_cast<double>(both) * cell,
                 static_cast<double>(oursOnly) * cell, static_cast<double>(recastOnly) * cell);
@@ -434,18 +446,22 @@ void recastReport() {
   std::printf("  %-26s %10.2f %10.2f\n", "total", ours.floorArea(), rc.area());
   std::printf("  ours: storeys():");
   for (const auto& st : ours.storeys()) {
-    if (std::isnan(st.floorZ)) std::printf("  rest %.2f m^2", st.area);
-    else std::printf("  z %.2f m %.2f m^2", st.floorZ, st.area);
+    if (std::isnan(st.floorZ))
+      std::printf("  rest %.2f m^2", st.area);
+    else
+      std::printf("  z %.2f m %.2f m^2", st.floorZ, st.area);
   }
   std::size_t rejectedFloor = 0;
   for (const auto& c : ours.components) rejectedFloor += c.kept ? 0 : c.floorVoxels;
   std::printf("; floorArea() %.2f m^2; %zu candidates (%.2f m^2); %zu layer components, not kept: %.2f m^2 of floor\n",
               ours.floorArea(), ours.candidates, static_cast<double>(ours.candidates) * cell, ours.components.size(),
               static_cast<double>(rejectedFloor) * cell);
-  std::printf("  Recast: %zu open spans before erosion (%.2f m^2), %zu walkable after; floor heights with >= 1 %% of them:",
-              rc.openSpans, static_cast<double>(rc.openSpans) * cell, rc.walkableSpans);
+  std::printf(
+      "  Recast: %zu open spans before erosion (%.2f m^2), %zu walkable after; floor heights with >= 1 %% of them:",
+      rc.openSpans, static_cast<double>(rc.openSpans) * cell, rc.walkableSpans);
   for (const auto& [h, n] : recastHeights) {
-    if (static_cast<double>(n) >= 0.01 * static_cast<double>(rc.walkableSpans)) std::printf("  %.2f m: %.2f m^2", rc.floorZ(h), static_cast<double>(n) * cell);
+    if (static_cast<double>(n) >= 0.01 * static_cast<double>(rc.walkableSpans))
+      std::printf("  %.2f m: %.2f m^2", rc.floorZ(h), static_cast<double>(n) * cell);
   }
   std::printf("\n");
 }
@@ -464,7 +480,8 @@ void BM_NavigableSpace(benchmark::State& state, const ModelPtr& (*input)()) {
   }
   state.counters["floor_m2"] = r.floorArea();
   state.counters["candidates"] = static_cast<double>(r.candidates);
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(model->geometry().voxelCount()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(model->geometry().voxelCount()));
 }
 BENCHMARK_CAPTURE(BM_NavigableSpace, apartment, apartment)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 
@@ -473,12 +490,14 @@ void BM_FloorCandidates(benchmark::State& state, const ModelPtr& (*input)()) {
   const voxnav::ActorKernel k = pedestrianKernel(*model);
   std::size_t n = 0;
   for (auto _ : state) {
-    const auto c = voxnav::findFloorCandidates(*model, voxnav::ClassScheme::Model, k, voxnav::NavigableSpace::Mode::Actor);
+    const auto c =
+        voxnav::findFloorCandidates(*model, voxnav::ClassScheme::Model, k, voxnav::NavigableSpace::Mode::Actor);
     n = c.size();
     benchmark::DoNotOptimize(c.data());
   }
   state.counters["candidates"] = static_cast<double>(n);
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(model->geometry().voxelCount()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(model->geometry().voxelCount()));
 }
 BENCHMARK_CAPTURE(BM_FloorCandidates, apartment, apartment)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 
@@ -503,8 +522,12 @@ void BM_CropDirect(benchmark::State& state, voxnav::bench::DirectMode mode) {
     benchmark::DoNotOptimize(c.data());
   }
 }
-BENCHMARK_CAPTURE(BM_CropDirect, full_convolution, voxnav::bench::DirectMode::FullConvolution)->Unit(benchmark::kMillisecond)->MinTime(0.2);
-BENCHMARK_CAPTURE(BM_CropDirect, first_blocked_tap, voxnav::bench::DirectMode::StopAtFirstBlocked)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK_CAPTURE(BM_CropDirect, full_convolution, voxnav::bench::DirectMode::FullConvolution)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.2);
+BENCHMARK_CAPTURE(BM_CropDirect, first_blocked_tap, voxnav::bench::DirectMode::StopAtFirstBlocked)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.2);
 
 // Recast: mesh extraction (voxelSurfaceMesh + the copy into Recast's y-up arrays) and the
 // walkable pipeline (heightfield, mark, rasterize, filters, compact heightfield, erosion).
@@ -552,14 +575,22 @@ int main(int argc, char** argv) {
   bool report = true, benchmarks = true, officeRecast = false;
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-report") == 0) report = false;
-    else if (std::strcmp(argv[i], "--report-only") == 0) benchmarks = false;
-    else if (std::strcmp(argv[i], "--office-recast") == 0) officeRecast = true;
-    else args.push_back(argv[i]);
+    if (std::strcmp(argv[i], "--no-report") == 0)
+      report = false;
+    else if (std::strcmp(argv[i], "--report-only") == 0)
+      benchmarks = false;
+    else if (std::strcmp(argv[i], "--office-recast") == 0)
+      officeRecast = true;
+    else
+      args.push_back(argv[i]);
   }
   if (officeRecast) {
-    benchmark::RegisterBenchmark("BM_RecastMesh/office", BM_RecastMesh, office)->Unit(benchmark::kMillisecond)->Iterations(1);
-    benchmark::RegisterBenchmark("BM_RecastWalkable/office", BM_RecastWalkable, office)->Unit(benchmark::kMillisecond)->Iterations(1);
+    benchmark::RegisterBenchmark("BM_RecastMesh/office", BM_RecastMesh, office)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+    benchmark::RegisterBenchmark("BM_RecastWalkable/office", BM_RecastWalkable, office)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
   }
   if (report) {
     memoryReport();  // first: the children are forked before anything is cached in this process

@@ -56,7 +56,7 @@ enum class DirectMode { FullConvolution, StopAtFirstBlocked };
 /// \param[in] model  the grid; \param[in] scheme its classes; \param[in] k the actor's kernel.
 /// \return candidate voxel indices, sorted by column (x + nx * y) and then by z.
 [[nodiscard]] inline std::vector<Eigen::Vector3i> directFloorCandidates(const VoxelModel& model, ClassScheme scheme,
-                                                                      const ActorKernel& k, DirectMode mode) {
+                                                                        const ActorKernel& k, DirectMode mode) {
   const GridGeometry& g = model.geometry();
   const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
   const std::vector<Eigen::Vector3i> taps = kernelTaps(k);
@@ -64,11 +64,12 @@ enum class DirectMode { FullConvolution, StopAtFirstBlocked };
   offsets.reserve(taps.size());
   for (const Eigen::Vector3i& t : taps) {
     offsets.push_back(static_cast<std::ptrdiff_t>(t.x()) +
-                      static_cast<std::ptrdiff_t>(nx) * (static_cast<std::ptrdiff_t>(t.y()) +
-                                                         static_cast<std::ptrdiff_t>(ny) * t.z()));
+                      static_cast<std::ptrdiff_t>(nx) *
+                          (static_cast<std::ptrdiff_t>(t.y()) + static_cast<std::ptrdiff_t>(ny) * t.z()));
   }
   std::array<std::uint8_t, 256> blocks{};
-  for (int v = 0; v < 256; ++v) blocks[static_cast<std::size_t>(v)] = isBlocking(static_cast<std::uint8_t>(v), scheme) ? 1 : 0;
+  for (int v = 0; v < 256; ++v)
+    blocks[static_cast<std::size_t>(v)] = isBlocking(static_cast<std::uint8_t>(v), scheme) ? 1 : 0;
   const std::uint8_t outside = scheme == ClassScheme::Carved ? 1 : 0;
   const bool stop = mode == DirectMode::StopAtFirstBlocked;
   const int R = k.reach(), top = k.air();

@@ -96,7 +96,8 @@ void RecastWalkable::compute(RecastWalkableResult& result) {
   std::unique_ptr<rcCompactHeightfield, void (*)(rcCompactHeightfield*)> chf(rcAllocCompactHeightfield(),
                                                                              rcFreeCompactHeightfield);
   if (!solid || !chf) fail("allocation");
-  if (!rcCreateHeightfield(&ctx, *solid, width, depth, bmin, bmax, p.cellSize, p.cellHeight)) fail("rcCreateHeightfield");
+  if (!rcCreateHeightfield(&ctx, *solid, width, depth, bmin, bmax, p.cellSize, p.cellHeight))
+    fail("rcCreateHeightfield");
 
   std::vector<unsigned char> areas(static_cast<std::size_t>(nt), RC_NULL_AREA);
   rcMarkWalkableTriangles(&ctx, p.walkableSlopeAngle, m.vertices.data(), nv, m.triangles.data(), nt, areas.data());
@@ -107,7 +108,8 @@ void RecastWalkable::compute(RecastWalkableResult& result) {
   rcFilterLowHangingWalkableObstacles(&ctx, p.walkableClimb, *solid);
   rcFilterLedgeSpans(&ctx, p.walkableHeight, p.walkableClimb, *solid);
   rcFilterWalkableLowHeightSpans(&ctx, p.walkableHeight, *solid);
-  if (!rcBuildCompactHeightfield(&ctx, p.walkableHeight, p.walkableClimb, *solid, *chf)) fail("rcBuildCompactHeightfield");
+  if (!rcBuildCompactHeightfield(&ctx, p.walkableHeight, p.walkableClimb, *solid, *chf))
+    fail("rcBuildCompactHeightfield");
   solid.reset();  // as Recast's samples do: the solid heightfield is not needed any more
   if (!rcErodeWalkableArea(&ctx, p.walkableRadius, *chf)) fail("rcErodeWalkableArea");
 

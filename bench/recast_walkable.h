@@ -44,12 +44,13 @@ struct RecastSpan {
 };
 
 struct RecastWalkableResult {
-  GridGeometry bounds;           ///< the heightfield's box (as set by setInputMesh)
+  GridGeometry bounds;  ///< the heightfield's box (as set by setInputMesh)
   float cellSize = 0.0f, cellHeight = 0.0f;
   std::size_t triangles = 0;
   std::size_t walkableTriangles = 0;  ///< triangles rcMarkWalkableTriangles marked walkable
-  std::size_t openSpans = 0;     ///< spans of the compact heightfield: the walkable solid spans after the filters, before erosion
-  std::size_t walkableSpans = 0; ///< compact spans with area != RC_NULL_AREA after erosion
+  /// Spans of the compact heightfield: the walkable solid spans after the filters, before erosion.
+  std::size_t openSpans = 0;
+  std::size_t walkableSpans = 0;     ///< compact spans with area != RC_NULL_AREA after erosion
   std::vector<RecastSpan> walkable;  ///< the walkable spans, columns in raster order (x fastest)
 
   /// World height (m) of the floor of a span at `floorCell`.
