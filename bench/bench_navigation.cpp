@@ -43,7 +43,9 @@
 #include <voxnav/builders/box_script.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/core/triangle_mesh.h>
+#include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
+#include <voxnav/navigation/routes.h>
 
 #include "direct_kernel.h"
 #include "recast_walkable.h"
@@ -279,6 +281,37 @@ std::string navigate(const ModelPtr& model) {
   return buf;
 }
 
+/// The whole navigation: navigable space, the distance field from one exit on the ground floor
+/// (near the west wall, half-way along y), and 20 routes from random navigable floor voxels.
+std::string wholeNavigation(const ModelPtr& model) {
+  voxnav::NavigableSpace nav;
+  nav.setInputGrid(model);
+  auto space = std::make_shared<voxnav::NavigableSpaceResult>();
+  nav.compute(*space);
+  const voxnav::GridGeometry& g = model->geometry();
+  Eigen::Vector3d exit = space->geometry.center(space->floor().front());
+  if (g.dims.x() > 400) exit = {1.0, 0.5 * g.extent().y(), 5 * g.voxelSize};  // the office: west side, ground floor
+  else exit = {10.125, 5.125, 0.10};                                          // the apartment's entrance
+  voxnav::DistanceField df;
+  df.setInputSpace(space);
+  df.addExit(exit);
+  auto field = std::make_shared<voxnav::DistanceFieldResult>();
+  df.compute(*field);
+  voxnav::RoutePlanner rp;
+  rp.setInputField(field);
+  const auto t = std::chrono::steady_clock::now();
+  const auto routes = rp.routes(rp.randomSources(20, 1));
+  const double routeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  std::size_t reached = 0;
+  for (const auto& r : routes) reached += r.reached ? 1 : 0;
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "space %.3f s (%zu navigable voxels), field %.3f s (%zu reached, max %.1f m), 20 routes %.3f s (%zu reached)",
+                space->seconds, space->space.voxelCount(), field->seconds, field->reachable, field->maxDistance, routeSeconds,
+                reached);
+  return buf;
+}
+
 std::string candidatesOnly(const ModelPtr& model) {
   const auto c = voxnav::findFloorCandidates(*model, voxnav::ClassScheme::Model, pedestrianKernel(*model),
                                              voxnav::NavigableSpace::Mode::Actor);
@@ -312,6 +345,8 @@ void memoryReport() {
   measurePeak("apartment findFloorCandidates", buildApartment, candidatesOnly);
   measurePeak("apartment Recast (mesh + walkable)", buildApartment, recastWalkable);
   measurePeak("office NavigableSpace::compute", buildOffice, navigate);
+  measurePeak("apartment whole navigation", buildApartment, wholeNavigation);
+  measurePeak("office whole navigation", buildOffice, wholeNavigation);
   measurePeak("office findFloorCandidates", buildOffice, candidatesOnly);
   measurePeak("office Recast (mesh + walkable)", buildOffice, recastWalkable);
   // The storeys of the office, for the record.

@@ -286,3 +286,23 @@ TEST(ConnectedComponents, OperatorLabelsItsInputGridAndRequiresOne) {
   EXPECT_EQ(cc.sizes(), (std::vector<std::size_t>{2}));
   EXPECT_EQ(labels.at(1, 1, 0), 1u);
 }
+
+TEST(ReferenceSamePartition, DetectsMergedSplitAndMovedComponents) {
+  // The partition check of reference.h must be able to fail, or the agreement tests above prove nothing.
+  Labels a(GridGeometry({4, 1, 1}, {0, 0, 0}, 0.05), 0u);
+  a[0] = 1;
+  a[1] = 1;
+  a[2] = 2;
+  Labels renumbered = a.clone();
+  renumbered[0] = renumbered[1] = 7;
+  renumbered[2] = 3;
+  EXPECT_TRUE(samePartition(a, renumbered));
+  Labels merged = a.clone();
+  merged[2] = 1;
+  EXPECT_FALSE(samePartition(a, merged));
+  EXPECT_FALSE(samePartition(merged, a));  // split
+  Labels moved = a.clone();
+  moved[2] = 0;
+  moved[3] = 2;
+  EXPECT_FALSE(samePartition(a, moved));
+}
