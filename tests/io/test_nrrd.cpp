@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../common/temp_dir.h"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -20,34 +22,10 @@ using namespace voxnav;
 using namespace voxnav::io;
 namespace fs = std::filesystem;
 
+using voxnav::test::TempDir;
+
 namespace {
 
-/// A fresh directory per test under the system temp dir, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("voxnav_io_") + info->test_suite_name() + "_" + info->name() + "_" +
-                       std::to_string(::getpid());
-    for (char& c : name) {
-      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    }
-    path_ = fs::temp_directory_path() / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-  [[nodiscard]] std::size_t entries() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
-  }
-
- private:
-  fs::path path_;
-};
 
 struct LimitGuard {
   explicit LimitGuard(std::size_t bytes) { setMemoryLimit(bytes); }
