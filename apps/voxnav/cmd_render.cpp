@@ -2,6 +2,7 @@
 /// \brief `voxnav render MODEL -o IMAGE.png`: pictures of models, labels and fields.
 
 #include <cmath>
+#include <fstream>
 
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
@@ -15,14 +16,50 @@ namespace voxnav::cli {
 namespace {
 
 struct RenderOptions {
-  std::string model, output, view = "oblique", labels, field, fieldName, title;
+  std::string model, output, view = "oblique", labels, field, fieldName, title, routes, routeKind = "smoothed";
   double z = NAN, azimuth = 210.0, elevation = 40.0, maxZ = INFINITY, fieldMin = NAN, fieldMax = NAN;
   double pixelsPerMetre = 0.0;
   int width = 1600;
 };
 
+/// The LineStrings of kind `kind` and the Points of a voxnav routes.geojson, as an overlay.
+Overlay readRoutesOverlay(const std::string& path, const std::string& kind) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open routes file");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("not JSON: ") + e.what());
+  }
+  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc["features"].is_array()) {
+    throw InputError(path, "not a GeoJSON FeatureCollection");
+  }
+  Overlay ov;
+  try {
+    for (const auto& f : doc["features"]) {
+      const auto& geom = f.at("geometry");
+      const std::string type = geom.at("type");
+      const auto& props = f.contains("properties") ? f["properties"] : nlohmann::json::object();
+      if (type == "LineString" && props.value("kind", kind) == kind) {
+        std::vector<Eigen::Vector3d> line;
+        for (const auto& p : geom.at("coordinates")) line.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.size() > 2 ? p.at(2).get<double>() : 0.0);
+        ov.polylines.push_back(line);
+      } else if (type == "Point") {
+        const auto& p = geom.at("coordinates");
+        ov.markers.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.size() > 2 ? p.at(2).get<double>() : 0.0);
+        ov.markerLabels.push_back(props.value("name", std::string()));
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("malformed feature: ") + e.what());
+  }
+  return ov;
+}
+
 void runRender(Context& ctx, const RenderOptions& o) {
   std::vector<std::string> inputs = {o.model};
+  if (!o.routes.empty()) inputs.push_back(o.routes);
   if (!o.labels.empty()) inputs.push_back(o.labels);
   if (!o.field.empty()) inputs.push_back(o.field);
   io::refuseToOverwriteInput(o.output, inputs);
@@ -34,6 +71,7 @@ void runRender(Context& ctx, const RenderOptions& o) {
   colouring.fieldMin = static_cast<float>(o.fieldMin);
   colouring.fieldMax = static_cast<float>(o.fieldMax);
   if (!o.fieldName.empty()) colouring.fieldName = o.fieldName;
+  const Overlay overlay = o.routes.empty() ? Overlay{} : readRoutesOverlay(o.routes, o.routeKind);
 
   Image image;
   if (o.view == "oblique") {
@@ -43,7 +81,7 @@ void runRender(Context& ctx, const RenderOptions& o) {
     v.width = o.width;
     v.maxZ = o.maxZ;
     v.title = o.title;
-    image = renderOblique(model.grid, model.scheme, v, colouring);
+    image = renderOblique(model.grid, model.scheme, v, colouring, overlay);
   } else {
     PlanView v;
     v.pixelsPerMetre = o.pixelsPerMetre;
@@ -51,9 +89,9 @@ void runRender(Context& ctx, const RenderOptions& o) {
     v.maxZ = o.maxZ;
     if (o.view == "plan") {
       if (!std::isfinite(o.z)) throw std::invalid_argument("render --view plan needs --z HEIGHT (m)");
-      image = renderPlanCut(model.grid, model.scheme, o.z, v, colouring);
+      image = renderPlanCut(model.grid, model.scheme, o.z, v, colouring, overlay);
     } else {
-      image = renderHeightMap(model.grid, model.scheme, v, colouring);
+      image = renderHeightMap(model.grid, model.scheme, v, colouring, overlay);
     }
   }
   writePng(o.output, image);
@@ -94,6 +132,11 @@ Command addRenderCommand(CLI::App& app) {
   c->add_option("--field-min", o->fieldMin, "value at the low end of the colour map (default: data minimum)");
   c->add_option("--field-max", o->fieldMax, "value at the high end of the colour map (default: data maximum)");
   c->add_option("--field-name", o->fieldName, "legend title of the field, with its unit");
+  c->add_option("--routes", o->routes, "draw the routes and exits of a routes.geojson written by voxnav navigate")
+      ->check(CLI::ExistingFile);
+  c->add_option("--route-kind", o->routeKind, "which polylines of --routes: smoothed or descent")
+      ->check(CLI::IsMember({"smoothed", "descent"}))
+      ->capture_default_str();
   c->add_option("--title", o->title, "title drawn above the picture");
   return {c, [o](Context& ctx) { runRender(ctx, *o); }};
 }
