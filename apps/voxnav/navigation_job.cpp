@@ -200,17 +200,31 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
     const Pic pics[] = {{"navigable", "Navigable floor", &navColours, &exitsOverlay},
                         {"distance", "Distance to the nearest exit", &distColours, &exitsOverlay},
                         {"routes", "Routes to the nearest exit", &navColours, &routesOverlay}};
-    // Markers only in the picture of their own storey (below its cut, above the one before).
+    // Each storey's picture shows only its own markers and route pieces (points below its cut and
+    // above the cut of the storey beneath), so routes of other storeys do not clutter it.
     auto storeyOverlay = [&](const Overlay& all, std::size_t s) {
+      auto inBand = [&](double z) { return z <= cuts[s] && (s == 0 || z > cuts[s - 1] - 0.7); };
       Overlay ov = all;
       ov.markers.clear();
       ov.markerLabels.clear();
+      ov.polylines.clear();
       for (std::size_t m = 0; m < all.markers.size(); ++m) {
-        const double z = all.markers[m].z();
-        if (z <= cuts[s] && (s == 0 || z > cuts[s - 1])) {
+        if (inBand(all.markers[m].z())) {
           ov.markers.push_back(all.markers[m]);
           ov.markerLabels.push_back(all.markerLabels[m]);
         }
+      }
+      for (const auto& line : all.polylines) {
+        std::vector<Eigen::Vector3d> piece;
+        for (const auto& p : line) {
+          if (inBand(p.z())) {
+            piece.push_back(p);
+          } else {
+            if (piece.size() > 1) ov.polylines.push_back(piece);
+            piece.clear();
+          }
+        }
+        if (piece.size() > 1) ov.polylines.push_back(piece);
       }
       return ov;
     };
