@@ -35,3 +35,8 @@ else()
 endif()
 voxnav_add_bench(bench_distance SOURCES bench_distance.cpp DEPS voxnav::builders voxnav::navigation)
 target_compile_definitions(bench_distance PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Scan simulation: MeshScene and VoxelScene against a bare Embree loop (bench_scan.cpp has its own
+# main for the --no-report flag, and includes Embree for the baseline).
+voxnav_add_bench(bench_scan NO_MAIN SOURCES bench_scan.cpp DEPS voxnav::scan voxnav::builders)
+target_link_libraries(bench_scan PRIVATE embree)
+target_compile_definitions(bench_scan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

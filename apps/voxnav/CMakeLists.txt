@@ -1,7 +1,8 @@
 # The `voxnav` command-line program: one source file per command.
 
-# The dataset scripts are compiled in, so `voxnav demo` needs no files beside the program.
-set(VOXNAV_EMBEDDED_FILES apartment/apartment.boxes)
+# The dataset files (the box script, the scanner stations) are compiled in, so `voxnav demo` needs no
+# files beside the program.
+set(VOXNAV_EMBEDDED_FILES apartment/apartment.boxes apartment/stations.csv)
 set(embed_deps "")
 foreach(f IN LISTS VOXNAV_EMBEDDED_FILES)
   list(APPEND embed_deps ${PROJECT_SOURCE_DIR}/datasets/${f})
@@ -24,9 +25,10 @@ add_executable(voxnav
   cmd_navigate.cpp
   navigation_job.cpp
   cmd_render.cpp
+  cmd_simulate.cpp
   render_inputs.cpp
   ${embedded_cpp})
 target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE
-  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render
+  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::scan
   CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include <voxnav/scan/scan_simulator.h>
+
 namespace voxnav::cli {
 
 /// Options every command has, and the summary it builds.
@@ -50,11 +52,39 @@ Command addRenderCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
 Command addDemoCommand(CLI::App& app);
 Command addNavigateCommand(CLI::App& app);
+Command addSimulateCommand(CLI::App& app);
 
 /// "X,Y,Z" in metres -> vector; throws std::invalid_argument naming the option.
 [[nodiscard]] Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);
 
 /// The directory for outputs: created when missing; throws std::runtime_error when impossible.
 void ensureDirectory(const std::string& dir);
+
+/// What the scan simulation of `voxnav simulate` and `voxnav demo` writes (cmd_simulate.cpp).
+struct SimulationOptions {
+  int threads = 0;             ///< 0: all cores
+  bool normals = false;        ///< compute normals (written to the PCDs) and incidence angles
+  bool clouds = true;          ///< <name>.pcd (organised, VIEWPOINT) per station and merged.pcd
+  bool ply = true;             ///< <name>.ply per station (the returns)
+  bool rangePng16 = true;      ///< <name>_range.png (16-bit millimetres)
+  bool rangeColour = true;     ///< <name>_range_colour.png
+  bool pointViews = true;      ///< scan_<first>.png and scans_all.png
+  bool keepScans = false;      ///< keep every ScanResult in the outcome (memory: ~16 bytes per beam)
+  std::string prefix;          ///< file name prefix inside the output directory
+  std::vector<std::string> inputs;  ///< files the run reads: never overwritten
+};
+
+struct SimulationOutcome {
+  std::vector<ScanResult> scans;      ///< with keepScans; else empty
+  std::vector<std::string> files;     ///< written, relative to the output directory
+  std::vector<std::string> pictures;  ///< written PNGs, relative to the output directory
+  nlohmann::json summary;             ///< beams, hits, rays per second, per-station figures
+};
+
+/// Simulates every station in `scene` with `scanner` and writes the files of `o` into `outDir`.
+/// \param[in] sceneBounds the box the point views frame (m; the scene's bounds).
+[[nodiscard]] SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::AlignedBox3d& sceneBounds,
+                                              const std::vector<Station>& stations, const ScannerModel& scanner,
+                                              const SimulationOptions& o, const std::string& outDir);
 
 }  // namespace voxnav::cli

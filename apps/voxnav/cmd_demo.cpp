@@ -15,7 +15,9 @@
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/mesh_export.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/stations.h>
 #include <voxnav/render/render.h>
+#include <voxnav/scan/voxel_scene.h>
 
 #include "cli.h"
 #include "embedded_datasets.h"
@@ -34,11 +36,12 @@ struct DemoDataset {
   std::string script;  ///< path relative to datasets/
   std::vector<Storey> storeys;
   std::vector<ExitPoint> exits;  ///< datasets/<name>/README.md documents them
+  std::string stations;          ///< scanner stations CSV, relative to datasets/
 };
 
 DemoDataset apartment() {
   return {"apartment", "apartment/apartment.boxes", {{"ground floor", 0.10}, {"upper floor", 2.50}},
-          {{{10.125, 5.125, 0.10}, "entrance"}}};
+          {{{10.125, 5.125, 0.10}, "entrance"}}, "apartment/stations.csv"};
 }
 
 struct DemoOptions {
@@ -194,9 +197,80 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   for (const auto& p : navOut.pictures) report.line("![" + p + "](" + p + ")");
   pictures.insert(pictures.end(), navOut.pictures.begin(), navOut.pictures.end());
   report.line();
+
+  // 4. Scan simulation (the paper's section 4): the seven stations, the demo scanner, the voxels.
+  const std::optional<std::string> stationsText = embeddedFile(ds.stations);
+  if (!stationsText) throw std::logic_error("demo: dataset " + ds.stations + " is not embedded");
+  const std::vector<Station> stations = io::parseStations(*stationsText, "datasets/" + ds.stations);
+  const ScannerModel scanner = ScannerModel::demo();
+  const auto scene = std::make_shared<VoxelScene>(std::make_shared<const VoxelModel>(model.clone()), ClassScheme::Model);
+  SimulationOptions so;
+  so.ply = false;  // the organised PCDs hold the same points, with the pose
+  const std::string scanDir = "scans";
+  const SimulationOutcome simOut =
+      runSimulation(scene, Eigen::AlignedBox3d(g.minCorner(), g.maxCorner()), stations, scanner, so, out(scanDir));
+  const nlohmann::json& sim = simOut.summary;
+  steps["simulation"] = sim["seconds"];
+  for (const auto& p : simOut.pictures) pictures.push_back(scanDir + "/" + p);
+  ctx.say("simulated " + std::to_string(stations.size()) + " scans: " + std::to_string(sim["hits"].get<std::size_t>()) +
+          " returns of " + std::to_string(sim["beams"].get<std::size_t>()) + " beams, " +
+          fmt("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M rays/s");
+
+  report.line("## Scan simulation (section 4 of the paper)");
+  report.line();
+  report.line("The seven stations of `datasets/" + ds.stations + "`, scanned in the voxel model: a beam stops where it");
+  report.line("enters the first hard voxel (an exact voxel traversal), as the paper's simulation does. Scanner `" +
+              scanner.name + "`: " + std::to_string(scanner.columns) + " x " + std::to_string(scanner.rows) + " beams (" +
+              fmt("%.1f", scanner.azimuthStepDeg) + " deg steps, elevation " + fmt("%.0f", scanner.elevationMaxDeg) +
+              " to " + fmt("%.0f", sim["scanner"]["elevation_min_deg"].get<double>()) + " deg), " +
+              fmt("%.1f", scanner.minRange) + "-" + fmt("%.0f", scanner.maxRange) + " m, no noise.");
+  report.line();
+  report.line("| station | position (m) | returns | of the beams | time (s) | rays/s |");
+  report.line("|---|---|---|---|---|---|");
+  for (const auto& st : sim["stations"]) {
+    const auto& p = st["position"];
+    const double beams = st["beams"].get<double>();
+    report.line("| " + st["name"].get<std::string>() + " | (" + fmt("%.2f", p[0].get<double>()) + ", " +
+                fmt("%.2f", p[1].get<double>()) + ", " + fmt("%.2f", p[2].get<double>()) + ") | " +
+                std::to_string(st["hits"].get<std::size_t>()) + " | " +
+                fmt("%.1f", 100.0 * st["hits"].get<double>() / beams) + "% | " + fmt("%.3f", st["seconds"].get<double>()) +
+                " | " + fmt("%.1f", st["rays_per_second"].get<double>() / 1e6) + " M |");
+  }
+  report.line("| **all** | | **" + std::to_string(sim["hits"].get<std::size_t>()) + "** | " +
+              fmt("%.1f", 100.0 * sim["hits"].get<double>() / sim["beams"].get<double>()) + "% of " +
+              std::to_string(sim["beams"].get<std::size_t>()) + " | " + fmt("%.3f", sim["seconds"]["simulate"].get<double>()) +
+              " | " + fmt("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M |");
+  report.line();
+  report.line("Writing the clouds and range images took " + fmt("%.2f", sim["seconds"]["write"].get<double>()) +
+              " s, the pictures " + fmt("%.2f", sim["seconds"]["render"].get<double>()) + " s.");
+  report.line("Beams without a return leave the building through a window, a door or the open balcony and meet");
+  report.line("nothing within " + fmt("%.0f", scanner.maxRange) + " m; they are NaN points in the organised clouds and 0 in the range PNGs.");
+  report.line();
+  report.line("Range images (Fig. 3 of the paper), seen from the station: azimuth grows to the left.");
+  report.line();
+  std::vector<std::string> scanPictures;
+  for (const auto& p : simOut.pictures) {
+    const std::string rel = scanDir + "/" + p;
+    if (p.find("_range_colour.png") != std::string::npos) {
+      report.line("![" + p + "](" + rel + ")");
+    } else {
+      scanPictures.push_back(rel);
+    }
+  }
+  report.line();
+  report.line("Point clouds (Fig. 4 of the paper): one scan, coloured by range, and the seven combined, coloured by");
+  report.line("station; the ceilings are cut away.");
+  report.line();
+  for (const auto& p : scanPictures) report.line("![" + p + "](" + p + ")");
+  report.line();
+  report.line("Files in `" + scanDir + "/`: per station `<name>.pcd` (organised: WIDTH " + std::to_string(scanner.columns) +
+              " x HEIGHT " + std::to_string(scanner.rows) + ", NaN where no return, VIEWPOINT = the station pose), "
+              "`<name>_range.png` (16-bit, millimetres), `<name>_range_colour.png`; `merged.pcd` (all returns).");
+  report.line();
   report.write(out("report.md"));
 
-  ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh and report.md to " + o.outDir);
+  ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh, scans and report.md to " +
+          o.outDir);
   ctx.summary["dataset"] = ds.name;
   ctx.summary["output_dir"] = o.outDir;
   ctx.summary["dims"] = {g.dims.x(), g.dims.y(), g.dims.z()};
@@ -205,6 +279,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   ctx.summary["boxes"] = program.operations.size();
   ctx.summary["pictures"] = pictures;
   ctx.summary["navigation"] = ns;
+  ctx.summary["simulation"] = sim;
   ctx.summary["seconds"] = steps;
 }
 
@@ -212,7 +287,8 @@ void runDemo(Context& ctx, const DemoOptions& o) {
 
 Command addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
-  CLI::App* c = app.add_subcommand("demo", "The main job on the embedded apartment: build, navigate, route; pictures and report.md");
+  CLI::App* c = app.add_subcommand(
+      "demo", "The main job on the embedded apartment: build, navigate, route, simulate 7 scans; pictures and report.md");
   c->add_option("-o,--output", o->outDir, "Directory for the results")->capture_default_str();
   return {c, [o](Context& ctx) { runDemo(ctx, *o); }};
 }

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
 
   std::vector<voxnav::cli::Command> commands = {
       voxnav::cli::addDemoCommand(app), voxnav::cli::addBuildCommand(app),
-      voxnav::cli::addNavigateCommand(app), voxnav::cli::addRenderCommand(app), voxnav::cli::addInfoCommand(app)};
+      voxnav::cli::addNavigateCommand(app), voxnav::cli::addSimulateCommand(app), voxnav::cli::addRenderCommand(app),
+      voxnav::cli::addInfoCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -1,13 +1,19 @@
 # owned by the io module
-# NRRD grids (zlib), point clouds (PCL: only src/cloud_export.cpp includes it), meshes, atomic outputs.
+# NRRD grids (zlib), point clouds and organised scans (PCL: only src/cloud_export.cpp and
+# src/organised_cloud.cpp include it), meshes (assimp: only src/mesh_import.cpp), scanner stations,
+# atomic outputs. io depends on scan for its value types (Station, Pose, ScanResult); scan depends
+# on core only, so there is no cycle.
 voxnav_add_module(io
   SOURCES
     src/atomic_file.cpp
     src/cloud_export.cpp
     src/mesh_export.cpp
+    src/mesh_import.cpp
     src/nrrd.cpp
-  PUBLIC_DEPS voxnav::core
-  PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES})
+    src/organised_cloud.cpp
+    src/stations.cpp
+  PUBLIC_DEPS voxnav::core voxnav::scan
+  PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp)
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps
 # PCL's own warnings out of our warning-clean build.
 target_include_directories(voxnav_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,5 +1,6 @@
 # voxnav::render: pictures of models, fields and routes (oblique views, plan cuts, height maps).
-# OpenCV (text, anti-aliased lines, PNG) is used only by src/opencv_backend.cpp and linked PRIVATE.
+# OpenCV (text, anti-aliased lines, PNG) is used only by src/opencv_backend.cpp, and for the 16-bit
+# range PNGs by src/range_image.cpp; linked PRIVATE. render depends on scan for RangeImage.
 voxnav_add_module(render
   SOURCES
     src/colouring.cpp
@@ -8,5 +9,7 @@ voxnav_add_module(render
     src/oblique.cpp
     src/opencv_backend.cpp
     src/plan.cpp
-  PUBLIC_DEPS voxnav::core
+    src/point_view.cpp
+    src/range_image.cpp
+  PUBLIC_DEPS voxnav::core voxnav::scan
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)

@@ -214,7 +214,7 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"grid(dims = (4, 4, 4), voxel = 1)\nlet a = 1 2\n",
                "bad.boxes:2:11: expected end of line after the statement, found number 2"},
         Broken{"let x = 1\n", "bad.boxes: the script defines no grid (add a 'grid(...)' statement)"}),
-    [](const ::testing::TestParamInfo<Broken>& info) { return "Script" + std::to_string(info.index); });
+    [](const ::testing::TestParamInfo<Broken>& param) { return "Script" + std::to_string(param.index); });
 
 TEST(BoxScriptBuilder, ComputeWithoutAScriptNamesTheClass) {
   BoxScriptBuilder b;

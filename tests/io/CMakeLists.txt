@@ -1,3 +1,4 @@
 voxnav_add_test(test_io
-  SOURCES test_atomic_file.cpp test_nrrd.cpp test_cloud_export.cpp test_mesh_export.cpp
+  SOURCES test_atomic_file.cpp test_nrrd.cpp test_cloud_export.cpp test_mesh_export.cpp test_mesh_import.cpp test_stations.cpp
+    test_organised_cloud.cpp
   DEPS voxnav::io)

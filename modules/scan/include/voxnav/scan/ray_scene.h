@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace voxnav {
 
@@ -31,7 +32,12 @@ class RayScene {
  public:
   using ConstPtr = std::shared_ptr<const RayScene>;
   virtual ~RayScene() = default;
-  /// Casts the batch on `threads` threads (0: all cores). Results are identical for any thread count.
+  /// Casts the batch on `threads` threads (0: all cores; 1: the calling thread only). Results
+  /// are identical for any thread count. `hits.distance` (and `hits.normal` when wantNormals,
+  /// else it is cleared) is resized to rays.count. Throws std::invalid_argument naming the class
+  /// for a batch without directions, tNear < 0 or NaN, tFar NaN, or a non-finite origin.
+  /// Implementations are const and safe to call from several threads at once (the simulator
+  /// casts blocks of beams concurrently with threads = 1 each).
   virtual void intersect(const RayBatch& rays, RayHits& hits, bool wantNormals, int threads) const = 0;
   /// World bounding box of the scene (m).
   [[nodiscard]] virtual Eigen::AlignedBox3f bounds() const = 0;

@@ -1,0 +1,453 @@
+/// \file cmd_simulate.cpp
+/// \brief `voxnav simulate SCENE --stations FILE -o DIR`: simulated laser scans (the paper's
+///        section 4): per station an organised point cloud with its pose, the returns as PLY, the
+///        range image as 16-bit millimetres and as a picture; all returns merged; point views of
+///        the first scan and of all scans (the paper's Figs. 3 and 4). Also runSimulation(), which
+///        `voxnav demo` shares.
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
+#include <voxnav/core/progress.h>
+#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/io/atomic_file.h>
+#include <voxnav/io/cloud_export.h>
+#include <voxnav/io/mesh_import.h>
+#include <voxnav/io/nrrd.h>
+#include <voxnav/io/organised_cloud.h>
+#include <voxnav/io/stations.h>
+#include <voxnav/render/image.h>
+#include <voxnav/render/point_view.h>
+#include <voxnav/render/range_image.h>
+#include <voxnav/scan/mesh_scene.h>
+#include <voxnav/scan/voxel_scene.h>
+
+#include "cli.h"
+
+namespace voxnav::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// "1,234,567".
+std::string withCommas(std::size_t n) {
+  std::string s = std::to_string(n);
+  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
+  return s;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+/// Points shown in one point view at most: beyond that every k-th point is drawn (a 1600 px
+/// picture has 2 M pixels; more points only cost time).
+constexpr std::size_t kMaxPicturePoints = 6'000'000;
+
+/// Cut-away height of a point view: half a metre above the station (below a ceiling 2.2 m or
+/// more above the floor when the scanner stands 1.5 m high).
+constexpr double kCutAboveStation = 0.5;
+
+/// A point view of `points` framed by `frame`, cut above maxZ, with the stations as markers.
+/// Coloured by `labels` (named by `names`) when given, else by `ranges` on the range images'
+/// colour map over [0, maxRange].
+Image pointPicture(const PointSet& points, const std::vector<std::uint32_t>* labels,
+                   const std::map<std::uint32_t, std::string>& names, const std::vector<float>* ranges,
+                   double maxRange, const Eigen::AlignedBox3d& frame, double maxZ, const std::vector<Station>& shown,
+                   const std::string& title) {
+  const std::size_t stride = std::max<std::size_t>(1, (points.size() + kMaxPicturePoints - 1) / kMaxPicturePoints);
+  PointSet sub;
+  std::vector<std::uint32_t> subLabels;
+  std::vector<float> subRanges;
+  const PointSet* p = &points;
+  const std::vector<std::uint32_t>* l = labels;
+  const std::vector<float>* v = ranges;
+  if (stride > 1) {
+    for (std::size_t i = 0; i < points.size(); i += stride) {
+      sub.push_back(points[i]);
+      if (labels) subLabels.push_back((*labels)[i]);
+      if (ranges) subRanges.push_back((*ranges)[i]);
+    }
+    p = &sub;
+    l = labels ? &subLabels : nullptr;
+    v = ranges ? &subRanges : nullptr;
+  }
+  PointView view;
+  view.frame = frame;
+  view.maxZ = maxZ;
+  view.title = title;
+  PointColouring colouring;
+  colouring.labels = l;
+  colouring.labelNames = names;
+  colouring.values = v;
+  colouring.colourMap = RangeImageView{}.colourMap;
+  colouring.valueMin = 0.0;
+  colouring.valueMax = maxRange;
+  colouring.valueName = "range from the scanner (m)";
+  Overlay overlay;
+  for (const Station& s : shown) {
+    overlay.markers.push_back(s.pose.position);
+    overlay.markerLabels.push_back(s.name);
+  }
+  overlay.markerColours = {Rgb{20, 20, 24}};
+  return renderPoints(*p, view, colouring, overlay);
+}
+
+}  // namespace
+
+SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::AlignedBox3d& sceneBounds,
+                                const std::vector<Station>& stations, const ScannerModel& scanner,
+                                const SimulationOptions& o, const std::string& outDir) {
+  scanner.validate();
+  const std::size_t beams = scanner.beams();
+  const std::size_t perBeam = sizeof(float) + sizeof(Eigen::Vector3f) + (o.normals ? sizeof(Eigen::Vector3f) + sizeof(float) : 0);
+  // The scans held at once, plus (for merged.pcd and scans_all.png) every return with its station.
+  const std::size_t held = o.keepScans ? stations.size() : 1;
+  const std::size_t mergedPerBeam = (o.clouds || o.pointViews) ? sizeof(Eigen::Vector3f) + sizeof(std::uint32_t) : 0;
+  requireMemory(checkedBytes(beams, perBeam * held + mergedPerBeam * stations.size(), "simulate"),
+                "the range images and clouds of " + std::to_string(stations.size()) + " scans of " + withCommas(beams) +
+                    " beams");
+
+  ensureDirectory(outDir);
+  SimulationOutcome out;
+  auto path = [&](const std::string& name) { return (fs::path(outDir) / (o.prefix + name)).string(); };
+  auto wrote = [&](const std::string& name) { out.files.push_back(o.prefix + name); };
+  for (const Station& s : stations) {
+    for (const char* suffix : {".pcd", ".ply", "_range.png", "_range_colour.png"}) {
+      io::refuseToOverwriteInput(path(s.name + suffix), o.inputs);
+    }
+  }
+  for (const char* name : {"merged.pcd", "scans_all.png"}) io::refuseToOverwriteInput(path(name), o.inputs);
+
+  ScanSimulator sim;
+  sim.setScene(scene);
+  sim.setScanner(scanner);
+  sim.setThreads(o.threads);
+  sim.setWantNormals(o.normals);
+
+  PointSet merged;
+  std::vector<std::uint32_t> stationOf;
+  std::map<std::uint32_t, std::string> names;
+  nlohmann::json perStation = nlohmann::json::array();
+  std::size_t totalHits = 0;
+  double simSeconds = 0.0, writeSeconds = 0.0, renderSeconds = 0.0;
+  Progress progress("simulating " + std::to_string(stations.size()) + " scans", stations.size() * beams);
+  for (std::size_t k = 0; k < stations.size(); ++k) {
+    const Station& st = stations[k];
+    ScanResult r;
+    sim.simulate(st, r);
+    progress.advance(beams);
+    simSeconds += r.seconds;
+    totalHits += r.hits;
+
+    Stopwatch ws;
+    std::vector<std::string> files;
+    auto add = [&](const std::string& name) {
+      wrote(name);
+      files.push_back(o.prefix + name);
+    };
+    if (o.clouds) {
+      io::writeOrganisedCloud(path(st.name + ".pcd"), r);
+      add(st.name + ".pcd");
+    }
+    if (o.ply) {
+      io::writeOrganisedCloud(path(st.name + ".ply"), r);
+      add(st.name + ".ply");
+    }
+    if (o.rangePng16) {
+      writeRangePng16(path(st.name + "_range.png"), r.image);
+      add(st.name + "_range.png");
+    }
+    writeSeconds += ws.seconds();
+
+    Stopwatch rs;
+    // One colour scale for the range image and the point view: [0, the longest range rounded up].
+    float longest = 0.0f;
+    for (const float v : r.image.range) {
+      if (std::isfinite(v)) longest = std::max(longest, v);
+    }
+    const double maxRange = longest > 0.0f ? std::ceil(static_cast<double>(longest)) : 1.0;
+    if (o.rangeColour) {
+      RangeImageView rv;
+      rv.scanner = &r.scanner;
+      rv.maxRange = maxRange;
+      rv.title = "Range image at " + st.name + " (" + std::to_string(r.image.columns) + " x " +
+                 std::to_string(r.image.rows) + " beams, " + withCommas(r.hits) + " returns)";
+      writePng(path(st.name + "_range_colour.png"), renderRangeImage(r.image, rv));
+      add(st.name + "_range_colour.png");
+      out.pictures.push_back(o.prefix + st.name + "_range_colour.png");
+    }
+    if (o.pointViews && k == 0) {
+      PointSet hits;
+      std::vector<float> ranges;
+      hits.reserve(r.hits);
+      ranges.reserve(r.hits);
+      for (std::size_t i = 0; i < r.points.size(); ++i) {
+        if (!r.points[i].allFinite()) continue;
+        hits.push_back(r.points[i]);
+        ranges.push_back(r.image.range[i]);
+      }
+      const double maxZ = st.pose.position.z() + kCutAboveStation;
+      const std::string name = "scan_" + st.name + ".png";
+      writePng(path(name), pointPicture(hits, nullptr, {}, &ranges, maxRange, sceneBounds, maxZ, {st},
+                                        "Point cloud of the scan at " + st.name + " (" + withCommas(r.hits) +
+                                            " points; above " + fmt("%.2f", maxZ) + " m cut away)"));
+      wrote(name);
+      out.pictures.push_back(o.prefix + name);
+    }
+    renderSeconds += rs.seconds();
+
+    if (o.clouds || o.pointViews) {
+      const auto label = static_cast<std::uint32_t>(k + 1);
+      names[label] = st.name;
+      for (const auto& p : r.points) {
+        if (!p.allFinite()) continue;
+        merged.push_back(p);
+        stationOf.push_back(label);
+      }
+    }
+    nlohmann::json js;
+    js["name"] = st.name;
+    js["position"] = {st.pose.position.x(), st.pose.position.y(), st.pose.position.z()};
+    js["beams"] = r.beams;
+    js["hits"] = r.hits;
+    js["seconds"] = r.seconds;
+    js["rays_per_second"] = r.seconds > 0 ? static_cast<double>(r.beams) / r.seconds : 0.0;
+    js["files"] = files;
+    perStation.push_back(js);
+    if (o.keepScans) out.scans.push_back(std::move(r));
+  }
+
+  Stopwatch ws;
+  if (o.clouds) {
+    io::writePointCloud(path("merged.pcd"), merged);
+    wrote("merged.pcd");
+  }
+  writeSeconds += ws.seconds();
+  Stopwatch rs;
+  if (o.pointViews && !stations.empty()) {
+    double top = -INFINITY;
+    for (const Station& s : stations) top = std::max(top, s.pose.position.z());
+    const double maxZ = top + kCutAboveStation;
+    writePng(path("scans_all.png"),
+             pointPicture(merged, &stationOf, names, nullptr, 0.0, sceneBounds, maxZ, stations,
+                          "Point clouds of " + std::to_string(stations.size()) + " scans combined (" +
+                              withCommas(merged.size()) + " points; above " + fmt("%.2f", maxZ) + " m cut away)"));
+    wrote("scans_all.png");
+    out.pictures.push_back(o.prefix + "scans_all.png");
+  }
+  renderSeconds += rs.seconds();
+
+  nlohmann::json& s = out.summary;
+  s["scanner"] = {{"name", scanner.name},
+                  {"columns", scanner.columns},
+                  {"rows", scanner.rows},
+                  {"azimuth_start_deg", scanner.azimuthStartDeg},
+                  {"azimuth_step_deg", scanner.azimuthStepDeg},
+                  {"elevation_max_deg", scanner.elevationMaxDeg},
+                  {"elevation_min_deg", scanner.elevationMaxDeg - (scanner.rows - 1) * scanner.elevationStepDeg},
+                  {"elevation_step_deg", scanner.elevationStepDeg},
+                  {"min_range_m", scanner.minRange},
+                  {"max_range_m", scanner.maxRange},
+                  {"noise_sigma_m", scanner.rangeNoiseSigma},
+                  {"seed", scanner.seed}};
+  s["stations"] = perStation;
+  s["station_count"] = stations.size();
+  s["beams_per_station"] = beams;
+  s["beams"] = beams * stations.size();
+  s["hits"] = totalHits;
+  s["merged_points"] = merged.size();
+  s["rays_per_second"] = simSeconds > 0 ? static_cast<double>(beams * stations.size()) / simSeconds : 0.0;
+  s["seconds"] = {{"simulate", simSeconds}, {"write", writeSeconds}, {"render", renderSeconds}};
+  s["files"] = out.files;
+  s["pictures"] = out.pictures;
+  return out;
+}
+
+namespace {
+
+struct SimulateArgs {
+  std::string scene, stations, outDir;
+  std::string scanner = "terrestrial";
+  double hRes = NAN, vRes = NAN, elevationMin = NAN, elevationMax = NAN;
+  double minRange = NAN, maxRange = NAN, noise = NAN;
+  std::uint64_t seed = 1;
+  bool normals = false, sceneMesh = false, noPictures = false, noPly = false;
+  int threads = 0;
+  double meshScale = 1.0;
+  std::string meshUp = "auto";
+};
+
+ScannerModel scannerFrom(const SimulateArgs& a) {
+  ScannerModel s = a.scanner == "demo" ? ScannerModel::demo() : ScannerModel::terrestrial();
+  const double presetMin = s.elevationMaxDeg - (s.rows - 1) * s.elevationStepDeg;
+  const double hRes = std::isnan(a.hRes) ? s.azimuthStepDeg : a.hRes;
+  const double vRes = std::isnan(a.vRes) ? s.elevationStepDeg : a.vRes;
+  const double elMax = std::isnan(a.elevationMax) ? s.elevationMaxDeg : a.elevationMax;
+  const double elMin = std::isnan(a.elevationMin) ? presetMin : a.elevationMin;
+  if (!(hRes > 0.0 && hRes <= 360.0)) throw std::invalid_argument("--h-res must lie in (0, 360] degrees");
+  if (!(vRes > 0.0 && vRes <= 180.0)) throw std::invalid_argument("--v-res must lie in (0, 180] degrees");
+  if (!(elMax >= -90.0 && elMax <= 90.0 && elMin >= -90.0 && elMin <= elMax)) {
+    throw std::invalid_argument("--elevation-min and --elevation-max must satisfy -90 <= min <= max <= 90 degrees");
+  }
+  // Columns cover the full turn without repeating azimuth 0; rows run from elMax down to elMin.
+  s.columns = std::max(1, static_cast<int>(std::floor(360.0 / hRes + 1e-9)));
+  s.rows = static_cast<int>(std::floor((elMax - elMin) / vRes + 1e-9)) + 1;
+  s.azimuthStepDeg = hRes;
+  s.elevationStepDeg = vRes;
+  s.elevationMaxDeg = elMax;
+  if (!std::isnan(a.minRange)) s.minRange = a.minRange;
+  if (!std::isnan(a.maxRange)) s.maxRange = a.maxRange;
+  if (!std::isnan(a.noise)) s.rangeNoiseSigma = a.noise;
+  s.seed = a.seed;
+  s.validate();
+  return s;
+}
+
+bool isModelFile(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".nrrd";
+}
+
+void runSimulate(Context& ctx, const SimulateArgs& a) {
+  const ScannerModel scanner = scannerFrom(a);
+  if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  Stopwatch sw;
+  const std::vector<Station> stations = io::readStations(a.stations);
+  if (stations.empty()) throw InputError(a.stations, "no stations (the file has only its header)");
+
+  RayScene::ConstPtr scene;
+  nlohmann::json sceneInfo;
+  sceneInfo["file"] = a.scene;
+  if (isModelFile(a.scene)) {
+    io::ModelFile model = io::readModel(a.scene);
+    const GridGeometry g = model.grid.geometry();
+    const std::uint8_t hard = model.scheme == ClassScheme::Carved ? kCarvedHard : kHard;
+    // A station inside a blocking voxel would see nothing but that voxel.
+    for (const Station& st : stations) {
+      const Eigen::Vector3i v = g.voxelOf(st.pose.position);
+      if (g.contains(v) && isBlocking(model.grid.at(v.x(), v.y(), v.z()), model.scheme)) {
+        throw InputError(a.stations, "station '" + st.name + "' lies inside a " +
+                                         (model.grid.at(v.x(), v.y(), v.z()) == hard ? "hard" : "unknown") +
+                                         " voxel of " + a.scene);
+      }
+    }
+    sceneInfo["grid"] = g.describe();
+    if (a.sceneMesh) {
+      const TriangleMesh mesh = voxelSurfaceMesh(model.grid, hard);
+      if (mesh.empty()) throw InputError(a.scene, "the model has no hard voxels to make a surface mesh of");
+      sceneInfo["kind"] = "mesh (voxel surface)";
+      sceneInfo["triangles"] = mesh.triangles.size();
+      scene = std::make_shared<MeshScene>(mesh);
+    } else {
+      sceneInfo["kind"] = "voxels";
+      scene = std::make_shared<VoxelScene>(std::make_shared<const VoxelModel>(std::move(model.grid)), model.scheme);
+    }
+  } else {
+    if (a.sceneMesh) throw std::invalid_argument("--scene-mesh applies to a .nrrd model; " + a.scene + " is a mesh already");
+    io::MeshImportOptions mo;
+    mo.scale = a.meshScale;
+    mo.up = a.meshUp == "y" ? io::MeshUpAxis::Y : a.meshUp == "z" ? io::MeshUpAxis::Z : io::MeshUpAxis::Auto;
+    const TriangleMesh mesh = io::readMesh(a.scene, mo);
+    sceneInfo["kind"] = "mesh";
+    sceneInfo["triangles"] = mesh.triangles.size();
+    sceneInfo["vertices"] = mesh.vertices.size();
+    scene = std::make_shared<MeshScene>(mesh);
+  }
+  const Eigen::AlignedBox3f fb = scene->bounds();
+  const Eigen::AlignedBox3d bounds(fb.min().cast<double>(), fb.max().cast<double>());
+  sceneInfo["bounds"] = {{bounds.min().x(), bounds.min().y(), bounds.min().z()},
+                         {bounds.max().x(), bounds.max().y(), bounds.max().z()}};
+  const double sceneSeconds = sw.seconds();
+  for (const Station& st : stations) {
+    if (!bounds.contains(st.pose.position)) {
+      ctx.say("note: station '" + st.name + "' lies outside the scene's bounding box");
+    }
+  }
+
+  SimulationOptions o;
+  o.threads = a.threads;
+  o.normals = a.normals;
+  o.ply = !a.noPly;
+  o.rangeColour = !a.noPictures;
+  o.pointViews = !a.noPictures;
+  o.inputs = {a.scene, a.stations};
+  ctx.say("simulating " + std::to_string(stations.size()) + " scans of " + withCommas(scanner.beams()) + " beams (" +
+          std::to_string(scanner.columns) + " x " + std::to_string(scanner.rows) + ") in " +
+          sceneInfo["kind"].get<std::string>() + " of " + a.scene);
+  SimulationOutcome res = runSimulation(scene, bounds, stations, scanner, o, a.outDir);
+
+  ctx.summary = res.summary;
+  ctx.summary["scene"] = sceneInfo;
+  ctx.summary["stations_file"] = a.stations;
+  ctx.summary["output_dir"] = a.outDir;
+  ctx.summary["seconds"]["read_scene"] = sceneSeconds;
+  for (const auto& st : res.summary["stations"]) {
+    ctx.say("  " + st["name"].get<std::string>() + ": " + withCommas(st["hits"].get<std::size_t>()) + " of " +
+            withCommas(st["beams"].get<std::size_t>()) + " beams returned, " +
+            fmt("%.3f", st["seconds"].get<double>()) + " s");
+  }
+  ctx.say(withCommas(res.summary["beams"].get<std::size_t>()) + " beams, " +
+          withCommas(res.summary["hits"].get<std::size_t>()) + " returns, " +
+          fmt("%.1f", res.summary["rays_per_second"].get<double>() / 1e6) + " M rays/s; " +
+          std::to_string(res.files.size()) + " files in " + a.outDir);
+}
+
+}  // namespace
+
+Command addSimulateCommand(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* c = app.add_subcommand(
+      "simulate", "Simulated laser scans from stations: range images and point clouds (the paper's section 4)");
+  c->add_option("scene", a->scene,
+                "What the beams hit: a model (.nrrd; hard voxels, and unknown ones in carved models) or a mesh file "
+                "(OBJ, PLY, STL, glTF/GLB, IFC, ... through assimp)")
+      ->required();
+  c->add_option("--stations", a->stations,
+                "Scanner stations CSV: name,x,y,z[,yaw_deg,pitch_deg,roll_deg] (m, degrees; docs/formats.md)")
+      ->required();
+  c->add_option("-o,--output", a->outDir, "Output directory (created when missing)")->required();
+  c->add_option("--scanner", a->scanner,
+                "Scanner preset: terrestrial (0.1 deg, elevation 90 to -89.9, 0.5-120 m, 2 mm noise) or demo "
+                "(0.5 deg, elevation 90 to -60, 0.3-30 m, no noise)")
+      ->check(CLI::IsMember({"terrestrial", "demo"}))
+      ->capture_default_str();
+  c->add_option("--h-res", a->hRes, "Azimuth step (degrees; default: the preset's, 0.1 / 0.5); columns = 360 / step");
+  c->add_option("--v-res", a->vRes, "Elevation step (degrees; default: the preset's, 0.1 / 0.5)");
+  c->add_option("--elevation-min", a->elevationMin,
+                "Lowest beam elevation (degrees above the horizon; default: the preset's, -89.9 / -60)");
+  c->add_option("--elevation-max", a->elevationMax,
+                "Highest beam elevation (degrees; default: the preset's, 90)");
+  c->add_option("--min-range", a->minRange, "Returns nearer than this are dropped (m; default: the preset's, 0.5 / 0.3)");
+  c->add_option("--max-range", a->maxRange, "Beams reach at most this far (m; default: the preset's, 120 / 30)");
+  c->add_option("--noise", a->noise,
+                "Gaussian range noise, standard deviation (m; default: the preset's, 0.002 / 0)");
+  c->add_option("--seed", a->seed, "Noise seed: the same seed gives the same scans with any --threads")->capture_default_str();
+  c->add_flag("--normals", a->normals,
+              "Also compute the surface normal per return (written to the PCDs as normal_x/y/z)");
+  c->add_option("--threads", a->threads, "Threads for ray casting (0: all cores)")->capture_default_str();
+  c->add_flag("--scene-mesh", a->sceneMesh,
+              "With a .nrrd model: cast the beams at its voxel surface mesh (Embree) instead of the voxels");
+  c->add_option("--mesh-scale", a->meshScale, "Mesh scene: file units to metres (0.001 for millimetres)")
+      ->capture_default_str();
+  c->add_option("--mesh-up", a->meshUp,
+                "Mesh scene: the file's up axis: auto (y for glTF, IFC and Collada, which assimp delivers y up; "
+                "z otherwise), z or y")
+      ->check(CLI::IsMember({"auto", "z", "y"}))
+      ->capture_default_str();
+  c->add_flag("--no-pictures", a->noPictures, "Skip the colour range images and the point views");
+  c->add_flag("--no-ply", a->noPly, "Skip the per-station PLY files");
+  return {c, [a](Context& ctx) { runSimulate(ctx, *a); }};
+}
+
+}  // namespace voxnav::cli
