@@ -136,6 +136,16 @@ TEST(PointCloud, UnreadableFilesAreInputErrorsNamingTheFile) {
     EXPECT_EQ(e.file(), garbage);
     EXPECT_NE(std::string(e.what()).find(garbage), std::string::npos);
   }
+  // A one-line text file named .pcd: PCL 1.13's reader crashes on it unless the header is checked first.
+  const std::string junk = dir.file("junk.pcd");
+  std::ofstream(junk) << "this is not a pcd file\n";
+  try {
+    (void)readPointCloud(junk);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), junk);
+    EXPECT_NE(std::string(e.what()).find("not a PCD file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PointCloud, WritingIntoAMissingDirectoryNamesThePath) {

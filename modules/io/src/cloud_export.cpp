@@ -12,6 +12,8 @@
 
 #include <voxnav/io/cloud_export.h>
 
+#include <voxnav/io/organised_cloud.h>
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -91,72 +93,20 @@ void writeVoxelCloud(const std::string& path, const VoxelModel& grid, std::uint8
 }
 
 namespace {
-const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& blob, const char* name) {
-  for (const auto& f : blob.fields) {
-    if (f.name == name) return &f;
-  }
-  return nullptr;
-}
 
-double readCoordinate(const std::uint8_t* p, std::uint8_t datatype) {
-  if (datatype == pcl::PCLPointField::FLOAT32) {
-    float v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-  double v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
 }  // namespace
 
 PointSet readPointCloud(const std::string& path, Eigen::Vector3f* viewpoint, Eigen::Quaternionf* orientation) {
-  const CloudFormat format = cloudFormatFromPath(path);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a point cloud");
-
-  pcl::PCLPointCloud2 blob;
-  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf rotation = Eigen::Quaternionf::Identity();
-  int status = -1;
-  try {
-    status = format == CloudFormat::Pcd ? pcl::io::loadPCDFile(path, blob, origin, rotation)
-                                        : pcl::io::loadPLYFile(path, blob, origin, rotation);
-  } catch (const std::exception& e) {
-    throw InputError(path, std::string("cannot read the point cloud: ") + e.what());
-  }
-  if (status < 0) {
-    throw InputError(path, std::string("cannot read the point cloud (PCL could not parse this ") +
-                               (format == CloudFormat::Pcd ? "PCD" : "PLY") + " file)");
-  }
-
-  const pcl::PCLPointField* fields[3] = {findField(blob, "x"), findField(blob, "y"), findField(blob, "z")};
-  for (int a = 0; a < 3; ++a) {
-    const char* name = a == 0 ? "x" : a == 1 ? "y" : "z";
-    const auto* f = fields[a];
-    if (!f) throw InputError(path, std::string("the point cloud has no '") + name + "' field");
-    const bool isFloat = f->datatype == pcl::PCLPointField::FLOAT32 || f->datatype == pcl::PCLPointField::FLOAT64;
-    const std::size_t width = f->datatype == pcl::PCLPointField::FLOAT32 ? 4 : 8;
-    if (!isFloat) throw InputError(path, std::string("the '") + name + "' field is not float or double");
-    if (f->offset + width > blob.point_step) throw InputError(path, std::string("the '") + name + "' field lies outside the point");
-  }
-  const std::size_t count = static_cast<std::size_t>(blob.width) * blob.height;
-  if (blob.data.size() < count * blob.point_step) throw InputError(path, "the point data is shorter than the header says");
-
+  // One reader for both forms: readOrganisedCloud checks a PCD header before PCL sees it (PCL
+  // 1.13 crashes on some malformed headers) and validates the x, y, z fields.
+  const OrganisedCloud cloud = readOrganisedCloud(path);
   PointSet points;
-  points.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::uint8_t* base = blob.data.data() + i * blob.point_step;
-    const double x = readCoordinate(base + fields[0]->offset, fields[0]->datatype);
-    const double y = readCoordinate(base + fields[1]->offset, fields[1]->datatype);
-    const double z = readCoordinate(base + fields[2]->offset, fields[2]->datatype);
-    if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) {
-      points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-    }
+  points.reserve(cloud.finiteCount());
+  for (const auto& p : cloud.points) {
+    if (p.allFinite()) points.push_back(p);
   }
-  if (viewpoint) *viewpoint = origin.head<3>();
-  if (orientation) *orientation = rotation;
+  if (viewpoint) *viewpoint = cloud.viewpoint.position.cast<float>();
+  if (orientation) *orientation = cloud.viewpoint.orientation.cast<float>();
   return points;
 }
 
