@@ -14,29 +14,22 @@
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/organised_cloud.h>
 
+#include "cli_runner.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 struct RunResult {
   int exitCode = -1;
-  std::string output;  // stdout and stderr together
-  std::string stdoutOnly;
+  std::string output;      // stdout and stderr together (or stdout alone)
+  std::string stdoutOnly;  // stdout, when stderr was not merged
 };
 
 /// Runs the voxnav program with `args` (a shell-quoted string).
 RunResult runVoxnav(const std::string& args, bool mergeStderr = true) {
-  const std::string cmd = std::string(VOXNAV_EXE) + " " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.stdoutOnly = mergeStderr ? "" : r.output;
-  return r;
+  const voxnav::test::CliRun run = voxnav::test::runCli(args, !mergeStderr);
+  return {run.exitCode, run.output, mergeStderr ? "" : run.output};
 }
 
 /// A fresh directory per test, removed afterwards.
