@@ -12,9 +12,10 @@
 /// The bare loops build their own device and scene from the same mesh with the same settings
 /// as MeshScene (RTC_SCENE_FLAG_ROBUST, RTC_BUILD_QUALITY_HIGH), and split the rays into chunks
 /// of 1024 that 2 std::threads take from an atomic counter: `BM_BareEmbree1` calls rtcIntersect1
-/// per ray, `BM_BareEmbree8` rtcIntersect8 per 8 consecutive rays (coherent flag) - the path
-/// MeshScene takes. `--no-report` skips the report printed first (scene sizes, build times,
-/// agreement of the two scenes on the benchmark rays).
+/// per ray (the baseline), `BM_BareEmbree4/8/16` rtcIntersect4/8/16 per 4/8/16 consecutive rays
+/// (coherent flag; 16 is the path MeshScene takes), `BM_BareEmbree16NotRobust` the same on a scene
+/// without RTC_SCENE_FLAG_ROBUST. `--no-report` skips the report printed first (scene sizes, build
+/// times, agreement of the two scenes on the benchmark rays).
 
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
@@ -114,12 +115,12 @@ const Rays& rays(int scannerIndex, int station) {
 struct BareEmbree {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  explicit BareEmbree(const voxnav::TriangleMesh& mesh) {
+  BareEmbree(const voxnav::TriangleMesh& mesh, bool robust) {
     device = rtcNewDevice("verbose=0");
     if (!device) throw std::runtime_error("rtcNewDevice failed");
     scene = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(scene, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_HIGH);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, mesh.vertices.size()));
@@ -140,7 +141,11 @@ struct BareEmbree {
   BareEmbree& operator=(const BareEmbree&) = delete;
 };
 const BareEmbree& bare() {
-  static const BareEmbree b(apartmentMesh());
+  static const BareEmbree b(apartmentMesh(), true);
+  return b;
+}
+const BareEmbree& bareNotRobust() {
+  static const BareEmbree b(apartmentMesh(), false);
   return b;
 }
 
@@ -188,8 +193,7 @@ void bare1(const Rays& r, std::vector<float>& out) {
 }
 
 template <int N, class RayHitN, class Fn>
-void bareN(const Rays& r, std::vector<float>& out, Fn intersectN) {
-  RTCScene scene = bare().scene;
+void bareN(const Rays& r, std::vector<float>& out, Fn intersectN, RTCScene scene = bare().scene) {
   twoThreads(r.dirs.size(), [&](std::size_t b, std::size_t e) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -263,6 +267,19 @@ void BM_BareEmbree16(benchmark::State& state) {
   std::vector<float> out(r.dirs.size());
   for (auto _ : state) {
     bareN<16, RTCRayHit16>(r, out, [](const int* v, RTCScene s, RTCIntersectContext* c, RTCRayHit16* h) { rtcIntersect16(v, s, c, h); });
+    benchmark::DoNotOptimize(out.data());
+  }
+  setRays(state, r);
+}
+
+/// The same 16-wide packets on a scene without RTC_SCENE_FLAG_ROBUST: what robustness costs.
+void BM_BareEmbree16NotRobust(benchmark::State& state) {
+  const Rays& r = rays(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::vector<float> out(r.dirs.size());
+  RTCScene scene = bareNotRobust().scene;
+  for (auto _ : state) {
+    bareN<16, RTCRayHit16>(
+        r, out, [](const int* v, RTCScene s, RTCIntersectContext* c, RTCRayHit16* h) { rtcIntersect16(v, s, c, h); }, scene);
     benchmark::DoNotOptimize(out.data());
   }
   setRays(state, r);
@@ -355,6 +372,7 @@ BENCHMARK(BM_BareEmbree1)->Apply(rayArgs);
 BENCHMARK(BM_BareEmbree4)->Apply(rayArgs);
 BENCHMARK(BM_BareEmbree8)->Apply(rayArgs);
 BENCHMARK(BM_BareEmbree16)->Apply(rayArgs);
+BENCHMARK(BM_BareEmbree16NotRobust)->Apply(rayArgs);
 BENCHMARK(BM_MeshScene)->Apply(rayArgs);
 BENCHMARK(BM_VoxelScene)->Apply(rayArgs);
 BENCHMARK(BM_MeshSceneNormals)->Args({0, 0})->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -129,7 +129,7 @@ std::shared_ptr<VoxelModel> randomWorld(std::mt19937& rng, bool carved) {
 
 TEST(VoxelScene, EqualsThePlainWalkOnRandomWorlds) {
   std::mt19937 rng(20240531);
-  std::size_t rays = 0, hits = 0, mismatches = 0, onPlanes = 0;
+  std::size_t rays = 0, hits = 0, mismatches = 0, onPlanes = 0, batchRays = 0, batchMismatches = 0;
   for (int world = 0; world < 300; ++world) {
     const bool carved = world % 3 == 2;
     const bool unknownBlocks = world % 2 == 0;
@@ -171,8 +171,29 @@ TEST(VoxelScene, EqualsThePlainWalkOnRandomWorlds) {
         }
       }
     }
+    // A batch from one origin (intersect, as the simulator casts), against the reference.
+    Eigen::Vector3f o;
+    for (int a = 0; a < 3; ++a) o[a] = static_cast<float>(lo[a] + u(rng) * (hi[a] - lo[a]));
+    if (world % 4 == 0) o = g.center(g.dims / 2).cast<float>();  // surely inside
+    std::vector<Eigen::Vector3f> dirs(300);
+    for (auto& d : dirs) d = randomUnit(rng);
+    RayBatch batch;
+    batch.origin = o;
+    batch.directions = dirs.data();
+    batch.count = dirs.size();
+    batch.tNear = world % 2 ? 0.0f : static_cast<float>(0.2 * g.extent().minCoeff());
+    batch.tFar = world % 3 ? std::numeric_limits<float>::infinity() : static_cast<float>(g.extent().maxCoeff());
+    RayHits bh;
+    scene.intersect(batch, bh, true, 2);
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      const VoxelHit ref = referenceWalk(*model, carved ? ClassScheme::Carved : ClassScheme::Model, unknownBlocks, o,
+                                         dirs[i], batch.tNear, batch.tFar);
+      ++batchRays;
+      if (bh.distance[i] != ref.distance || (ref.hit && bh.normal[i] != ref.normal)) ++batchMismatches;
+    }
   }
   EXPECT_EQ(mismatches, 0u) << "of " << rays << " rays";
+  EXPECT_EQ(batchMismatches, 0u) << "of " << batchRays << " rays in batches";
   EXPECT_GT(hits, rays / 10);     // the worlds are not trivially empty...
   EXPECT_LT(hits, rays * 9 / 10);  // ...nor trivially full
   EXPECT_GT(onPlanes, 1000u);

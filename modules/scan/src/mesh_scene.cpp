@@ -1,28 +1,38 @@
 // MeshScene: ray casting against a triangle mesh with Embree 3.
 //
 // What: for each ray of a batch, the distance to the nearest triangle within [tNear, tFar] and,
-// on request, the unit geometric normal there, turned to face the ray's origin.
+// on request, the unit geometric normal there (Embree's Ng, normalised), turned to face the ray's
+// origin.
 //
 // How: the mesh is copied once into Embree's own vertex and index buffers (RTC_FORMAT_FLOAT3,
-// RTC_FORMAT_UINT3) of one RTC_GEOMETRY_TYPE_TRIANGLE geometry, and the scene is committed once
-// with the high build quality (spatial splits: a BVH that costs about twice as long to build and
-// traverses faster, since a scene is built once and cast against millions of times). A batch is
-// cut into chunks of 1024 rays that std::threads take in turn (parallel.h); each chunk is traced
-// as packets of RTCRayHit8 with the coherent-rays hint: the rays of a scanner batch come from
-// one origin and neighbouring beams are neighbours in the batch, so the eight rays of a packet
-// share most of their BVH path and Embree's packet traversal visits it once for all of them
-// (bench_scan measures it against plain rtcIntersect1 and 4/16-wide packets). Chunks begin at
-// multiples of 1024, so the packets hold the same rays whatever the thread count and the results
-// are identical. Embree's triangle test is watertight, so a ray cannot slip between two
-// triangles that share an edge (the voxel surface meshes are closed).
+// RTC_FORMAT_UINT3) of one RTC_GEOMETRY_TYPE_TRIANGLE geometry, and the scene is committed once,
+// with two settings that bench_scan measured:
+//  - RTC_BUILD_QUALITY_HIGH (spatial splits): about 2-3 x the build time of the default, for a
+//    scene that is built once and cast against millions of times;
+//  - RTC_SCENE_FLAG_ROBUST: without it, Embree's fast box test (lower * rdir - org * rdir) loses
+//    the rays that run exactly in a lattice plane of a voxel mesh, which is what beams from a
+//    station at round coordinates do (a station at z = 1.6 m, with 5 cm voxels, sends its
+//    horizontal row along the plane z = 1.6). On the test building of test_scene_agreement, 0.32 %
+//    of the beams disagreed with the exact voxel traversal on hit or miss without it (0.04 % with
+//    it, all through mesh vertices), and 0.10 % by more than a voxel (0.001 % with it).
+// A batch is cut into chunks of 1024 rays that std::threads take in turn (parallel.h), and each
+// chunk is traced as packets of 16 consecutive rays (rtcIntersect16, with the coherent-rays
+// hint): the rays of a scanner batch come from one origin and neighbouring beams are
+// neighbours in the batch, so the rays of a packet share most of their path through the BVH and
+// Embree's packet traversal visits it once for all of them. On the apartment that is about 3 x
+// the rate of rtcIntersect1 per ray, and faster than 4- and 8-wide packets (bench_scan). Chunks
+// begin at multiples of 1024, so a packet holds the same rays whatever the thread count, and the
+// results are identical. Embree's triangle test is watertight, so a ray does not slip between
+// two triangles that share an edge; it can still miss a vertex where eight triangles meet when
+// it passes exactly through it (a beam straight up from a station on a lattice line).
 //
 // Errors: a device error function records Embree's messages; every API call that can fail is
 // followed by a check that throws std::runtime_error("MeshScene: ...") with the message.
 // Throwing from inside the callback would unwind through Embree's C frames, so it only records.
 //
-// Cost: building is O(n log n) in the triangles on Embree's TBB threads (about 1 s for the
-// apartment's 1 M triangles at high quality on 2 cores), memory about 100 bytes per triangle;
-// a ray costs O(log n) node visits.
+// Cost: building is O(n log n) in the triangles on Embree's TBB threads (about 0.3-0.8 s for the
+// apartment's 1 M triangles on 2 cores), memory about 100 bytes per triangle; a ray costs
+// O(log n) node visits.
 //
 // Reference: I. Wald, S. Woop, C. Benthin, G. S. Johnson, M. Ernst, "Embree: a kernel framework
 // for efficient CPU ray tracing", ACM Transactions on Graphics 33(4), 2014.
@@ -47,7 +57,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t kChunk = 1024;  // rays per chunk; a multiple of every packet width
-constexpr int kPacket = 8;
+constexpr int kPacket = 16;
 
 const char* errorName(RTCError code) {
   switch (code) {
@@ -105,8 +115,7 @@ struct MeshScene::Impl {
     if (!message.empty()) throw std::runtime_error(std::string("MeshScene: Embree failed in ") + during + ": " + message);
   }
 
-  void trace1(const RayBatch& rays, std::size_t begin, std::size_t end, RayHits& hits, bool wantNormals) const;
-  void trace8(const RayBatch& rays, std::size_t begin, std::size_t end, RayHits& hits, bool wantNormals) const;
+  void trace16(const RayBatch& rays, std::size_t begin, std::size_t end, RayHits& hits, bool wantNormals) const;
 };
 
 MeshScene::MeshScene(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
@@ -174,41 +183,13 @@ MeshScene::~MeshScene() = default;
 Eigen::AlignedBox3f MeshScene::bounds() const { return impl_->box; }
 std::size_t MeshScene::triangleCount() const { return impl_->triangles; }
 
-void MeshScene::Impl::trace1(const RayBatch& rays, std::size_t begin, std::size_t end, RayHits& hits,
-                             bool wantNormals) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  for (std::size_t i = begin; i < end; ++i) {
-    const Eigen::Vector3f& d = rays.directions[i];
-    RTCRayHit rh;
-    rh.ray.org_x = rays.origin.x();
-    rh.ray.org_y = rays.origin.y();
-    rh.ray.org_z = rays.origin.z();
-    rh.ray.dir_x = d.x();
-    rh.ray.dir_y = d.y();
-    rh.ray.dir_z = d.z();
-    rh.ray.tnear = rays.tNear;
-    rh.ray.tfar = rays.tFar;
-    rh.ray.time = 0.0f;
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &context, &rh);
-    const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-    hits.distance[i] = hit ? rh.ray.tfar : kInf;
-    if (wantNormals) hits.normal[i] = hit ? facingNormal(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, d) : Eigen::Vector3f::Zero();
-  }
-}
-
-void MeshScene::Impl::trace8(const RayBatch& rays, std::size_t begin, std::size_t end, RayHits& hits,
+void MeshScene::Impl::trace16(const RayBatch& rays, std::size_t begin, std::size_t end, RayHits& hits,
                              bool wantNormals) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(32) RTCRayHit8 rh;
-  alignas(32) int valid[kPacket];
+  alignas(64) RTCRayHit16 rh;
+  alignas(64) int valid[kPacket];
   for (std::size_t p = begin; p < end; p += kPacket) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kPacket, end - p));
     for (int k = 0; k < kPacket; ++k) {
@@ -230,7 +211,7 @@ void MeshScene::Impl::trace8(const RayBatch& rays, std::size_t begin, std::size_
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect8(valid, scene, &context, &rh);
+    rtcIntersect16(valid, scene, &context, &rh);
     for (int k = 0; k < lanes; ++k) {
       const std::size_t i = p + static_cast<std::size_t>(k);
       const bool hit = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
@@ -253,9 +234,9 @@ void MeshScene::intersect(const RayBatch& rays, RayHits& hits, bool wantNormals,
   else hits.normal.clear();
   const Impl& s = *impl_;
   detail::parallelChunks(rays.count, kChunk, threads, [&](std::size_t begin, std::size_t end) {
-    s.trace8(rays, begin, end, hits, wantNormals);
+    s.trace16(rays, begin, end, hits, wantNormals);
   });
-  impl_->check("rtcIntersect8");
+  impl_->check("rtcIntersect16");
 }
 
 }  // namespace voxnav

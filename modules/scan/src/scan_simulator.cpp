@@ -13,11 +13,12 @@
 // the beams are processed in blocks of whole rows that threads take in turn (parallel.h); each
 // block builds its directions, casts them with the scene on the calling thread and turns the hits
 // into ranges and points. Noise is drawn per beam from a counter-based generator: the beam's
-// index i = row * columns + column and the seed are hashed (SplitMix64's finaliser, a bijection
-// of 64-bit words) into two 53-bit uniforms u1 in (0, 1], u2 in [0, 1), and the Box-Muller
-// transform z = sqrt(-2 ln u1) cos(2 pi u2) gives one standard normal deviate. Nothing depends on
-// which thread handles a beam or in what order, so the output is the same bit for bit for any
-// thread count.
+// index i = row * columns + column gives the pair p = i / 2, which is hashed with the seed
+// (SplitMix64's finaliser, a bijection of 64-bit words) into two 53-bit uniforms u1 in (0, 1],
+// u2 in [0, 1); the Box-Muller transform gives sqrt(-2 ln u1) cos(2 pi u2) to the even beam and
+// the sine to the odd one (one logarithm for two beams: at 2 mm noise on 6.48 M beams the
+// transcendental functions cost about as much as the rays). Nothing depends on which thread
+// handles a beam or in what order, so the output is the same bit for bit for any thread count.
 //
 // Cost: O(beams) plus the scene's ray cost; memory 12 bytes per beam for the points, 4 for the
 // ranges (and 16 more with normals), plus one block of directions per thread.
@@ -50,13 +51,31 @@ inline std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-/// One standard normal deviate for beam `index` of a scan with `seed`.
-inline double gaussian(std::uint64_t key, std::uint64_t index) {
-  const std::uint64_t a = mix64(key + 2 * index * 0x9E3779B97F4A7C15ull);
-  const std::uint64_t b = mix64(key + (2 * index + 1) * 0x9E3779B97F4A7C15ull);
+/// Standard normal deviates for beams i = 2p and 2p + 1 of a scan: pair p is hashed with the
+/// scan's key into two 53-bit uniforms, u1 in (0, 1] and u2 in [0, 1), and the Box-Muller
+/// transform gives R cos(theta) to the even beam and R sin(theta) to the odd one.
+inline void gaussianPair(std::uint64_t key, std::uint64_t pair, double& even, double& odd) {
+  const std::uint64_t a = mix64(key + 2 * pair * 0x9E3779B97F4A7C15ull);
+  const std::uint64_t b = mix64(key + (2 * pair + 1) * 0x9E3779B97F4A7C15ull);
   const double u1 = (static_cast<double>(a >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
   const double u2 = static_cast<double>(b >> 11) * 0x1.0p-53;          // [0, 1)
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * detail::kPi * u2);
+  const double radius = std::sqrt(-2.0 * std::log(u1)), theta = 2.0 * detail::kPi * u2;
+  even = radius * std::cos(theta);
+  odd = radius * std::sin(theta);
+}
+
+/// The deviates of beams [first, first + count) into z: each pair computed once; a pair cut by
+/// the block's ends is computed whole and half used, so every beam gets the same value whichever
+/// block (and thread) handles it.
+void gaussians(std::uint64_t key, std::size_t first, std::size_t count, std::vector<double>& z) {
+  z.resize(count);
+  const std::size_t end = first + count;
+  for (std::size_t p = first / 2; 2 * p < end; ++p) {
+    double even = 0, odd = 0;
+    gaussianPair(key, p, even, odd);
+    if (2 * p >= first) z[2 * p - first] = even;
+    if (2 * p + 1 < end) z[2 * p + 1 - first] = odd;
+  }
 }
 
 }  // namespace
@@ -76,11 +95,13 @@ void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
   result.scanner = sc;
   result.image.rows = rows;
   result.image.columns = columns;
-  result.image.range.assign(beams, kNaN);
-  result.points.assign(beams, Eigen::Vector3f::Constant(kNaN));
+  // Sized here, written by the blocks below (every beam, NaN where no return): a serial fill of
+  // 100 MB would cost as much as the noise.
+  result.image.range.resize(beams);
+  result.points.resize(beams);
   if (normals_) {
-    result.normals.assign(beams, Eigen::Vector3f::Constant(kNaN));
-    result.incidenceDeg.assign(beams, kNaN);
+    result.normals.resize(beams);
+    result.incidenceDeg.resize(beams);
   } else {
     result.normals.clear();
     result.incidenceDeg.clear();
@@ -132,15 +153,23 @@ void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
     batch.tFar = maxRange;
     RayHits hits;
     scene.intersect(batch, hits, wantNormals, 1);
+    std::vector<double> z;
+    if (sigma > 0.0) gaussians(key, first, count, z);
     std::size_t localHits = 0;
+    const Eigen::Vector3f none = Eigen::Vector3f::Constant(kNaN);
     for (std::size_t j = 0; j < count; ++j) {
-      const float t = hits.distance[j];
-      if (!std::isfinite(t)) continue;
       const std::size_t i = first + j;
-      double range = t;
-      if (sigma > 0.0) range += sigma * gaussian(key, i);
-      const auto rf = static_cast<float>(range);
-      if (!(rf >= minRange && rf <= maxRange)) continue;
+      const float t = hits.distance[j];
+      const auto rf = static_cast<float>(sigma > 0.0 ? static_cast<double>(t) + sigma * z[j] : static_cast<double>(t));
+      if (!std::isfinite(t) || !(rf >= minRange && rf <= maxRange)) {
+        result.image.range[i] = kNaN;
+        result.points[i] = none;
+        if (wantNormals) {
+          result.normals[i] = none;
+          result.incidenceDeg[i] = kNaN;
+        }
+        continue;
+      }
       ++localHits;
       result.image.range[i] = rf;
       const Eigen::Vector3d d = dirs[j].cast<double>();

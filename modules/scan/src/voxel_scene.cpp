@@ -17,10 +17,23 @@
 // the cube and is empty. After the jump, each other axis is brought to the exact state of the
 // walk: its cell is the number of its crossings that come before the exit event in walk order
 // (times compared with the same formula, ties broken x < y < z), found from a floating-point
-// estimate and corrected by comparing crossing times, which are monotone in k. The result is
-// therefore identical to the cell-by-cell walk, not an approximation of it (the tests compare
-// against such a walk on random worlds). Cells with r = 1 (next to a surface) take an ordinary
-// single step.
+// estimate of the position and corrected by comparing crossing times, which are monotone in k
+// (the corrections almost never run, so their branches are predicted). The result is therefore
+// identical to the cell-by-cell walk, not an approximation of it (the tests compare against such
+// a walk on random worlds, bit for bit). Cells with r = 1 (next to a surface) take an ordinary
+// single step. A ray whose origin is inside the grid starts at the origin; cells it leaves before
+// tNear are walked (or jumped) through but cannot be hit.
+//
+// From a hall of the apartment, a beam takes on average about 3 jumps and 1.7 single steps
+// (counted once with an instrumented build). What limits the rate then is the latency of the chain from one radius load to
+// the next (crossing times, the earliest, the position estimate, the cell, its index), about
+// 50 cycles per jump, so the code keeps that chain short: the per-axis state stays in registers
+// (AxisWalk, constant indices after inlining), the exit axis is chosen with selects rather than
+// a three-way branch. Tried and measured no faster on this machine: eight-lane SIMD packets of
+// neighbouring rays (lanes wait for the longest walk, gathers are scalar without AVX2), several
+// rays interleaved on one thread (the bookkeeping costs more than the overlap gains), and
+// per-octant "corner cube" radii (8 bytes per voxel for 13 % fewer iterations, lost to cache
+// misses).
 //
 // The distance transform is the two-pass chamfer of Rosenfeld and Pfaltz (1966) with the
 // 26-neighbourhood and unit weights, which is exact for the chessboard metric: a shortest
@@ -64,12 +77,68 @@ inline std::uint8_t satInc(std::uint8_t a) { return static_cast<std::uint8_t>(a 
 /// Crossing time of lattice plane k on an axis (voxel_scene.h); the one formula everything uses.
 inline float crossing(int k, float ol, float m) { return (static_cast<float>(k) - ol) * m; }
 
+/// The earliest of three crossing times, x before y before z at ties.
+inline int argmin3(float tx, float ty, float tz) {
+  const int xy = ty < tx ? 1 : 0;
+  return tz < std::min(tx, ty) ? 2 : xy;
+}
+
+/// The walk's state on one axis.
+struct AxisWalk {
+  int c = 0;        ///< the cell index
+  int np = 0;       ///< the next plane to cross
+  int step = 0;     ///< +1, -1, or 0 for an axis that is never crossed
+  float tn = kInf;  ///< crossing time of np
+  float ol = 0, m = kInf, inv = 0;
+  int n = 0;
+};
+
+/// One step on axis E; false when it leaves the grid.
+template <int E>
+inline bool stepAxis(AxisWalk (&w)[3], std::ptrdiff_t& idx, std::ptrdiff_t stride) {
+  AxisWalk& x = w[E];
+  x.c += x.step;
+  idx += x.step * stride;
+  x.np += x.step;
+  x.tn = crossing(x.np, x.ol, x.m);
+  return static_cast<unsigned>(x.c) < static_cast<unsigned>(x.n);
+}
+
+/// Axis a after the jump's exit event (t, e) through plane P[e]: the exit axis crosses P, the
+/// others catch up with every crossing that comes before (t, e). Branch-free but for the rare
+/// corrections.
+inline void jumpAxis(AxisWalk& w, int a, int e, int P, float t) {
+  if (w.step == 0) return;
+  const int s = w.step;
+  const bool before = a < e;
+  auto done = [&](float tk) { return tk < t || (before && tk == t); };
+  // t lies within the jump's cube, so the position is within 256 voxels of the grid.
+  int k = static_cast<int>(w.ol + t * w.inv) + (s > 0 ? 1 : 0);
+  k = s > 0 ? std::min(std::max(k, w.np), P) : std::max(std::min(k, w.np), P);
+  while (k != w.np && !done(crossing(k - s, w.ol, w.m))) k -= s;
+  float tk = crossing(k, w.ol, w.m);
+  while (done(tk)) {
+    k += s;
+    tk = crossing(k, w.ol, w.m);
+  }
+  const bool exit = a == e;
+  const int ke = P + s;
+  const float te = crossing(ke, w.ol, w.m);
+  k = exit ? ke : k;
+  tk = exit ? te : tk;
+  w.np = k;
+  w.c = s > 0 ? k - 1 : k;
+  w.tn = tk;
+}
+
 }  // namespace
 
 /// The ray origin in grid units, shared by a batch: o' = (o - g) / s, and whether it lies strictly
 /// inside the grid (0 < o'_a < n_a), where the walk can start at the origin itself.
 struct GridOrigin {
   float ol[3] = {0, 0, 0};
+  int below[3] = {0, 0, 0};  ///< floor(o'): the first plane a ray moving down crosses (at t >= 0)
+  int above[3] = {0, 0, 0};  ///< ceil(o'): the first plane a ray moving up crosses (at t >= 0)
   bool inside = false;
 };
 
@@ -89,11 +158,6 @@ struct VoxelScene::Impl {
   /// normal into *detail.
   template <bool kDetail>
   float cast(const GridOrigin& org, const Eigen::Vector3f& d, float tNear, float tFar, VoxelHit* detail) const;
-  /// The same traversal for up to kLanes rays at once (an origin inside the grid only): the
-  /// lanes step in lockstep, each by its own exact rules, so the result equals cast() ray by ray.
-  template <bool kNormals>
-  void castPacket(const GridOrigin& org, const Eigen::Vector3f* dirs, int count, float tNear, float tFar, float* dist,
-                  Eigen::Vector3f* normals) const;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -184,6 +248,10 @@ GridOrigin VoxelScene::Impl::gridOrigin(const Eigen::Vector3f& o) const {
   for (int a = 0; a < 3; ++a) {
     g.ol[a] = static_cast<float>((static_cast<double>(o[a]) - origin[a]) / size);
     g.inside = g.inside && g.ol[a] > 0.0f && g.ol[a] < static_cast<float>(n[a]);
+    if (g.inside) {
+      g.below[a] = static_cast<int>(std::floor(g.ol[a]));
+      g.above[a] = static_cast<int>(std::ceil(g.ol[a]));
+    }
   }
   return g;
 }
@@ -223,7 +291,7 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     // lattice plane, are walked in order). Cells left before tNear are skipped in the loop.
     for (int a = 0; a < 3; ++a) {
       if (step[a] == 0) continue;
-      np[a] = step[a] > 0 ? static_cast<int>(std::ceil(ol[a])) : static_cast<int>(std::floor(ol[a]));
+      np[a] = step[a] > 0 ? org.above[a] : org.below[a];
       c[a] = step[a] > 0 ? np[a] - 1 : np[a];
       tn[a] = crossing(np[a], ol[a], m[a]);
     }
@@ -271,66 +339,55 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     tEntry = t0;
   }
 
+  AxisWalk w[3];
+  for (int a = 0; a < 3; ++a) {
+    w[a].c = c[a];
+    w[a].np = np[a];
+    w[a].step = step[a];
+    w[a].tn = tn[a];
+    w[a].ol = ol[a];
+    w[a].m = m[a];
+    w[a].inv = inv[a];
+    w[a].n = n[a];
+  }
   const std::uint8_t* rad = radius.data();
-  std::ptrdiff_t idx = c[0] + stride[1] * c[1] + stride[2] * c[2];
+  const std::ptrdiff_t sy = stride[1], sz = stride[2];
+  std::ptrdiff_t idx = w[0].c + sy * w[1].c + sz * w[2].c;
   for (;;) {
-    const unsigned r = rad[idx];
+    const int r = rad[idx];
     if (r <= 1) {
-      // The earliest crossing, x before y before z at ties (Amanatides and Woo).
-      const int e = tn[0] <= tn[1] ? (tn[0] <= tn[2] ? 0 : 2) : (tn[1] <= tn[2] ? 1 : 2);
-      if (r == 0 && tn[e] > tNear) break;  // a blocking cell that the ray is in after tNear
-      // One step.
-      tEntry = tn[e];
-      if (tEntry > tFar) return kInf;
-      c[e] += step[e];
-      if (static_cast<unsigned>(c[e]) >= static_cast<unsigned>(n[e])) return kInf;
-      idx += step[e] * stride[e];
-      np[e] += step[e];
-      tn[e] = crossing(np[e], ol[e], m[e]);
+      // One Amanatides-Woo step: the earliest crossing, x before y before z at ties.
+      const int e = argmin3(w[0].tn, w[1].tn, w[2].tn);
+      const float te = std::min(std::min(w[0].tn, w[1].tn), w[2].tn);
+      if (r == 0 && te > tNear) break;  // a blocking cell that the ray is in after tNear
+      tEntry = te;
+      if (te > tFar) return kInf;
+      const bool inside = e == 0 ? stepAxis<0>(w, idx, 1) : (e == 1 ? stepAxis<1>(w, idx, sy) : stepAxis<2>(w, idx, sz));
+      if (!inside) return kInf;
       lastAxis = e;
       continue;
     }
     // Jump out of the empty cube of cells [c - (r-1), c + (r-1)]: through plane P on each axis.
-    const int ri = static_cast<int>(r);
     int P[3];
     float T[3];
     for (int a = 0; a < 3; ++a) {
-      P[a] = step[a] > 0 ? c[a] + ri : c[a] - ri + 1;
-      T[a] = step[a] == 0 ? kInf : crossing(P[a], ol[a], m[a]);
+      P[a] = w[a].step > 0 ? w[a].c + r : w[a].c - r + 1;
+      T[a] = w[a].step == 0 ? kInf : crossing(P[a], w[a].ol, w[a].m);
     }
-    const int e = T[0] <= T[1] ? (T[0] <= T[2] ? 0 : 2) : (T[1] <= T[2] ? 1 : 2);
-    tEntry = T[e];
+    const int e = argmin3(T[0], T[1], T[2]);
+    tEntry = std::min(std::min(T[0], T[1]), T[2]);
     if (tEntry > tFar) return kInf;
-    c[e] = step[e] > 0 ? P[e] : P[e] - 1;
-    if (static_cast<unsigned>(c[e]) >= static_cast<unsigned>(n[e])) return kInf;
-    np[e] = P[e] + step[e];
-    tn[e] = crossing(np[e], ol[e], m[e]);
-    // The other axes: every crossing that comes before (tEntry, e) in walk order is done.
-    for (int a = 0; a < 3; ++a) {
-      if (a == e || step[a] == 0) continue;
-      const int s = step[a];
-      const bool before = a < e;  // at a tie with tEntry, axis a's crossing comes first
-      auto done = [&](int k) {
-        const float t = crossing(k, ol[a], m[a]);
-        return before ? t <= tEntry : t < tEntry;
-      };
-      // An estimate (truncation of a non-negative number is floor), then the exact correction.
-      const float pos = std::min(std::max(ol[a] + tEntry * inv[a], -2.0f), static_cast<float>(n[a]) + 2.0f);
-      int k = static_cast<int>(pos + 2.0f) - 2 + (s > 0 ? 1 : 0);
-      // Every plane before np[a] is done; P[a] is not (e leaves the cube first, or ties and
-      // comes first): the answer lies between them.
-      if (s > 0) k = std::min(std::max(k, np[a]), P[a]);
-      else k = std::max(std::min(k, np[a]), P[a]);
-      while (done(k)) k += s;
-      while (k != np[a] && !done(k - s)) k -= s;
-      np[a] = k;
-      c[a] = s > 0 ? k - 1 : k;
-      tn[a] = crossing(k, ol[a], m[a]);
-      if (static_cast<unsigned>(c[a]) >= static_cast<unsigned>(n[a])) return kInf;
-    }
-    idx = c[0] + stride[1] * c[1] + stride[2] * c[2];
+    jumpAxis(w[0], 0, e, P[0], tEntry);
+    jumpAxis(w[1], 1, e, P[1], tEntry);
+    jumpAxis(w[2], 2, e, P[2], tEntry);
+    const bool inside = (static_cast<unsigned>(w[0].c) < static_cast<unsigned>(w[0].n)) &
+                        (static_cast<unsigned>(w[1].c) < static_cast<unsigned>(w[1].n)) &
+                        (static_cast<unsigned>(w[2].c) < static_cast<unsigned>(w[2].n));
+    if (!inside) return kInf;
+    idx = w[0].c + sy * w[1].c + sz * w[2].c;
     lastAxis = e;
   }
+  for (int a = 0; a < 3; ++a) c[a] = w[a].c;
   const float distance = std::max(tEntry, tNear);
   if constexpr (kDetail) {
     detail->hit = true;
@@ -344,181 +401,6 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     }
   }
   return distance;
-}
-
-// ---------------------------------------------------------------------------------------------
-// The packet traversal: kLanes neighbouring rays in lockstep (GCC/Clang vector extensions, which
-// compile to SSE2 on any x86-64 and to NEON on ARM). A single ray's walk is one long chain of
-// dependent operations (load the radius, compute the exit, compare, update the cell, load
-// again), so one ray at a time leaves most of the core idle; eight rays in vector registers run
-// eight chains side by side. Steps and jumps are the same code (a step is a jump out of a cube of
-// radius 1, whose planes are the next planes of the walk), and all choices are masks, so a lane
-// never waits for a mispredicted branch of another. Every lane does exactly the float operations
-// of cast() (IEEE single precision, lane by lane), so the results are identical.
-// ---------------------------------------------------------------------------------------------
-namespace {
-
-constexpr int kLanes = 8;
-typedef float VF __attribute__((vector_size(kLanes * sizeof(float))));
-typedef int VI __attribute__((vector_size(kLanes * sizeof(int))));
-
-inline VF splat(float x) { return VF{} + x; }
-inline VI splat(int x) { return VI{} + x; }
-inline VF toFloat(VI v) { return __builtin_convertvector(v, VF); }
-inline VI truncate(VF v) { return __builtin_convertvector(v, VI); }
-inline VF select(VI mask, VF a, VF b) { return (VF)(((VI)a & mask) | ((VI)b & ~mask)); }
-inline VI select(VI mask, VI a, VI b) { return (a & mask) | (b & ~mask); }
-inline VF vmin(VF a, VF b) { return select(a < b, a, b); }
-inline VF vmax(VF a, VF b) { return select(a > b, a, b); }
-inline bool any(VI mask) {
-  int r = 0;
-  for (int l = 0; l < kLanes; ++l) r |= mask[l];
-  return r != 0;
-}
-/// crossing() lane by lane.
-inline VF crossingV(VI k, VF ol, VF m) { return (toFloat(k) - ol) * m; }
-
-}  // namespace
-
-template <bool kNormals>
-void VoxelScene::Impl::castPacket(const GridOrigin& org, const Eigen::Vector3f* dirs, int count, float tNear, float tFar,
-                                  float* dist, Eigen::Vector3f* normals) const {
-  // Per-lane set-up, exactly as in cast() for an origin inside the grid.
-  alignas(32) float mA[3][kLanes], invA[3][kLanes], tnA[3][kLanes];
-  alignas(32) int stepA[3][kLanes], cA[3][kLanes], npA[3][kLanes], liveA[kLanes];
-  for (int l = 0; l < kLanes; ++l) {
-    bool live = l < count && tNear <= tFar;
-    bool moving = false;
-    for (int a = 0; a < 3; ++a) {
-      mA[a][l] = kInf;
-      invA[a][l] = 0.0f;
-      tnA[a][l] = kInf;
-      stepA[a][l] = 0;
-      npA[a][l] = 0;
-      cA[a][l] = 0;
-      if (!live) continue;
-      const float da = dirs[l][a];
-      if (!(std::abs(da) <= std::numeric_limits<float>::max())) {
-        live = false;
-        continue;
-      }
-      const float m = da == 0.0f ? kInf : static_cast<float>(size / static_cast<double>(da));
-      if (!(std::abs(m) < kInf)) {
-        cA[a][l] = static_cast<int>(std::floor(org.ol[a]));  // inside the grid: 0 < ol < n
-        continue;
-      }
-      const int s = da > 0.0f ? 1 : -1;
-      mA[a][l] = m;
-      invA[a][l] = 1.0f / m;
-      stepA[a][l] = s;
-      npA[a][l] = s > 0 ? static_cast<int>(std::ceil(org.ol[a])) : static_cast<int>(std::floor(org.ol[a]));
-      cA[a][l] = s > 0 ? npA[a][l] - 1 : npA[a][l];
-      tnA[a][l] = crossing(npA[a][l], org.ol[a], m);
-      moving = true;
-    }
-    liveA[l] = live && moving ? -1 : 0;
-  }
-  VF m[3], inv[3], tn[3], ol[3], lo[3], hi[3];
-  VI step[3], c[3], np[3], nV[3], movingA[3], up[3];
-  for (int a = 0; a < 3; ++a) {
-    std::memcpy(&m[a], mA[a], sizeof(VF));
-    std::memcpy(&inv[a], invA[a], sizeof(VF));
-    std::memcpy(&tn[a], tnA[a], sizeof(VF));
-    std::memcpy(&step[a], stepA[a], sizeof(VI));
-    std::memcpy(&c[a], cA[a], sizeof(VI));
-    std::memcpy(&np[a], npA[a], sizeof(VI));
-    ol[a] = splat(org.ol[a]);
-    nV[a] = splat(n[a]);
-    lo[a] = splat(-2.0f);
-    hi[a] = splat(static_cast<float>(n[a]) + 2.0f);
-    movingA[a] = step[a] != 0;
-    up[a] = step[a] > 0;
-  }
-  VI active;
-  std::memcpy(&active, liveA, sizeof(VI));
-  const VF tNearV = splat(tNear), tFarV = splat(tFar), inf = splat(kInf);
-  const VI zero = splat(0), one = splat(1);
-  const VI sy = splat(static_cast<int>(stride[1])), sz = splat(static_cast<int>(stride[2]));
-  VF tEntry = splat(0.0f), result = inf;
-  VI lastAxis = splat(-1);
-  const std::uint8_t* rad = radius.data();
-
-  while (any(active)) {
-    const VI idx = c[0] + c[1] * sy + c[2] * sz;
-    VI r;
-    for (int l = 0; l < kLanes; ++l) r[l] = active[l] ? rad[idx[l]] : 1;
-    // A blocking cell that the ray is in after tNear: the hit.
-    const VI hit = active & (r == zero) & (vmin(vmin(tn[0], tn[1]), tn[2]) > tNearV);
-    if (any(hit)) {
-      result = select(hit, vmax(tEntry, tNearV), result);
-      if constexpr (kNormals) {
-        for (int l = 0; l < kLanes; ++l) {
-          if (!hit[l]) continue;
-          const int e = lastAxis[l];
-          Eigen::Vector3f nrm = -dirs[l];
-          if (e >= 0) {
-            nrm.setZero();
-            nrm[e] = step[e][l] > 0 ? -1.0f : 1.0f;
-          }
-          normals[l] = nrm;
-        }
-      }
-      active &= ~hit;
-    }
-    // Jump out of the cube of radius R (1: a single step; also for blocking cells left before tNear).
-    const VI R = select(r == zero, one, r);
-    VI P[3];
-    VF T[3];
-    for (int a = 0; a < 3; ++a) {
-      P[a] = select(up[a], c[a] + R, c[a] - R + one);
-      T[a] = select(movingA[a], crossingV(P[a], ol[a], m[a]), inf);
-    }
-    const VI ex = (T[0] <= T[1]) & (T[0] <= T[2]);
-    const VI ey = ~ex & (T[1] <= T[2]);
-    const VI ez = ~(ex | ey);
-    const VI eAxis[3] = {ex, ey, ez};
-    const VF tE = select(ex, T[0], select(ey, T[1], T[2]));
-    active &= ~(tE > tFarV);
-    for (int a = 0; a < 3; ++a) {
-      const VI isExit = active & eAxis[a];
-      const VI mv = active & movingA[a] & ~eAxis[a];
-      VI k = np[a];
-      if (any(mv)) {
-        // Every crossing before (tE, e) in walk order is done; x before y before z at ties.
-        const VI before = a == 0 ? ~ex : (a == 1 ? ez : zero);
-        const VF pos = vmin(vmax(ol[a] + tE * inv[a], lo[a]), hi[a]);
-        VI est = truncate(pos + splat(2.0f)) - splat(2) - up[a];  // - (-1) = + 1 when moving up
-        est = select(up[a], select(est > P[a], P[a], est), select(est < P[a], P[a], est));
-        est = select(up[a], select(est < np[a], np[a], est), select(est > np[a], np[a], est));
-        k = select(mv, est, np[a]);
-        for (;;) {  // forward while done
-          const VF t = crossingV(k, ol[a], m[a]);
-          const VI adv = mv & ((t < tE) | (before & (t == tE)));
-          if (!any(adv)) break;
-          k += adv & step[a];
-        }
-        for (;;) {  // backward while the previous plane is not done
-          const VF t = crossingV(k - step[a], ol[a], m[a]);
-          const VI back = mv & (k != np[a]) & ~((t < tE) | (before & (t == tE)));
-          if (!any(back)) break;
-          k -= back & step[a];
-        }
-      }
-      const VI cExit = select(up[a], P[a], P[a] - one), npExit = P[a] + step[a];
-      c[a] = select(isExit, cExit, select(mv, select(up[a], k - one, k), c[a]));
-      np[a] = select(isExit, npExit, select(mv, k, np[a]));
-      tn[a] = select(movingA[a], crossingV(np[a], ol[a], m[a]), inf);
-      active &= ~((c[a] < zero) | (c[a] >= nV[a]));
-    }
-    tEntry = select(active, tE, tEntry);
-    lastAxis = select(active, select(ex, zero, select(ey, one, splat(2))), lastAxis);
-  }
-  for (int l = 0; l < count; ++l) {
-    dist[l] = result[l];
-    if constexpr (kNormals) {
-      if (!(result[l] < kInf)) normals[l] = Eigen::Vector3f::Zero();
-    }
-  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -578,16 +460,7 @@ void VoxelScene::intersect(const RayBatch& rays, RayHits& hits, bool wantNormals
   const Impl& s = *impl_;
   const GridOrigin org = s.gridOrigin(rays.origin);
   detail::parallelChunks(rays.count, 1024, threads, [&](std::size_t begin, std::size_t end) {
-    if (org.inside) {  // packets of neighbouring rays; chunks are multiples of kLanes
-      for (std::size_t i = begin; i < end; i += kLanes) {
-        const int lanes = static_cast<int>(std::min<std::size_t>(kLanes, end - i));
-        if (wantNormals) {
-          s.castPacket<true>(org, rays.directions + i, lanes, rays.tNear, rays.tFar, hits.distance.data() + i, hits.normal.data() + i);
-        } else {
-          s.castPacket<false>(org, rays.directions + i, lanes, rays.tNear, rays.tFar, hits.distance.data() + i, nullptr);
-        }
-      }
-    } else if (wantNormals) {
+    if (wantNormals) {
       for (std::size_t i = begin; i < end; ++i) {
         VoxelHit h;
         hits.distance[i] = s.cast<true>(org, rays.directions[i], rays.tNear, rays.tFar, &h);

@@ -72,6 +72,7 @@ class VoxelScene : public RayScene {
   [[nodiscard]] const VoxelModel& model() const;
   /// The chessboard distance (voxels) of voxel (x, y, z) to the nearest blocking voxel, 0 for a
   /// blocking voxel, saturated at 255; outside the grid counts as empty. Exposed for tests.
+  /// Throws std::out_of_range for a voxel outside the grid.
   [[nodiscard]] std::uint8_t emptyRadius(int x, int y, int z) const;
 
  private:
