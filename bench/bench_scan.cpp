@@ -347,20 +347,6 @@ void BM_FullDomeStation(benchmark::State& state) {
   state.counters["hits"] = static_cast<double>(result.hits);
 }
 
-void BM_BuildMeshScene(benchmark::State& state) {
-  for (auto _ : state) {
-    MeshScene s(apartmentMesh());
-    benchmark::DoNotOptimize(&s);
-  }
-}
-
-void BM_BuildVoxelScene(benchmark::State& state) {
-  for (auto _ : state) {
-    VoxelScene s(apartment(), voxnav::ClassScheme::Model);
-    benchmark::DoNotOptimize(&s);
-  }
-}
-
 void rayArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"scanner", "station"});
   for (int s = 0; s < 2; ++s)
@@ -378,8 +364,6 @@ BENCHMARK(BM_VoxelScene)->Apply(rayArgs);
 BENCHMARK(BM_MeshSceneNormals)->Args({0, 0})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoxelSceneNormals)->Args({0, 0})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FullDomeStation)->ArgName("voxel")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_BuildMeshScene)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_BuildVoxelScene)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 /// Scene sizes, build times and the agreement of the two scenes on the benchmark rays.
 void report() {
@@ -398,6 +382,21 @@ void report() {
               model.count(voxnav::kHard), mesh.vertices.size(), mesh.triangles.size());
   std::printf("once, cold: rasterize %.0f ms, voxelSurfaceMesh %.0f ms, MeshScene build %.0f ms, VoxelScene build %.0f ms\n",
               ms(t0, t1), ms(t1, t2), ms(t2, t3), ms(t3, t4));
+  // Builds again, 3 times each (median). Not benchmarks: Embree's TBB workers stay busy for a
+  // moment after a build and would slow whichever benchmark ran next.
+  auto median3 = [&](auto build) {
+    double t[3];
+    for (double& x : t) {
+      const auto a = clock::now();
+      build();
+      x = ms(a, clock::now());
+    }
+    std::sort(t, t + 3);
+    return t[1];
+  };
+  const double meshBuild = median3([] { MeshScene s(apartmentMesh()); benchmark::DoNotOptimize(&s); });
+  const double voxelBuild = median3([] { VoxelScene s(apartment(), voxnav::ClassScheme::Model); benchmark::DoNotOptimize(&s); });
+  std::printf("builds, median of 3: MeshScene %.0f ms, VoxelScene %.1f ms\n", meshBuild, voxelBuild);
   for (int s = 0; s < 2; ++s) {
     for (int st = 0; st < 2; ++st) {
       const Rays& r = rays(s, st);
@@ -442,6 +441,15 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   if (doReport) report();
+  // Build every scene and ray set before timing anything, then give Embree's build threads a
+  // moment to go to sleep.
+  (void)meshScene();
+  (void)voxelScene();
+  (void)bare();
+  (void)bareNotRobust();
+  for (int sc = 0; sc < 2; ++sc)
+    for (int st = 0; st < 2; ++st) (void)rays(sc, st);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

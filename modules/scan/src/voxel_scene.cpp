@@ -26,8 +26,8 @@
 //
 // From a hall of the apartment, a beam takes on average about 3 jumps and 1.7 single steps
 // (counted once with an instrumented build). What limits the rate then is the latency of the chain from one radius load to
-// the next (crossing times, the earliest, the position estimate, the cell, its index), about
-// 50 cycles per jump, so the code keeps that chain short: the per-axis state stays in registers
+// the next (crossing times, the earliest, the position estimate, the cell, its index), some
+// 50 cycles per jump by a count of its dependent instructions, so the code keeps that chain short: the per-axis state stays in registers
 // (AxisWalk, constant indices after inlining), the exit axis is chosen with selects rather than
 // a three-way branch. Tried and measured no faster on this machine: eight-lane SIMD packets of
 // neighbouring rays (lanes wait for the longest walk, gathers are scalar without AVX2), several
@@ -154,10 +154,11 @@ struct VoxelScene::Impl {
 
   void buildDistance();
   [[nodiscard]] GridOrigin gridOrigin(const Eigen::Vector3f& o) const;
-  /// The traversal of one ray: the hit distance, or +inf. With kDetail, also the hit voxel and
-  /// normal into *detail.
+  /// The traversal of one ray: the hit distance, or +inf. With kDetail, also the normal into
+  /// *normal and, when voxel is not null, the hit voxel into *voxel (both untouched without a hit).
   template <bool kDetail>
-  float cast(const GridOrigin& org, const Eigen::Vector3f& d, float tNear, float tFar, VoxelHit* detail) const;
+  float cast(const GridOrigin& org, const Eigen::Vector3f& d, float tNear, float tFar, Eigen::Vector3f* normal,
+             Eigen::Vector3i* voxel) const;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -258,7 +259,7 @@ GridOrigin VoxelScene::Impl::gridOrigin(const Eigen::Vector3f& o) const {
 
 template <bool kDetail>
 float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, float tNear, float tFar,
-                             VoxelHit* detail) const {
+                             Eigen::Vector3f* normal, Eigen::Vector3i* voxel) const {
   const float* ol = org.ol;
   if (!(tNear <= tFar)) return kInf;
   float m[3], inv[3], tn[3];
@@ -387,17 +388,16 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     idx = w[0].c + sy * w[1].c + sz * w[2].c;
     lastAxis = e;
   }
-  for (int a = 0; a < 3; ++a) c[a] = w[a].c;
   const float distance = std::max(tEntry, tNear);
   if constexpr (kDetail) {
-    detail->hit = true;
-    detail->distance = distance;
-    detail->voxel = Eigen::Vector3i(c[0], c[1], c[2]);
+    if (voxel) *voxel = Eigen::Vector3i(w[0].c, w[1].c, w[2].c);
     if (lastAxis >= 0) {
-      detail->normal.setZero();
-      detail->normal[lastAxis] = step[lastAxis] > 0 ? -1.0f : 1.0f;
+      // step[], not w[]: a variable index into w would keep the walk's state out of registers.
+      Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
+      nrm[lastAxis] = step[lastAxis] > 0 ? -1.0f : 1.0f;
+      *normal = nrm;
     } else {
-      detail->normal = -d;
+      *normal = -d;
     }
   }
   return distance;
@@ -445,7 +445,8 @@ VoxelHit VoxelScene::castRay(const Eigen::Vector3f& origin, const Eigen::Vector3
   if (!(tNear >= 0.0f)) throw std::invalid_argument("VoxelScene: tNear must be >= 0");
   if (!origin.allFinite()) throw std::invalid_argument("VoxelScene: the ray origin is not finite");
   VoxelHit hit;
-  (void)impl_->cast<true>(impl_->gridOrigin(origin), direction, tNear, tFar, &hit);
+  hit.distance = impl_->cast<true>(impl_->gridOrigin(origin), direction, tNear, tFar, &hit.normal, &hit.voxel);
+  hit.hit = hit.distance < kInf;
   return hit;
 }
 
@@ -459,17 +460,19 @@ void VoxelScene::intersect(const RayBatch& rays, RayHits& hits, bool wantNormals
   else hits.normal.clear();
   const Impl& s = *impl_;
   const GridOrigin org = s.gridOrigin(rays.origin);
-  detail::parallelChunks(rays.count, 1024, threads, [&](std::size_t begin, std::size_t end) {
-    if (wantNormals) {
+  const Eigen::Vector3f* dirs = rays.directions;
+  float* distance = hits.distance.data();
+  Eigen::Vector3f* normal = wantNormals ? hits.normal.data() : nullptr;
+  const float tNear = rays.tNear, tFar = rays.tFar;
+  detail::parallelChunks(rays.count, 1024, threads, [=, &s, &org](std::size_t begin, std::size_t end) {
+    if (normal) {
       for (std::size_t i = begin; i < end; ++i) {
-        VoxelHit h;
-        hits.distance[i] = s.cast<true>(org, rays.directions[i], rays.tNear, rays.tFar, &h);
-        hits.normal[i] = h.normal;
+        Eigen::Vector3f n = Eigen::Vector3f::Zero();
+        distance[i] = s.cast<true>(org, dirs[i], tNear, tFar, &n, nullptr);
+        normal[i] = n;
       }
     } else {
-      for (std::size_t i = begin; i < end; ++i) {
-        hits.distance[i] = s.cast<false>(org, rays.directions[i], rays.tNear, rays.tFar, nullptr);
-      }
+      for (std::size_t i = begin; i < end; ++i) distance[i] = s.cast<false>(org, dirs[i], tNear, tFar, nullptr, nullptr);
     }
   });
 }
