@@ -165,6 +165,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
     }
     if (o.rangePng16) {
       writeRangePng16(path(st.name + "_range.png"), r.image);
+      writeRangeTiff(path(st.name + "_range.tiff"), r.image);
       add(st.name + "_range.png");
     }
     writeSeconds += ws.seconds();

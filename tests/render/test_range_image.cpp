@@ -80,6 +80,28 @@ TEST(RangePng16, RoundTripIsWithinHalfAMillimetre) {
   }
 }
 
+TEST(RangeTiff, RoundTripIsExactAndKeepsNoReturnAsNaN) {
+  test::TempDir dir;
+  RangeImage im = filled(30, 40, kNaN);
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 40; ++c) {
+      if ((r + c) % 5 != 0) at(im, r, c) = 0.3f + 0.0137f * static_cast<float>(r * 40 + c);
+    }
+  }
+  writeRangeTiff(dir.file("r.tiff"), im);
+  const RangeImage back = readRangeTiff(dir.file("r.tiff"));
+  ASSERT_EQ(back.rows, 30);
+  ASSERT_EQ(back.columns, 40);
+  for (std::size_t i = 0; i < im.range.size(); ++i) {
+    if (std::isnan(im.range[i])) EXPECT_TRUE(std::isnan(back.range[i])) << i;
+    else EXPECT_EQ(back.range[i], im.range[i]) << i;
+  }
+  EXPECT_EQ(dir.entries(), 1u);  // no temporary file left
+  EXPECT_THROW((void)readRangeTiff(dir.file("missing.tiff")), InputError);
+  writeRangePng16(dir.file("r16.png"), im);
+  EXPECT_THROW((void)readRangeTiff(dir.file("r16.png")), InputError);  // 16-bit, not float32
+}
+
 TEST(RangePng16, BadFilesAndImagesAreRefused) {
   test::TempDir dir;
   EXPECT_THROW((void)readRangePng16(dir.file("missing.png")), InputError);

@@ -189,6 +189,32 @@ Image renderRangeImage(const RangeImage& image, const RangeImageView& view) {
   return out;
 }
 
+/// Writes `m` through OpenCV to a temporary name beside `path` (keeping its extension, which picks
+/// the format) and renames it into place; throws std::runtime_error naming `who` and the path.
+static void writeMatAtomically(const std::string& path, const cv::Mat& m, const char* who) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  static std::atomic<unsigned> counter{0};
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                                               "-" + std::to_string(counter.fetch_add(1)) + target.extension().string());
+  std::error_code ec;
+  try {
+    if (!cv::imwrite(tmp.string(), m)) {
+      fs::remove(tmp, ec);
+      throw std::runtime_error(std::string(who) + ": cannot write '" + path + "'");
+    }
+  } catch (const cv::Exception& e) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + e.what());
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + ec.message());
+  }
+}
+
 void writeRangePng16(const std::string& path, const RangeImage& image) {
   checkImage(image, "writeRangePng16");
   cv::Mat mm(image.rows, image.columns, CV_16UC1);
@@ -204,27 +230,39 @@ void writeRangePng16(const std::string& path, const RangeImage& image) {
       row[c] = q;
     }
   }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  static std::atomic<unsigned> counter{0};
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                                               "-" + std::to_string(counter.fetch_add(1)) + ".png");
+  writeMatAtomically(path, mm, "writeRangePng16");
+}
+
+void writeRangeTiff(const std::string& path, const RangeImage& image) {
+  checkImage(image, "writeRangeTiff");
+  cv::Mat m(image.rows, image.columns, CV_32FC1);
+  for (int r = 0; r < image.rows; ++r) {
+    auto* row = m.ptr<float>(r);
+    for (int c = 0; c < image.columns; ++c) row[c] = image.at(r, c);
+  }
+  writeMatAtomically(path, m, "writeRangeTiff");
+}
+
+RangeImage readRangeTiff(const std::string& path) {
   std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
+  cv::Mat m;
   try {
-    if (!cv::imwrite(tmp.string(), mm)) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error("writeRangePng16: cannot write '" + path + "'");
-    }
+    m = cv::imread(path, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("writeRangePng16: cannot write '" + path + "': " + e.what());
+    throw InputError(path, std::string("cannot read the image: ") + e.what());
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error("writeRangePng16: cannot write '" + path + "': " + ec.message());
+  if (m.empty()) throw InputError(path, "cannot read the image (not a TIFF OpenCV can decode)");
+  if (m.type() != CV_32FC1) throw InputError(path, "not a single-channel float32 range image");
+  RangeImage out;
+  out.rows = m.rows;
+  out.columns = m.cols;
+  out.range.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
+  for (int r = 0; r < m.rows; ++r) {
+    const auto* row = m.ptr<float>(r);
+    std::copy(row, row + m.cols, out.range.begin() + static_cast<std::ptrdiff_t>(r) * m.cols);
   }
+  return out;
 }
 
 RangeImage readRangePng16(const std::string& path) {

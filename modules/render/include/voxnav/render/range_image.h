@@ -57,4 +57,10 @@ void writeRangePng16(const std::string& path, const RangeImage& image);
 /// PNG or not 16-bit single channel.
 [[nodiscard]] RangeImage readRangePng16(const std::string& path);
 
+/// The range image as data: a single-channel float32 TIFF, one pixel per beam in the range image's
+/// layout, metres, NaN where the beam returned nothing (written atomically).
+void writeRangeTiff(const std::string& path, const RangeImage& image);
+/// Reads a TIFF written by writeRangeTiff(); InputError naming the file otherwise.
+[[nodiscard]] RangeImage readRangeTiff(const std::string& path);
+
 }  // namespace voxnav
