@@ -191,6 +191,21 @@ Image renderRangeImage(const RangeImage& image, const RangeImageView& view) {
 
 /// Writes `m` through OpenCV to a temporary name beside `path` (keeping its extension, which picks
 /// the format) and renames it into place; throws std::runtime_error naming `who` and the path.
+/// Reads an image file unchanged (depth and channels as stored); InputError naming the file when it
+/// is missing or OpenCV cannot decode it as a `format`.
+static cv::Mat readImageFile(const std::string& path, const char* format) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, std::string("cannot read the image: ") + e.what());
+  }
+  if (m.empty()) throw InputError(path, std::string("cannot read the image (not a ") + format + " OpenCV can decode)");
+  return m;
+}
+
 static void writeMatAtomically(const std::string& path, const cv::Mat& m, const char* who) {
   namespace fs = std::filesystem;
   const fs::path target(path);
@@ -244,15 +259,7 @@ void writeRangeTiff(const std::string& path, const RangeImage& image) {
 }
 
 RangeImage readRangeTiff(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot read the image: ") + e.what());
-  }
-  if (m.empty()) throw InputError(path, "cannot read the image (not a TIFF OpenCV can decode)");
+  const cv::Mat m = readImageFile(path, "TIFF");
   if (m.type() != CV_32FC1) throw InputError(path, "not a single-channel float32 range image");
   RangeImage out;
   out.rows = m.rows;
@@ -266,15 +273,7 @@ RangeImage readRangeTiff(const std::string& path) {
 }
 
 RangeImage readRangePng16(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot read the image: ") + e.what());
-  }
-  if (m.empty()) throw InputError(path, "cannot read the image (not a PNG OpenCV can decode)");
+  const cv::Mat m = readImageFile(path, "PNG");
   if (m.type() != CV_16UC1) {
     throw InputError(path, "not a 16-bit single-channel range image (" + std::to_string(m.channels()) + " channels, " +
                                std::to_string(m.elemSize1() * 8) + " bits)");
