@@ -6,5 +6,6 @@ voxnav_add_module(scan
     src/mesh_scene.cpp
     src/voxel_scene.cpp
     src/scan_simulator.cpp
+    src/scan_cloud.cpp
   PUBLIC_DEPS voxnav::core
   PRIVATE_DEPS embree Threads::Threads)

@@ -49,7 +49,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "parallel.h"
+#include <voxnav/core/parallel.h>
 
 namespace voxnav {
 

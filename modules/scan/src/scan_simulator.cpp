@@ -36,7 +36,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "parallel.h"
+#include <voxnav/core/parallel.h>
 #include "scanner_angles.h"
 
 namespace voxnav {

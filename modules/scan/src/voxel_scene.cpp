@@ -63,7 +63,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "parallel.h"
+#include <voxnav/core/parallel.h>
 
 namespace voxnav {
 

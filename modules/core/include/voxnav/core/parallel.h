@@ -1,5 +1,5 @@
 #pragma once
-// A minimal fork-join loop for the scan module: the items [0, count) are cut into chunks of
+// A minimal fork-join loop (scan simulation, carving): the items [0, count) are cut into chunks of
 // `chunk` items, and `threads` std::threads take chunks in turn from an atomic counter (dynamic
 // scheduling, so a core that another process slows down takes fewer chunks). Which thread runs a
 // chunk never changes what the chunk computes, so callers that write each item's result to its

@@ -1,0 +1,8 @@
+# The carving module: scans (ScanCloud, from the scan module) into three-class models, and their
+# evaluation against a truth model. No heavy dependency of its own: the standard library and Eigen.
+voxnav_add_module(carving
+  SOURCES
+    src/three_class_carver.cpp
+    src/carving_evaluation.cpp
+  PUBLIC_DEPS voxnav::core voxnav::scan
+  PRIVATE_DEPS Threads::Threads)

@@ -1,0 +1,134 @@
+#pragma once
+/// \file three_class_carver.h
+/// \brief Scans carved into a three-class model: unknown, transparent, hard (the paper's section 4).
+///
+/// Every beam of a scan runs from the scanner to its end point. The voxels it crosses become
+/// *transparent* (the beam passed through them, so they are empty), the voxel it ends in becomes
+/// *hard* (something reflected it), and every voxel no beam reached stays *unknown*. Hard wins over
+/// transparent: a voxel that one beam ends in stays hard however many other beams cross it, in any
+/// order of scans and beams and for any number of threads, so the result is the same bit for bit.
+/// (OctoMap's log-odds update would call a voxel hit once and crossed three times free; the paper's
+/// rule, and ours, keeps it hard, because a thin wall grazed by other beams is still a wall.)
+///
+/// \code
+///   voxnav::ThreeClassCarver carver;
+///   carver.setGeometry(truth.geometry());            // or setVoxelSize(0.05): the scans' bounds
+///   carver.setMissPolicy(MissPolicy::CarveToMaxRange, 30.0);
+///   CarvedModel carved;
+///   for (auto& scan : scans) {                       // once per scan ...
+///     carver.setInputCloud(scan);
+///     carver.compute(carved);                        // ... each call adds the scan to `carved`
+///   }
+/// \endcode
+///
+/// A return usually lies on a surface, and often exactly on a voxel face (floors at multiples of the
+/// voxel size): its end point is taken 1/1000 of a voxel further along the beam, so it lands in the
+/// voxel behind the face, where the solid is, rather than in the empty voxel in front of it.
+///
+/// Beams without a return (ScanCloud::misses): with MissPolicy::Ignore they carve nothing (the
+/// default: a missing return may be a dark or specular surface as well as open space); with
+/// MissPolicy::CarveToMaxRange every voxel along the miss direction up to the maximum range becomes
+/// transparent (right for scans that see the sky through windows or doors; wrong for a black
+/// wall).
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <voxnav/core/grid_geometry.h>
+#include <voxnav/core/voxel_class.h>
+#include <voxnav/scan/scan_cloud.h>
+
+namespace voxnav {
+
+using ScanCloudConstPtr = std::shared_ptr<const ScanCloud>;
+
+enum class MissPolicy {
+  Ignore,           ///< beams without a return carve nothing (default)
+  CarveToMaxRange,  ///< beams without a return carve transparent up to the maximum range
+};
+
+/// What carving did, summed over the scans carved so far.
+struct CarvingStats {
+  std::size_t scans = 0;
+  std::size_t returns = 0;          ///< beams with a return
+  std::size_t returnsOutside = 0;   ///< returns whose end point lies outside the grid (carve, no hard)
+  std::size_t misses = 0;           ///< beams without a return (in the scans)
+  std::size_t missesCarved = 0;     ///< of them carved to the maximum range
+  std::size_t voxelSteps = 0;       ///< voxels visited by all walks (a voxel counts once per beam)
+  double seconds = 0.0;             ///< time spent walking beams
+  [[nodiscard]] std::size_t beams() const { return returns + misses; }
+};
+
+/// Counts of the three classes in a carved model.
+struct ClassCounts {
+  std::size_t unknown = 0, transparent = 0, hard = 0;
+};
+[[nodiscard]] ClassCounts countClasses(const VoxelModel& carved);
+
+/// A carved model: values CarvedClass (0 unknown, 1 transparent, 2 hard), with its statistics.
+struct CarvedModel {
+  VoxelModel model;
+  CarvingStats stats;
+};
+
+class ThreeClassCarver {
+ public:
+  /// The grid to carve into (m), e.g. that of a model the scans are compared with (`--like`).
+  void setGeometry(const GridGeometry& geometry);
+  /// No geometry given: the grid that holds every scan's returns and scanner positions, aligned to
+  /// multiples of `voxelSize` (m), with `padding` voxels around (boundingGeometry()).
+  void setVoxelSize(double voxelSize, int padding = 1);
+  /// The scan to carve next (replaces the inputs).
+  void setInputCloud(ScanCloudConstPtr scan);
+  /// The scans to carve next (replaces the inputs).
+  void setInputClouds(std::vector<ScanCloudConstPtr> scans);
+  /// How beams without a return are carved; `maxRange` (m) > 0 overrides each scan's own
+  /// ScanCloud::maxRange (which CarveToMaxRange needs when maxRange is 0).
+  void setMissPolicy(MissPolicy policy, double maxRange = 0.0);
+  /// 0 (default): all cores. The result does not depend on it.
+  void setThreads(int threads) { threads_ = threads; }
+
+  /// Carves the input scans into `out`. When out.model is empty it is made first (every voxel
+  /// unknown) with the geometry set, or from the inputs' bounds at the voxel size; otherwise the
+  /// scans are added to it (its geometry must match the one set, if any). out.stats accumulates.
+  /// Throws std::logic_error naming the class without inputs or without geometry and voxel size,
+  /// std::invalid_argument for CarveToMaxRange without a range, MemoryLimitError when the grid
+  /// would exceed the memory budget.
+  void compute(CarvedModel& out) const;
+
+  /// The geometry compute() would make for the current inputs (setGeometry or their bounds).
+  [[nodiscard]] GridGeometry resolveGeometry() const;
+  [[nodiscard]] const char* className() const { return "ThreeClassCarver"; }
+
+ private:
+  std::vector<ScanCloudConstPtr> scans_;
+  GridGeometry geometry_;
+  bool haveGeometry_ = false;
+  double voxelSize_ = 0.0;
+  int padding_ = 1;
+  MissPolicy missPolicy_ = MissPolicy::Ignore;
+  double maxRange_ = 0.0;
+  int threads_ = 0;
+
+  [[noreturn]] void fail(const std::string& message) const;
+  [[noreturn]] void badParameter(const std::string& message) const;
+};
+
+/// Carves one scan into `carved` (values CarvedClass; the algorithm behind ThreeClassCarver).
+/// \param[in]     scan     the scan (world frame, m).
+/// \param[in,out] carved   the carved model; voxels only ever go up: unknown -> transparent -> hard.
+/// \param[in]     policy   what beams without a return do.
+/// \param[in]     maxRange the range (m) misses are carved to under CarveToMaxRange.
+/// \param[in]     threads  0: all cores.
+/// \param[in,out] stats    counts are added to it.
+void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
+               CarvingStats& stats);
+
+/// The voxels a segment from `from` to `to` (m) crosses, in walk order, the voxel holding `to` last
+/// when it lies in the grid (the traversal carveScan uses; for tests and pictures).
+[[nodiscard]] std::vector<Eigen::Vector3i> segmentVoxels(const GridGeometry& geometry, const Eigen::Vector3d& from,
+                                                         const Eigen::Vector3d& to);
+
+}  // namespace voxnav

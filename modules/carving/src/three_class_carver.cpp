@@ -1,0 +1,324 @@
+// ThreeClassCarver: scans into unknown / transparent / hard voxels (the paper's section 4).
+//
+// What: "the voxels [a beam] traverses are transparent, the voxel where it ends is hard, and all
+// voxels never reached stay unknown". A model starts all unknown (0); each beam raises the voxels
+// it crosses to transparent (1) and its end voxel to hard (2). A voxel's value is the maximum of
+// what every beam says of it, so the result is independent of the order of beams and scans.
+//
+// How: each beam is a segment from the scanner to its end point, brought into voxel units
+// u = (p - origin) / size and clipped to the grid box [0, dims] (slab test), so scanners outside
+// the grid and end points beyond it are handled the same way. The walk is Amanatides and Woo's:
+// per axis the parameter t at which the segment crosses the next cell boundary, stepping the axis
+// with the smallest one (x before y before z at ties). It is bounded by construction: the start
+// cell (where the clipped segment enters) and the end cell (floor of the end point, or of the exit
+// point) are computed first, the walk takes exactly |dx| + |dy| + |dz| steps between them, and an
+// axis that has reached its end coordinate is not stepped again. Floating-point rounding can
+// therefore never make a walk miss its end voxel or run past it, which a walk that tests "has t
+// passed 1?" can (a beam ending exactly on a cell face). The cells before the end cell become
+// transparent; the end cell becomes hard when the end point lies inside the grid (a return), and
+// transparent when the segment was cut at the grid's boundary or is a miss carved to the maximum
+// range.
+//
+// Threads take chunks of beams (core/parallel.h). Writes are relaxed atomic byte operations:
+// "transparent" is a compare-and-swap from unknown (a plain load first, so the common case of an
+// already carved voxel is one read), "hard" is a store of the maximum value. Both commute with
+// each other, so any interleaving gives the same grid: the result is identical for every thread
+// count (the tests check bit equality).
+//
+// Cost: O(sum over beams of the voxels they cross), about range / voxel size * 1.5 steps per beam,
+// a few nanoseconds each; no memory beyond the grid (1 byte per voxel). OctoMap instead collects
+// each scan's free and occupied keys in hash sets and updates an octree with log-odds, which costs
+// a hash insertion per crossed cell (bench/bench_carving.cpp measures the two side by side).
+//
+// References: J. Amanatides and A. Woo, "A fast voxel traversal algorithm for ray tracing",
+// Eurographics 1987. B. Gorte, S. Zlatanova, F. Fadli, "Navigation in indoor voxel models", ISPRS
+// Annals IV-2/W5, 2019 (section 4). A. Hornung et al., "OctoMap: an efficient probabilistic 3D
+// mapping framework based on octrees", Autonomous Robots 34, 2013.
+
+#include <voxnav/carving/three_class_carver.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <voxnav/core/parallel.h>
+
+namespace voxnav {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Raises a voxel to transparent unless it is already transparent or hard.
+inline void markTransparent(std::uint8_t* cell) {
+  if (__atomic_load_n(cell, __ATOMIC_RELAXED) != kUnknown) return;
+  std::uint8_t expected = kUnknown;
+  __atomic_compare_exchange_n(cell, &expected, kTransparent, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+}
+
+/// Hard is the largest value: a plain store can never lower a voxel.
+inline void markHard(std::uint8_t* cell) { __atomic_store_n(cell, kCarvedHard, __ATOMIC_RELAXED); }
+
+/// The grid as seen by a walk: dims and strides.
+struct WalkGrid {
+  int n[3];
+  std::ptrdiff_t stride[3];
+  explicit WalkGrid(const GridGeometry& g)
+      : n{g.dims.x(), g.dims.y(), g.dims.z()},
+        stride{1, static_cast<std::ptrdiff_t>(g.dims.x()),
+               static_cast<std::ptrdiff_t>(g.dims.x()) * static_cast<std::ptrdiff_t>(g.dims.y())} {}
+};
+
+/// Walks the segment a -> b (voxel units) through the grid, calling cross(index) for every cell
+/// before the last one and last(index, endInside) for the last; returns the number of cells
+/// visited (0 when the segment misses the grid). endInside: b itself lies in the last cell.
+template <class Cross, class Last>
+std::size_t walkSegment(const WalkGrid& g, const double a[3], const double b[3], Cross&& cross, Last&& last) {
+  double d[3];
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    d[k] = b[k] - a[k];
+    if (d[k] == 0.0) {
+      if (!(a[k] >= 0.0 && a[k] < static_cast<double>(g.n[k]))) return 0;
+      continue;
+    }
+    double ta = (0.0 - a[k]) / d[k], tb = (static_cast<double>(g.n[k]) - a[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (!(t0 <= t1)) return 0;  // also false for NaN input
+  // The end cell: the one holding b when b lies in the grid (a return), else the exit cell.
+  bool endInside = t1 == 1.0;
+  for (int k = 0; k < 3 && endInside; ++k) endInside = b[k] >= 0.0 && std::floor(b[k]) < static_cast<double>(g.n[k]);
+  int c[3], e[3];
+  for (int k = 0; k < 3; ++k) {
+    c[k] = std::clamp(static_cast<int>(std::floor(a[k] + t0 * d[k])), 0, g.n[k] - 1);
+    e[k] = endInside ? static_cast<int>(std::floor(b[k]))
+                     : std::clamp(static_cast<int>(std::floor(a[k] + t1 * d[k])), 0, g.n[k] - 1);
+  }
+  double tMax[3], tDelta[3];
+  int step[3];
+  std::size_t steps = 0;
+  std::ptrdiff_t idx = 0;
+  for (int k = 0; k < 3; ++k) {
+    idx += static_cast<std::ptrdiff_t>(c[k]) * g.stride[k];
+    const int diff = e[k] - c[k];
+    step[k] = (diff > 0) - (diff < 0);
+    steps += static_cast<std::size_t>(std::abs(diff));
+    if (step[k] == 0) {
+      tMax[k] = kInf;
+      tDelta[k] = kInf;
+    } else if ((step[k] > 0) == (d[k] > 0.0) && d[k] != 0.0) {
+      const double boundary = static_cast<double>(step[k] > 0 ? c[k] + 1 : c[k]);
+      tMax[k] = (boundary - a[k]) / d[k];
+      tDelta[k] = static_cast<double>(step[k]) / d[k];
+    } else {
+      // Rounding put the end cell on the other side of a face the segment runs along: step at once.
+      tMax[k] = t0;
+      tDelta[k] = 0.0;
+    }
+  }
+  const std::ptrdiff_t move[3] = {step[0] * g.stride[0], step[1] * g.stride[1], step[2] * g.stride[2]};
+  int remaining[3] = {std::abs(e[0] - c[0]), std::abs(e[1] - c[1]), std::abs(e[2] - c[2])};
+  for (std::size_t s = 0; s < steps; ++s) {
+    cross(static_cast<std::size_t>(idx));
+    const int k = tMax[0] <= tMax[1] ? (tMax[0] <= tMax[2] ? 0 : 2) : (tMax[1] <= tMax[2] ? 1 : 2);
+    idx += move[k];
+    tMax[k] = --remaining[k] == 0 ? kInf : tMax[k] + tDelta[k];
+  }
+  last(static_cast<std::size_t>(idx), endInside);
+  return steps + 1;
+}
+
+void toVoxelUnits(const GridGeometry& g, const Eigen::Vector3d& p, double out[3]) {
+  const double inv = 1.0 / g.voxelSize;
+  for (int k = 0; k < 3; ++k) out[k] = (p[k] - g.origin[k]) * inv;
+}
+
+/// A return lies on the surface that reflected it, often exactly on a voxel face (a floor at a
+/// multiple of the voxel size). The solid is behind the surface along the beam, so the end point is
+/// moved 1/1000 of a voxel further along the beam: a return on a face then lands in the voxel behind
+/// the face, not in the empty one in front of it.
+inline void nudgeIntoSurface(const double a[3], double b[3]) {
+  constexpr double kNudge = 1e-3;  // voxels
+  const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(len > 0.0)) return;
+  for (int k = 0; k < 3; ++k) b[k] += d[k] / len * kNudge;
+}
+
+}  // namespace
+
+ClassCounts countClasses(const VoxelModel& carved) {
+  ClassCounts c;
+  std::size_t n[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < carved.size(); ++i) {
+    const std::uint8_t v = carved[i];
+    if (v <= kCarvedHard) ++n[v];
+  }
+  c.unknown = n[kUnknown];
+  c.transparent = n[kTransparent];
+  c.hard = n[kCarvedHard];
+  return c;
+}
+
+void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
+               CarvingStats& stats) {
+  if (carved.empty()) throw std::invalid_argument("carveScan: the carved model is empty");
+  if (policy == MissPolicy::CarveToMaxRange && !scan.misses.empty() && !(maxRange > 0.0)) {
+    throw std::invalid_argument("carveScan: scan '" + scan.name +
+                                "' has beams without a return to carve but no maximum range");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const GridGeometry& geom = carved.geometry();
+  const WalkGrid g(geom);
+  std::uint8_t* data = carved.data();
+  double origin[3];
+  toVoxelUnits(geom, scan.pose.position, origin);
+  std::atomic<std::size_t> outside{0}, visited{0};
+  constexpr std::size_t kChunk = 4096;
+
+  detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    std::size_t localOutside = 0, localVisited = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      double b[3];
+      toVoxelUnits(geom, scan.points[i].cast<double>(), b);
+      nudgeIntoSurface(origin, b);
+      bool hit = false;
+      localVisited += walkSegment(
+          g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); },
+          [&](std::size_t idx, bool endInside) {
+            if (endInside) {
+              markHard(data + idx);
+              hit = true;
+            } else {
+              markTransparent(data + idx);
+            }
+          });
+      localOutside += hit ? 0 : 1;
+    }
+    outside.fetch_add(localOutside, std::memory_order_relaxed);
+    visited.fetch_add(localVisited, std::memory_order_relaxed);
+  });
+
+  std::size_t carvedMisses = 0;
+  if (policy == MissPolicy::CarveToMaxRange) {
+    const double reach = maxRange / geom.voxelSize;
+    detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+      std::size_t localVisited = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const Eigen::Vector3f& dir = scan.misses[i];
+        const double b[3] = {origin[0] + reach * dir.x(), origin[1] + reach * dir.y(), origin[2] + reach * dir.z()};
+        localVisited += walkSegment(
+            g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); },
+            [&](std::size_t idx, bool) { markTransparent(data + idx); });
+      }
+      visited.fetch_add(localVisited, std::memory_order_relaxed);
+    });
+    carvedMisses = scan.misses.size();
+  }
+
+  stats.scans += 1;
+  stats.returns += scan.points.size();
+  stats.returnsOutside += outside.load();
+  stats.misses += scan.misses.size();
+  stats.missesCarved += carvedMisses;
+  stats.voxelSteps += visited.load();
+  stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<Eigen::Vector3i> segmentVoxels(const GridGeometry& geometry, const Eigen::Vector3d& from,
+                                           const Eigen::Vector3d& to) {
+  std::vector<Eigen::Vector3i> out;
+  if (geometry.empty()) return out;
+  const WalkGrid g(geometry);
+  double a[3], b[3];
+  toVoxelUnits(geometry, from, a);
+  toVoxelUnits(geometry, to, b);
+  auto push = [&](std::size_t idx) { out.push_back(geometry.coords(idx)); };
+  walkSegment(g, a, b, push, [&](std::size_t idx, bool) { push(idx); });
+  return out;
+}
+
+void ThreeClassCarver::fail(const std::string& message) const {
+  throw std::logic_error(std::string(className()) + ": " + message);
+}
+
+void ThreeClassCarver::badParameter(const std::string& message) const {
+  throw std::invalid_argument(std::string(className()) + ": " + message);
+}
+
+void ThreeClassCarver::setGeometry(const GridGeometry& geometry) {
+  geometry.validate(className());
+  if (geometry.empty()) badParameter("setGeometry: the grid has no voxels");
+  geometry_ = geometry;
+  haveGeometry_ = true;
+}
+
+void ThreeClassCarver::setVoxelSize(double voxelSize, int padding) {
+  if (!(voxelSize > 0.0) || !std::isfinite(voxelSize)) badParameter("setVoxelSize: the voxel size must be > 0 m");
+  if (padding < 0) badParameter("setVoxelSize: the padding must be >= 0 voxels");
+  voxelSize_ = voxelSize;
+  padding_ = padding;
+}
+
+void ThreeClassCarver::setInputCloud(ScanCloudConstPtr scan) {
+  if (!scan) badParameter("setInputCloud: null scan");
+  scans_.assign(1, std::move(scan));
+}
+
+void ThreeClassCarver::setInputClouds(std::vector<ScanCloudConstPtr> scans) {
+  for (const auto& s : scans) {
+    if (!s) badParameter("setInputClouds: null scan");
+  }
+  scans_ = std::move(scans);
+}
+
+void ThreeClassCarver::setMissPolicy(MissPolicy policy, double maxRange) {
+  if (maxRange < 0.0 || !std::isfinite(maxRange)) badParameter("setMissPolicy: the maximum range must be >= 0 m");
+  missPolicy_ = policy;
+  maxRange_ = maxRange;
+}
+
+GridGeometry ThreeClassCarver::resolveGeometry() const {
+  if (haveGeometry_) return geometry_;
+  if (!(voxelSize_ > 0.0)) fail("no geometry; call setGeometry() or setVoxelSize() first");
+  PointSet all;
+  std::size_t n = 0;
+  for (const auto& s : scans_) n += s->points.size() + 1;
+  all.reserve(n);
+  for (const auto& s : scans_) {
+    all.insert(all.end(), s->points.begin(), s->points.end());
+    all.push_back(s->origin());
+  }
+  if (all.empty()) fail("no scans to take the grid's bounds from");
+  return boundingGeometry(all, voxelSize_, padding_);
+}
+
+void ThreeClassCarver::compute(CarvedModel& out) const {
+  if (scans_.empty()) fail("no input; call setInputCloud() or setInputClouds() first");
+  for (const auto& s : scans_) {
+    const double range = maxRange_ > 0.0 ? maxRange_ : s->maxRange;
+    if (missPolicy_ == MissPolicy::CarveToMaxRange && !s->misses.empty() && !(range > 0.0)) {
+      badParameter("scan '" + s->name +
+                   "' has beams without a return and no maximum range: give one with setMissPolicy()");
+    }
+  }
+  if (out.model.empty()) {
+    out.model = VoxelModel(resolveGeometry(), kUnknown);
+  } else if (haveGeometry_ && !(out.model.geometry() == geometry_)) {
+    badParameter("compute: the model to add to has the grid " + out.model.geometry().describe() +
+                 ", not the one set: " + geometry_.describe());
+  }
+  for (const auto& s : scans_) {
+    const double range = maxRange_ > 0.0 ? maxRange_ : s->maxRange;
+    carveScan(*s, out.model, missPolicy_, range, threads_, out.stats);
+  }
+}
+
+}  // namespace voxnav
