@@ -40,3 +40,15 @@ target_compile_definitions(bench_distance PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_S
 voxnav_add_bench(bench_scan NO_MAIN SOURCES bench_scan.cpp DEPS voxnav::scan voxnav::builders)
 target_link_libraries(bench_scan PRIVATE embree)
 target_compile_definitions(bench_scan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Carving: ThreeClassCarver against OctoMap (Debian's liboctomap-dev, a benchmark-only peer) on the
+# apartment's seven simulated scans.
+find_package(octomap QUIET)
+if(octomap_FOUND)
+  voxnav_add_bench(bench_carving NO_MAIN SOURCES bench_carving.cpp
+    DEPS voxnav::carving voxnav::scan voxnav::builders voxnav::io)
+  target_include_directories(bench_carving SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(bench_carving PRIVATE ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(bench_carving PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "OctoMap (liboctomap-dev) not found: bench_carving is not built")
+endif()

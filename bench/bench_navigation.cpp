@@ -47,6 +47,7 @@
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>
 
+#include "bench_memory.h"
 #include "direct_kernel.h"
 #include "recast_walkable.h"
 
@@ -203,56 +204,14 @@ voxnav::bench::RecastWalkableParams recastParams(const VoxelModel& m) {
 // ---------------------------------------------------------------------------------------------
 // Memory
 
-/// Resets VmHWM to the current RSS (Linux >= 4.0). False when the kernel refuses.
-bool resetPeakResident() {
-  std::ofstream f("/proc/self/clear_refs");
-  f << "5";
-  f.flush();
-  return static_cast<bool>(f);
-}
-
-std::size_t residentBytes() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;
-  }
-  return 0;
-}
-
-/// Runs `fn` in a forked child (fresh peak RSS, nothing cached), waits for it, and fails the
-/// program when the child failed.
-void inChild(const std::function<void()>& fn) {
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    std::perror("fork");
-    std::exit(EXIT_FAILURE);
-  }
-  if (pid == 0) {
-    int rc = 0;
-    try {
-      fn();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "bench_navigation: %s\n", e.what());
-      rc = 1;
-    }
-    std::fflush(stdout);
-    std::fflush(stderr);
-    _exit(rc);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "bench_navigation: a memory measurement child failed\n");
-    std::exit(EXIT_FAILURE);
-  }
-}
+using voxnav::bench::inChild;
+using voxnav::bench::residentBytes;
+using voxnav::bench::resetPeakResident;
 
 /// One line of the memory table: input resident, then the peak during `step`.
 void measurePeak(const char* name, const std::function<VoxelModel()>& build,
                  const std::function<std::string(const ModelPtr&)>& step) {
-  inChild([&] {
+  inChild("bench_navigation", [&] {
     const ModelPtr model = std::make_shared<const VoxelModel>(build());
     const double voxels = static_cast<double>(model->geometry().voxelCount());
     const std::size_t before = residentBytes();
@@ -350,7 +309,7 @@ void memoryReport() {
   measurePeak("office findFloorCandidates", buildOffice, candidatesOnly);
   measurePeak("office Recast (mesh + walkable)", buildOffice, recastWalkable);
   // The storeys of the office, for the record.
-  inChild([] {
+  inChild("bench_navigation", [] {
     const ModelPtr model = std::make_shared<const VoxelModel>(buildOffice());
     voxnav::NavigableSpace nav;
     nav.setInputGrid(model);

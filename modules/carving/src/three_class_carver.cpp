@@ -25,6 +25,13 @@
 // each other, so any interleaving gives the same grid: the result is identical for every thread
 // count (the tests check bit equality).
 //
+// The step itself is written without data-dependent branches on which axis steps (the choice
+// flips unpredictably; writing it as selects halved the time per step on this machine, even
+// though GCC keeps a few well-predicted branches). Tried and measured slower here: t as 64-bit
+// fixed point (integer compares instead of floating-point ones: 18 % slower), and four walks
+// interleaved per thread to overlap their dependency chains (3x slower: the lanes' state spills to
+// the stack and the per-lane "done?" tests mispredict).
+//
 // Cost: O(sum over beams of the voxels they cross), about range / voxel size * 1.5 steps per beam,
 // a few nanoseconds each; no memory beyond the grid (1 byte per voxel). OctoMap instead collects
 // each scan's free and occupied keys in hash sets and updates an octree with log-odds, which costs
@@ -73,17 +80,26 @@ struct WalkGrid {
                static_cast<std::ptrdiff_t>(g.dims.x()) * static_cast<std::ptrdiff_t>(g.dims.y())} {}
 };
 
-/// Walks the segment a -> b (voxel units) through the grid, calling cross(index) for every cell
-/// before the last one and last(index, endInside) for the last; returns the number of cells
-/// visited (0 when the segment misses the grid). endInside: b itself lies in the last cell.
-template <class Cross, class Last>
-std::size_t walkSegment(const WalkGrid& g, const double a[3], const double b[3], Cross&& cross, Last&& last) {
+/// The state of one walk: the current cell (linear index), the parameters of the next boundary
+/// crossing per axis, the steps left per axis and in all.
+struct Walk {
+  std::ptrdiff_t idx = 0;
+  double tx = 0, ty = 0, tz = 0;     // t of the next crossing per axis (infinity: axis done)
+  double dtx = 0, dty = 0, dtz = 0;  // t between crossings
+  std::ptrdiff_t mx = 0, my = 0, mz = 0;  // index change of a step per axis
+  int rx = 0, ry = 0, rz = 0;        // steps left per axis
+  std::size_t steps = 0;             // steps left in all
+  bool endInside = false;            // the segment's end lies in the last cell
+};
+
+/// Sets up the walk of segment a -> b (voxel units) through the grid; false when it misses the grid.
+inline bool startWalk(const WalkGrid& g, const double a[3], const double b[3], Walk& w) {
   double d[3];
   double t0 = 0.0, t1 = 1.0;
   for (int k = 0; k < 3; ++k) {
     d[k] = b[k] - a[k];
     if (d[k] == 0.0) {
-      if (!(a[k] >= 0.0 && a[k] < static_cast<double>(g.n[k]))) return 0;
+      if (!(a[k] >= 0.0 && a[k] < static_cast<double>(g.n[k]))) return false;
       continue;
     }
     double ta = (0.0 - a[k]) / d[k], tb = (static_cast<double>(g.n[k]) - a[k]) / d[k];
@@ -91,48 +107,77 @@ std::size_t walkSegment(const WalkGrid& g, const double a[3], const double b[3],
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
-  if (!(t0 <= t1)) return 0;  // also false for NaN input
+  if (!(t0 <= t1)) return false;  // also false for NaN input
   // The end cell: the one holding b when b lies in the grid (a return), else the exit cell.
   bool endInside = t1 == 1.0;
   for (int k = 0; k < 3 && endInside; ++k) endInside = b[k] >= 0.0 && std::floor(b[k]) < static_cast<double>(g.n[k]);
-  int c[3], e[3];
-  for (int k = 0; k < 3; ++k) {
-    c[k] = std::clamp(static_cast<int>(std::floor(a[k] + t0 * d[k])), 0, g.n[k] - 1);
-    e[k] = endInside ? static_cast<int>(std::floor(b[k]))
-                     : std::clamp(static_cast<int>(std::floor(a[k] + t1 * d[k])), 0, g.n[k] - 1);
-  }
   double tMax[3], tDelta[3];
-  int step[3];
-  std::size_t steps = 0;
-  std::ptrdiff_t idx = 0;
+  int rem[3];
+  std::ptrdiff_t move[3];
+  w.idx = 0;
+  w.steps = 0;
   for (int k = 0; k < 3; ++k) {
-    idx += static_cast<std::ptrdiff_t>(c[k]) * g.stride[k];
-    const int diff = e[k] - c[k];
-    step[k] = (diff > 0) - (diff < 0);
-    steps += static_cast<std::size_t>(std::abs(diff));
-    if (step[k] == 0) {
+    const int c = std::clamp(static_cast<int>(std::floor(a[k] + t0 * d[k])), 0, g.n[k] - 1);
+    const int e = endInside ? static_cast<int>(std::floor(b[k]))
+                            : std::clamp(static_cast<int>(std::floor(a[k] + t1 * d[k])), 0, g.n[k] - 1);
+    w.idx += static_cast<std::ptrdiff_t>(c) * g.stride[k];
+    const int diff = e - c;
+    const int step = (diff > 0) - (diff < 0);
+    rem[k] = std::abs(diff);
+    move[k] = step * g.stride[k];
+    w.steps += static_cast<std::size_t>(rem[k]);
+    if (step == 0) {
       tMax[k] = kInf;
-      tDelta[k] = kInf;
-    } else if ((step[k] > 0) == (d[k] > 0.0) && d[k] != 0.0) {
-      const double boundary = static_cast<double>(step[k] > 0 ? c[k] + 1 : c[k]);
+      tDelta[k] = 0.0;
+    } else if ((step > 0) == (d[k] > 0.0) && d[k] != 0.0) {
+      const double boundary = static_cast<double>(step > 0 ? c + 1 : c);
       tMax[k] = (boundary - a[k]) / d[k];
-      tDelta[k] = static_cast<double>(step[k]) / d[k];
+      tDelta[k] = static_cast<double>(step) / d[k];
     } else {
       // Rounding put the end cell on the other side of a face the segment runs along: step at once.
       tMax[k] = t0;
       tDelta[k] = 0.0;
     }
   }
-  const std::ptrdiff_t move[3] = {step[0] * g.stride[0], step[1] * g.stride[1], step[2] * g.stride[2]};
-  int remaining[3] = {std::abs(e[0] - c[0]), std::abs(e[1] - c[1]), std::abs(e[2] - c[2])};
-  for (std::size_t s = 0; s < steps; ++s) {
-    cross(static_cast<std::size_t>(idx));
-    const int k = tMax[0] <= tMax[1] ? (tMax[0] <= tMax[2] ? 0 : 2) : (tMax[1] <= tMax[2] ? 1 : 2);
-    idx += move[k];
-    tMax[k] = --remaining[k] == 0 ? kInf : tMax[k] + tDelta[k];
+  w.tx = tMax[0]; w.ty = tMax[1]; w.tz = tMax[2];
+  w.dtx = tDelta[0]; w.dty = tDelta[1]; w.dtz = tDelta[2];
+  w.mx = move[0]; w.my = move[1]; w.mz = move[2];
+  w.rx = rem[0]; w.ry = rem[1]; w.rz = rem[2];
+  w.endInside = endInside;
+  return true;
+}
+
+/// One step of a walk (precondition: w.steps > 0). Branch-free: which axis steps depends on the
+/// data and would be mispredicted about every other step, costing more than the rest of the step.
+/// Each axis's update is selected arithmetically; an axis whose end is reached gets t = infinity.
+inline void stepWalk(Walk& w) {
+  const bool sx = w.tx <= w.ty && w.tx <= w.tz;
+  const bool sy = !sx && w.ty <= w.tz;
+  const bool sz = !sx && !sy;
+  w.idx += (sx ? w.mx : 0) + (sy ? w.my : 0) + (sz ? w.mz : 0);
+  w.rx -= sx;
+  w.ry -= sy;
+  w.rz -= sz;
+  w.tx = w.rx == 0 ? kInf : w.tx + (sx ? w.dtx : 0.0);
+  w.ty = w.ry == 0 ? kInf : w.ty + (sy ? w.dty : 0.0);
+  w.tz = w.rz == 0 ? kInf : w.tz + (sz ? w.dtz : 0.0);
+  --w.steps;
+}
+
+/// Walks the segment a -> b (voxel units) through the grid, calling cross(index) for every cell
+/// before the last one and last(index, endInside) for the last; returns the number of cells
+/// visited (0 when the segment misses the grid). endInside: b itself lies in the last cell.
+template <class Cross, class Last>
+std::size_t walkSegment(const WalkGrid& g, const double a[3], const double b[3], Cross&& cross, Last&& last) {
+  Walk w;
+  if (!startWalk(g, a, b, w)) return 0;
+  const std::size_t visited = w.steps + 1;
+  while (w.steps > 0) {
+    cross(static_cast<std::size_t>(w.idx));
+    stepWalk(w);
   }
-  last(static_cast<std::size_t>(idx), endInside);
-  return steps + 1;
+  last(static_cast<std::size_t>(w.idx), w.endInside);
+  return visited;
 }
 
 void toVoxelUnits(const GridGeometry& g, const Eigen::Vector3d& p, double out[3]) {

@@ -1,0 +1,234 @@
+/// \file bench_carving.cpp
+/// \brief Three-class carving of the apartment's seven simulated scans, side by side with OctoMap.
+///
+/// Input: the apartment (datasets/apartment/apartment.boxes, 5 cm), scanned from its seven stations
+/// (datasets/apartment/stations.csv) with the demo scanner (720 x 301 beams, 0.3-30 m) through a
+/// VoxelScene, so every beam ends on a voxel face. The same returns and scanner positions go to
+///  - voxnav::ThreeClassCarver (a dense grid, misses ignored), on 1 and 2 threads, and
+///  - octomap::OcTree(0.05)::insertPointCloud(cloud, origin) (OctoMap 1.9.7 from Debian's
+///    liboctomap-dev, its defaults: no maximum range, no lazy evaluation, no discretization),
+///    single-threaded as Debian builds it (no OpenMP).
+/// Each benchmark carves all seven scans into a fresh grid / tree; the counter "beams/s" is beams
+/// per wall-clock second.
+///
+/// Before the benchmarks the program prints a report (skip it with --no-report, or run only it
+/// with --report-only):
+///  1. the agreement of the two classifications on one scan (station `ground_hall`): over the
+///     voxels either of them touched (ours transparent or hard; OctoMap's known leaves, expanded to
+///     5 cm), the share where both say the same (free = transparent, occupied = hard); for one scan
+///     OctoMap's update also prefers occupied, so the two rules are the same and what differs is the
+///     ray traversal (OctoMap leaves the end cell out of the free walk and walks in float);
+///  2. peak memory of each carving of the seven scans, each in a forked child (bench_memory.h).
+
+#include <benchmark/benchmark.h>
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <voxnav/builders/box_script.h>
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/core/memory.h>
+#include <voxnav/io/stations.h>
+#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/scan/voxel_scene.h>
+
+#include "bench_memory.h"
+
+namespace {
+
+using voxnav::CarvedModel;
+using voxnav::ScanCloud;
+using voxnav::ScanCloudConstPtr;
+
+struct Input {
+  std::shared_ptr<const voxnav::VoxelModel> model;
+  std::vector<ScanCloudConstPtr> scans;
+  std::size_t beams = 0, returns = 0;
+};
+
+const Input& input() {
+  static const Input in = [] {
+    Input r;
+    const std::string dir = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/";
+    r.model = std::make_shared<const voxnav::VoxelModel>(
+        voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(dir + "apartment.boxes")));
+    voxnav::ScanSimulator sim;
+    sim.setScene(std::make_shared<voxnav::VoxelScene>(r.model, voxnav::ClassScheme::Model));
+    sim.setScanner(voxnav::ScannerModel::demo());
+    for (const voxnav::Station& st : voxnav::io::readStations(dir + "stations.csv")) {
+      voxnav::ScanResult res;
+      sim.simulate(st, res);
+      auto cloud = std::make_shared<ScanCloud>(voxnav::scanCloudFrom(res));
+      r.beams += cloud->beams();
+      r.returns += cloud->points.size();
+      r.scans.push_back(std::move(cloud));
+    }
+    return r;
+  }();
+  return in;
+}
+
+CarvedModel carveAll(const Input& in, int threads, std::size_t count) {
+  voxnav::ThreeClassCarver carver;
+  carver.setGeometry(in.model->geometry());
+  carver.setThreads(threads);
+  carver.setInputClouds(std::vector<ScanCloudConstPtr>(in.scans.begin(), in.scans.begin() + static_cast<long>(count)));
+  CarvedModel out;
+  carver.compute(out);
+  return out;
+}
+
+std::unique_ptr<octomap::OcTree> octomapAll(const Input& in, std::size_t count) {
+  auto tree = std::make_unique<octomap::OcTree>(in.model->geometry().voxelSize);
+  for (std::size_t s = 0; s < count; ++s) {
+    octomap::Pointcloud cloud;
+    cloud.reserve(in.scans[s]->points.size());
+    for (const Eigen::Vector3f& p : in.scans[s]->points) cloud.push_back(p.x(), p.y(), p.z());
+    const Eigen::Vector3f o = in.scans[s]->origin();
+    tree->insertPointCloud(cloud, octomap::point3d(o.x(), o.y(), o.z()));
+  }
+  return tree;
+}
+
+void BM_CarveSevenScans(benchmark::State& state) {
+  const Input& in = input();
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    CarvedModel c = carveAll(in, threads, in.scans.size());
+    benchmark::DoNotOptimize(c.model.data());
+  }
+  state.counters["beams/s"] =
+      benchmark::Counter(static_cast<double>(in.returns) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CarveSevenScans)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_OctoMapSevenScans(benchmark::State& state) {
+  const Input& in = input();
+  for (auto _ : state) {
+    auto tree = octomapAll(in, in.scans.size());
+    benchmark::DoNotOptimize(tree.get());
+  }
+  state.counters["beams/s"] =
+      benchmark::Counter(static_cast<double>(in.returns) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OctoMapSevenScans)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+
+/// The agreement report of the file comment, on scan `index`.
+void agreementReport(const Input& in, std::size_t index) {
+  CarvedModel ours;
+  {
+    voxnav::ThreeClassCarver carver;
+    carver.setGeometry(in.model->geometry());
+    carver.setInputCloud(in.scans[index]);
+    carver.compute(ours);
+  }
+  Input one;
+  one.model = in.model;
+  one.scans = {in.scans[index]};
+  const auto tree = octomapAll(one, 1);
+  const voxnav::GridGeometry& g = in.model->geometry();
+  // OctoMap's class per voxel of our grid: 0 untouched, 1 free, 2 occupied.
+  voxnav::VoxelModel octo(g, 0);
+  std::size_t outsideGrid = 0;
+  const double s = g.voxelSize;
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+    const std::uint8_t cls = tree->isNodeOccupied(*it) ? 2 : 1;
+    const double size = it.getSize();
+    const int n = static_cast<int>(std::lround(size / s));
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3d lo(c.x() - size / 2 + s / 2, c.y() - size / 2 + s / 2, c.z() - size / 2 + s / 2);
+    for (int dz = 0; dz < n; ++dz)
+      for (int dy = 0; dy < n; ++dy)
+        for (int dx = 0; dx < n; ++dx) {
+          const Eigen::Vector3i v = g.voxelOf(lo + Eigen::Vector3d(dx, dy, dz) * s);
+          if (g.contains(v)) octo.at(v) = cls; else ++outsideGrid;
+        }
+  }
+  std::size_t either = 0, same = 0, bothHard = 0, oursOnly = 0, octoOnly = 0, hardVsFree = 0, freeVsHard = 0;
+  for (std::size_t i = 0; i < octo.size(); ++i) {
+    const std::uint8_t a = ours.model[i], b = octo[i];
+    if (a == voxnav::kUnknown && b == 0) continue;
+    ++either;
+    if (a == b) {
+      ++same;
+      bothHard += a == voxnav::kCarvedHard ? 1 : 0;
+    } else if (b == 0) {
+      ++oursOnly;
+    } else if (a == voxnav::kUnknown) {
+      ++octoOnly;
+    } else if (a == voxnav::kCarvedHard) {
+      ++hardVsFree;
+    } else {
+      ++freeVsHard;
+    }
+  }
+  std::printf("Agreement on one scan (%s, %zu returns): %zu voxels touched by either, %.2f %% the same class\n",
+              in.scans[index]->name.c_str(), in.scans[index]->points.size(), either,
+              100.0 * static_cast<double>(same) / static_cast<double>(either));
+  std::printf("  both hard/occupied %zu; ours only %zu; OctoMap only %zu; ours hard, OctoMap free %zu; ours "
+              "transparent, OctoMap occupied %zu; OctoMap voxels outside the grid %zu\n",
+              bothHard, oursOnly, octoOnly, hardVsFree, freeVsHard, outsideGrid);
+}
+
+void memoryReport(const Input& in) {
+  std::printf("Peak memory, carving all %zu scans (%zu returns; each line a forked child):\n", in.scans.size(), in.returns);
+  using voxnav::bench::inChild;
+  inChild("bench_carving", [&] {
+    const std::size_t before = voxnav::bench::residentBytes();
+    const bool reset = voxnav::bench::resetPeakResident();
+    const auto t0 = std::chrono::steady_clock::now();
+    const CarvedModel c = carveAll(in, 2, in.scans.size());
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  voxnav ThreeClassCarver (2 threads): resident before %.1f MB, peak %.1f MB (+%.1f MB)%s, %.3f s\n",
+                static_cast<double>(before) / 1048576.0, static_cast<double>(voxnav::peakResidentBytes()) / 1048576.0,
+                (static_cast<double>(voxnav::peakResidentBytes()) - static_cast<double>(before)) / 1048576.0,
+                reset ? "" : " [peak not reset]", sec);
+  });
+  inChild("bench_carving", [&] {
+    const std::size_t before = voxnav::bench::residentBytes();
+    const bool reset = voxnav::bench::resetPeakResident();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto tree = octomapAll(in, in.scans.size());
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("  OctoMap OcTree::insertPointCloud: resident before %.1f MB, peak %.1f MB (+%.1f MB)%s, %.3f s, "
+                "tree %.1f MB (memoryUsage), %zu leaves\n",
+                static_cast<double>(before) / 1048576.0, static_cast<double>(voxnav::peakResidentBytes()) / 1048576.0,
+                (static_cast<double>(voxnav::peakResidentBytes()) - static_cast<double>(before)) / 1048576.0,
+                reset ? "" : " [peak not reset]", sec, static_cast<double>(tree->memoryUsage()) / 1048576.0,
+                tree->getNumLeafNodes());
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool report = true, benchmarks = true;
+  std::vector<char*> rest = {argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--no-report") == 0) report = false;
+    else if (std::strcmp(argv[i], "--report-only") == 0) benchmarks = false;
+    else rest.push_back(argv[i]);
+  }
+  const Input& in = input();
+  const CarvedModel probe = carveAll(in, 2, in.scans.size());
+  std::printf("apartment %s; %zu scans, %zu beams, %zu returns; %zu voxel visits (%.1f per return)\n",
+              in.model->geometry().describe().c_str(), in.scans.size(), in.beams, in.returns,
+              probe.stats.voxelSteps, static_cast<double>(probe.stats.voxelSteps) / static_cast<double>(in.returns));
+  if (report) {
+    agreementReport(in, 1);
+    memoryReport(in);
+  }
+  if (!benchmarks) return 0;
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
