@@ -16,6 +16,8 @@ endfunction()
 voxnav_add_bench(bench_nrrd SOURCES bench_nrrd.cpp DEPS voxnav::io)
 voxnav_add_bench(bench_build SOURCES bench_build.cpp DEPS voxnav::builders)
 target_compile_definitions(bench_build PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+voxnav_add_bench(bench_floorplan SOURCES bench_floorplan.cpp DEPS voxnav::builders)
+target_compile_definitions(bench_floorplan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 voxnav_add_bench(bench_render SOURCES bench_render.cpp DEPS voxnav::builders voxnav::render)
 target_compile_definitions(bench_render PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -52,3 +54,7 @@ if(octomap_FOUND)
 else()
   message(STATUS "OctoMap (liboctomap-dev) not found: bench_carving is not built")
 endif()
+# The office navigation (datasets/office/ plans, 68.6 M voxels), both variants, step by step, with
+# peak memory (bench_office.cpp has its own main for --report-only / --no-report).
+voxnav_add_bench(bench_office NO_MAIN SOURCES bench_office.cpp DEPS voxnav::builders voxnav::navigation voxnav_office_dataset)
+target_compile_definitions(bench_office PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

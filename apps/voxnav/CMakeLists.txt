@@ -1,5 +1,8 @@
 # The `voxnav` command-line program: one source file per command.
 
+# The office's floor plans are drawn by a program (voxnav_office_dataset), which the demo calls.
+add_subdirectory(${PROJECT_SOURCE_DIR}/datasets/office ${CMAKE_CURRENT_BINARY_DIR}/office_dataset)
+
 # The dataset files (the box script, the scanner stations) are compiled in, so `voxnav demo` needs no
 # files beside the program.
 set(VOXNAV_EMBEDDED_FILES apartment/apartment.boxes apartment/stations.csv)
@@ -21,14 +24,20 @@ add_executable(voxnav
   cli.cpp
   cmd_build.cpp
   cmd_demo.cpp
+  demo_office.cpp
+  cmd_floorplan.cpp
   cmd_info.cpp
   cmd_navigate.cpp
   navigation_job.cpp
   cmd_render.cpp
   cmd_simulate.cpp
+  cmd_register.cpp
+  cmd_carve.cpp
+  carving_job.cpp
+  demo_carving.cpp
   render_inputs.cpp
   ${embedded_cpp})
 target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE
-  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::scan
+  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::scan voxnav::registration voxnav::carving voxnav_office_dataset
   CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)

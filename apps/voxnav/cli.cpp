@@ -1,7 +1,10 @@
 #include "cli.h"
 
+#include <voxnav/io/atomic_file.h>
+
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -31,6 +34,25 @@ Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
     throw std::invalid_argument(option + " expects X,Y,Z in metres (e.g. 1.5,2,0.1), got '" + text + "'");
   }
   return v;
+}
+
+std::string formatted(const char* format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  return buf;
+}
+
+void MarkdownReport::line(const std::string& s) {
+  text_ += s;
+  text_ += '\n';
+}
+
+void MarkdownReport::write(const std::string& path) const {
+  io::writeAtomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    out << text_;
+    if (!out) throw std::runtime_error("cannot write " + path);
+  });
 }
 
 void ensureDirectory(const std::string& dir) {

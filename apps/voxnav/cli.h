@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <voxnav/core/errors.h>
 #include <voxnav/scan/scan_simulator.h>
 
 namespace voxnav::cli {
@@ -23,6 +24,8 @@ struct Context {
   bool quiet = false;            ///< no progress, no human summary
   std::string maxMemory;         ///< --max-memory, e.g. "8G"; empty: 75% of physical memory
   nlohmann::json summary = nlohmann::json::object();
+  /// The exit code of a command that completed but did not fully succeed (register: NotConverged).
+  ExitCode exitCode = ExitCode::Success;
 
   /// Prints a line for people on stderr (unless --quiet or --json).
   void say(const std::string& line) const;
@@ -53,6 +56,22 @@ Command addInfoCommand(CLI::App& app);
 Command addDemoCommand(CLI::App& app);
 Command addNavigateCommand(CLI::App& app);
 Command addSimulateCommand(CLI::App& app);
+Command addFloorplanCommand(CLI::App& app);
+Command addRegisterCommand(CLI::App& app);
+Command addCarveCommand(CLI::App& app);
+
+/// printf-formats one number: formatted("%.2f", 3.14159) == "3.14".
+[[nodiscard]] std::string formatted(const char* format, double value);
+
+/// The lines of a Markdown report (report.md), written atomically at the end.
+class MarkdownReport {
+ public:
+  void line(const std::string& s = "");
+  void write(const std::string& path) const;
+
+ private:
+  std::string text_;
+};
 
 /// "X,Y,Z" in metres -> vector; throws std::invalid_argument naming the option.
 [[nodiscard]] Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);

@@ -8,7 +8,9 @@
 #include <map>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/io/e57.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/scan_file.h>
 
 #include "cli.h"
 
@@ -35,7 +37,77 @@ nlohmann::json histogram(const DenseGrid<T>& g) {
   return j;
 }
 
+/// A scan file (.pcd, .ply, .3d, .ptx, .e57): its format, scans, points, misses and poses.
+void runScanInfo(Context& ctx, const std::string& path, io::ScanFormat format) {
+  std::vector<io::E57ScanInfo> e57;
+  const std::vector<ScanCloud> scans = format == io::ScanFormat::E57 ? io::readE57(path, &e57) : io::readScans(path);
+  ctx.summary["file"] = path;
+  ctx.summary["format"] = io::scanFormatName(format);
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const ScanCloud& s = scans[i];
+    const Eigen::Quaterniond q = s.pose.orientation.normalized();
+    nlohmann::json j = {{"name", s.name},
+                        {"points", s.points.size()},
+                        {"misses", s.misses.size()},
+                        {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}},
+                        {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                        {"max_range", s.maxRange}};
+    if (!s.points.empty()) {
+      Eigen::AlignedBox3f box;
+      for (const auto& p : s.points) box.extend(p);
+      j["bounds_min"] = {box.min().x(), box.min().y(), box.min().z()};
+      j["bounds_max"] = {box.max().x(), box.max().y(), box.max().z()};
+    }
+    if (i < e57.size()) {
+      j["fields"] = e57[i].fields;
+      j["records"] = e57[i].records;
+      j["invalid_records"] = e57[i].invalid;
+      j["has_pose"] = e57[i].hasPose;
+    }
+    list.push_back(j);
+  }
+  ctx.summary["scans"] = list;
+  if (ctx.json || ctx.quiet) return;
+  std::printf("%s\n  %s, %zu scan%s\n", path.c_str(), io::scanFormatName(format), scans.size(),
+              scans.size() == 1 ? "" : "s");
+  for (const auto& j : list) {
+    const auto& t = j["position"];
+    const auto& q = j["orientation_wxyz"];
+    std::printf("  %s: %zu points, %zu misses, pose at (%.3f, %.3f, %.3f) m, rotation (w x y z) "
+                "(%.4f, %.4f, %.4f, %.4f)\n",
+                j["name"].get<std::string>().c_str(), j["points"].get<std::size_t>(), j["misses"].get<std::size_t>(),
+                t[0].get<double>(), t[1].get<double>(), t[2].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                q[2].get<double>(), q[3].get<double>());
+    if (j.contains("bounds_min")) {
+      const auto& lo = j["bounds_min"];
+      const auto& hi = j["bounds_max"];
+      std::printf("    bounds (%.3f, %.3f, %.3f) .. (%.3f, %.3f, %.3f) m\n", lo[0].get<double>(), lo[1].get<double>(),
+                  lo[2].get<double>(), hi[0].get<double>(), hi[1].get<double>(), hi[2].get<double>());
+    }
+    if (j.contains("fields")) {
+      std::string fields;
+      for (const auto& f : j["fields"]) fields += (fields.empty() ? "" : " ") + f.get<std::string>();
+      std::printf("    %llu records (%zu invalid), fields: %s\n", j["records"].get<unsigned long long>(),
+                  j["invalid_records"].get<std::size_t>(), fields.c_str());
+    }
+  }
+}
+
+bool scanFormatOf(const std::string& path, io::ScanFormat& format) {
+  try {
+    format = io::scanFormatFromPath(path);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
 void runInfo(Context& ctx, const std::string& path) {
+  if (io::ScanFormat format; scanFormatOf(path, format)) {
+    runScanInfo(ctx, path, format);
+    return;
+  }
   const io::NrrdInfo info = io::readNrrdInfo(path);
   const GridGeometry& g = info.geometry;
   ctx.summary["file"] = path;
@@ -89,8 +161,10 @@ void runInfo(Context& ctx, const std::string& path) {
 
 Command addInfoCommand(CLI::App& app) {
   auto path = std::make_shared<std::string>();
-  CLI::App* c = app.add_subcommand("info", "Show what a model, label or field file (.nrrd) holds");
-  c->add_option("file", *path, "The file")->required()->check(CLI::ExistingFile);
+  CLI::App* c = app.add_subcommand("info", "Show what a model, label or field file (.nrrd) or a scan file holds");
+  c->add_option("file", *path, "The file: .nrrd, or a scan file. " + io::describeScanFormats())
+      ->required()
+      ->check(CLI::ExistingFile);
   return {c, [path](Context& ctx) { runInfo(ctx, *path); }};
 }
 

@@ -2,7 +2,8 @@
 /// \brief `voxnav <command> [options]`: navigation in indoor voxel models.
 ///
 /// Exit codes (design.md): 0 success, 1 internal error, 2 bad usage, 3 bad input data (the message
-/// names the file, and the line for text), 4 would exceed the memory limit.
+/// names the file, and the line for text), 4 would exceed the memory limit, 5 a scan did not
+/// converge (`register`; its outputs are written and say so).
 
 #include <cstdio>
 #include <exception>
@@ -23,7 +24,8 @@ int code(ExitCode c) { return static_cast<int>(c); }
 
 int main(int argc, char** argv) {
   CLI::App app{"voxnav: navigation in indoor voxel models (Gorte, Zlatanova & Fadli).\n"
-               "Exit codes: 0 ok, 1 internal error, 2 bad usage, 3 bad input data, 4 memory limit.",
+               "Exit codes: 0 ok, 1 internal error, 2 bad usage, 3 bad input data, 4 memory limit,\n"
+               "5 a scan did not converge (register; outputs written).",
                "voxnav"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "voxnav 0.1.0");
@@ -38,7 +40,8 @@ int main(int argc, char** argv) {
   std::vector<voxnav::cli::Command> commands = {
       voxnav::cli::addDemoCommand(app), voxnav::cli::addBuildCommand(app),
       voxnav::cli::addNavigateCommand(app), voxnav::cli::addSimulateCommand(app), voxnav::cli::addRenderCommand(app),
-      voxnav::cli::addInfoCommand(app)};
+      voxnav::cli::addInfoCommand(app), voxnav::cli::addFloorplanCommand(app), voxnav::cli::addRegisterCommand(app),
+      voxnav::cli::addCarveCommand(app)};
 
   try {
     app.parse(argc, argv);
@@ -84,5 +87,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "voxnav: internal error: %s\n", e.what());
     return code(ExitCode::InternalError);
   }
-  return code(ExitCode::Success);
+  return code(ctx.exitCode);  // Success, or NotConverged from register
 }

@@ -55,7 +55,8 @@ DenseGrid<std::uint32_t> floorLabels(const NavigableSpaceResult& nav) {
 
 }  // namespace
 
-void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field) {
+void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field,
+                        const std::vector<RouteReliability>* reliability) {
   nlohmann::json features = nlohmann::json::array();
   for (std::size_t k = 0; k < routes.size(); ++k) {
     const Route& r = routes[k];
@@ -73,6 +74,10 @@ void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& route
                             {"length_m", smoothed ? r.smoothedLength : r.length},
                             {"field_distance_m", r.fieldDistance},
                             {"from", point(r.from)}}}});
+      if (reliability != nullptr && k < reliability->size()) {
+        features.back()["properties"]["border_unknown_voxels"] = (*reliability)[k].borderUnknown;
+        features.back()["properties"]["border_unknown_fraction"] = (*reliability)[k].fraction();
+      }
     }
   }
   for (std::size_t e = 0; e < field.exits.size(); ++e) {
@@ -145,6 +150,9 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   const std::vector<Eigen::Vector3d> random = planner.randomSources(o.randomSources, o.seed);
   sources.insert(sources.end(), random.begin(), random.end());
   res.routes = planner.routes(sources);
+  if (scheme == ClassScheme::Carved) {
+    for (const Route& r : res.routes) res.reliability.push_back(routeReliability(r, model));
+  }
   seconds["routes"] = sw.seconds();
 
   // 4. Files.
@@ -158,7 +166,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   io::writeNrrd(out("distance.nrrd"), field.denseDistance(),
                 {{"voxnav_field", std::string("distance to the nearest exit (m), ") + distanceMetricName(o.metric)}});
   io::writeNrrd(out("nearest_exit.nrrd"), field.denseNearestExit(), {{"voxnav_labels", "0 none, k + 1 exit k"}});
-  writeRoutesGeoJson(out("routes.geojson"), res.routes, field);
+  writeRoutesGeoJson(out("routes.geojson"), res.routes, field, res.reliability.empty() ? nullptr : &res.reliability);
   writeRoutesCsv(out("routes.csv"), res.routes);
   res.files = {o.prefix + "navigable.nrrd", o.prefix + "navigable_floor.pcd", o.prefix + "distance.nrrd",
                o.prefix + "nearest_exit.nrrd", o.prefix + "routes.geojson", o.prefix + "routes.csv"};
@@ -288,9 +296,14 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   j["unreachable_voxels"] = field.unreachable;
   j["max_distance_m"] = field.maxDistance;
   nlohmann::json rs = nlohmann::json::array();
-  for (const auto& r : res.routes) {
+  for (std::size_t k = 0; k < res.routes.size(); ++k) {
+    const Route& r = res.routes[k];
     rs.push_back({{"from", point(r.from)}, {"reached", r.reached}, {"exit", r.exit}, {"field_distance_m", r.fieldDistance},
                   {"length_m", r.length}, {"smoothed_length_m", r.smoothedLength}, {"voxels", r.voxels.size()}});
+    if (k < res.reliability.size()) {
+      rs.back()["border_unknown_voxels"] = res.reliability[k].borderUnknown;
+      rs.back()["border_unknown_fraction"] = res.reliability[k].fraction();
+    }
   }
   j["routes"] = rs;
   j["seconds"] = seconds;

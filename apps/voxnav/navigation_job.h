@@ -36,6 +36,8 @@ struct NavigationOutcome {
   std::shared_ptr<NavigableSpaceResult> space;
   std::shared_ptr<DistanceFieldResult> field;
   std::vector<Route> routes;
+  /// Carved models only (else empty): per route, its descent voxels that border unknown space.
+  std::vector<RouteReliability> reliability;
   std::vector<std::string> files;     ///< written, relative to the output directory
   std::vector<std::string> pictures;  ///< written PNGs, relative to the output directory
   nlohmann::json summary;
@@ -46,7 +48,9 @@ struct NavigationOutcome {
                                               const std::string& outDir);
 
 /// Routes as GeoJSON (3D LineStrings, descent and smoothed, plus the exits as Points) and CSV.
-void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field);
+/// With `reliability` (one per route), each route also carries border_unknown_voxels / _fraction.
+void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field,
+                        const std::vector<RouteReliability>* reliability = nullptr);
 void writeRoutesCsv(const std::string& path, const std::vector<Route>& routes);
 
 }  // namespace voxnav::cli

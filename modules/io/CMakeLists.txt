@@ -12,6 +12,12 @@ voxnav_add_module(io
     src/nrrd.cpp
     src/organised_cloud.cpp
     src/stations.cpp
+    src/scan_file.cpp
+    src/threedtk.cpp
+    src/ptx.cpp
+    src/e57.cpp
+    src/e57_writer.cpp
+    src/e57_xml.cpp
   PUBLIC_DEPS voxnav::core voxnav::scan
   PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp)
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps

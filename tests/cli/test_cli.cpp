@@ -144,7 +144,7 @@ TEST_F(Cli, EveryCommandHasHelp) {
 }
 
 TEST_F(Cli, DemoWritesTheModelPicturesAndReport) {
-  const RunResult r = runVoxnav("--json demo -o " + path("demo"), false);
+  const RunResult r = runVoxnav("--json demo --scan-step 1 -o " + path("demo"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
   EXPECT_EQ(j["dims"], nlohmann::json({208, 240, 98}));
@@ -296,12 +296,13 @@ TEST_F(Cli, SimulateHelpDocumentsUnitsAndDefaults) {
 }
 
 TEST_F(Cli, DemoSimulatesTheSevenStations) {
-  const RunResult r = runVoxnav("--json demo -o " + path("demo"), false);
+  // A 1-degree scanner keeps the test quick (the demo's default is 0.2 degrees): 360 x 151 beams.
+  const RunResult r = runVoxnav("--json demo --scan-step 1 -o " + path("demo"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
   const auto& sim = j["simulation"];
   EXPECT_EQ(sim["station_count"].get<int>(), 7);
-  EXPECT_EQ(sim["beams"].get<std::size_t>(), 7u * 720u * 301u);
+  EXPECT_EQ(sim["beams"].get<std::size_t>(), 7u * 360u * 151u);
   EXPECT_GT(sim["hits"].get<std::size_t>(), sim["beams"].get<std::size_t>() * 9 / 10);
   for (const char* f : {"scans/ground_hall.pcd", "scans/upper_hall_range.png", "scans/upper_hall_range_colour.png",
                         "scans/scan_ground_hall.png", "scans/scans_all.png", "scans/merged.pcd"}) {
@@ -311,4 +312,25 @@ TEST_F(Cli, DemoSimulatesTheSevenStations) {
   const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("## Scan simulation"), std::string::npos);
   EXPECT_NE(text.find("(scans/scans_all.png)"), std::string::npos);
+  // Section 4's carving: every beam accounted for, three classes, the stations study grows.
+  const auto& carving = j["carving"];
+  EXPECT_EQ(carving["carving"]["beams"], sim["beams"]);
+  EXPECT_EQ(carving["carving"]["voxels"]["unknown"].get<std::size_t>() + carving["carving"]["voxels"]["transparent"].get<std::size_t>() +
+                carving["carving"]["voxels"]["hard"].get<std::size_t>(),
+            208u * 240u * 98u);
+  ASSERT_EQ(carving["stations_study"].size(), 7u);
+  for (std::size_t k = 1; k < 7; ++k) {
+    const auto& a = carving["stations_study"][k - 1];
+    const auto& b = carving["stations_study"][k];
+    EXPECT_LE(b["unknown"].get<std::size_t>(), a["unknown"].get<std::size_t>()) << "a station can only observe more";
+    EXPECT_GE(b["hard"].get<std::size_t>(), a["hard"].get<std::size_t>());
+  }
+  EXPECT_GT(carving["truth"]["surface_observed_fraction"].get<double>(), 0.3);
+  EXPECT_EQ(carving["truth"]["navigable_floor"]["precision"].get<double>() > 0.9, true)
+      << "floor found on the carved model is floor of the hand-made one";
+  for (const char* f : {"carved.nrrd", "carved_hard.png", "carved_transparent.png", "carved_hard_unknown.png"}) {
+    EXPECT_TRUE(fs::exists(path("demo/") + f)) << f;
+  }
+  EXPECT_NE(text.find("## Carving the scans into three classes"), std::string::npos);
+  EXPECT_NE(text.find("### More stations, more navigable space"), std::string::npos);
 }

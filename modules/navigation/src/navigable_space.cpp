@@ -292,4 +292,17 @@ std::vector<StoreyArea> NavigableSpaceResult::storeys(double minShare) const {
   return out;
 }
 
+FloorAgreement compareFloors(const NavigableSpaceResult& found, const NavigableSpaceResult& truth) {
+  if (!(found.geometry == truth.geometry)) {
+    throw std::invalid_argument("compareFloors: the grids differ: " + found.geometry.describe() + " and " +
+                                truth.geometry.describe());
+  }
+  FloorAgreement a;
+  a.found = found.floorVoxels;
+  a.truth = truth.floorVoxels;
+  for (const Eigen::Vector3i& v : found.floor()) a.common += truth.isFloor(v.x(), v.y(), v.z()) ? 1 : 0;
+  return a;
+}
+
 }  // namespace voxnav
+

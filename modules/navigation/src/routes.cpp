@@ -162,4 +162,22 @@ std::vector<Eigen::Vector3d> RoutePlanner::randomSources(std::size_t count, std:
   return out;
 }
 
+RouteReliability routeReliability(const Route& route, const VoxelModel& carved) {
+  RouteReliability r;
+  r.voxels = route.voxels.size();
+  for (const Eigen::Vector3i& v : route.voxels) {
+    // Where the actor's feet are: the route voxel, or the one above it when it is the floor itself.
+    // What lies below the feet is floor (observed hard, or solid never seen); what matters is the
+    // space beside and above them.
+    const Eigen::Vector3i s = carved.get(v.x(), v.y(), v.z(), kUnknown) == kCarvedHard ? Eigen::Vector3i(v.x(), v.y(), v.z() + 1) : v;
+    bool unknown = false;
+    for (int dz = 0; dz <= 1 && !unknown; ++dz)
+      for (int dy = -1; dy <= 1 && !unknown; ++dy)
+        for (int dx = -1; dx <= 1 && !unknown; ++dx)
+          unknown = carved.get(s.x() + dx, s.y() + dy, s.z() + dz, kUnknown) == kUnknown;
+    r.borderUnknown += unknown ? 1 : 0;
+  }
+  return r;
+}
+
 }  // namespace voxnav

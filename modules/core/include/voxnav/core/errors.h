@@ -20,6 +20,7 @@ enum class ExitCode : int {
   BadUsage = 2,
   BadInput = 3,
   MemoryLimit = 4,
+  NotConverged = 5,  ///< `voxnav register`: a scan did not converge (outputs written, marked so)
 };
 
 /// Bad data in an input file. what() reads "FILE:LINE:COLUMN: MESSAGE" (line and column only

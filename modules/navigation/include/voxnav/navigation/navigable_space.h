@@ -99,6 +99,21 @@ struct NavigableSpaceResult {
   [[nodiscard]] std::vector<StoreyArea> storeys(double minShare = 0.05) const;
 };
 
+/// How well one navigable floor matches another on the same grid (e.g. a carved model's against
+/// the hand-made truth's): common floor voxels, precision (of `found`), recall (of `truth`), IoU.
+struct FloorAgreement {
+  std::size_t found = 0, truth = 0, common = 0;
+  [[nodiscard]] double precision() const { return found == 0 ? 0.0 : static_cast<double>(common) / static_cast<double>(found); }
+  [[nodiscard]] double recall() const { return truth == 0 ? 0.0 : static_cast<double>(common) / static_cast<double>(truth); }
+  [[nodiscard]] double iou() const {
+    const std::size_t u = found + truth - common;
+    return u == 0 ? 0.0 : static_cast<double>(common) / static_cast<double>(u);
+  }
+};
+/// Compares the navigable floor voxels of two results. Throws std::invalid_argument when their
+/// grids differ.
+[[nodiscard]] FloorAgreement compareFloors(const NavigableSpaceResult& found, const NavigableSpaceResult& truth);
+
 class NavigableSpace : public GridOperator {
  public:
   using Ptr = std::shared_ptr<NavigableSpace>;

@@ -56,6 +56,24 @@ class RoutePlanner {
   double tolerance_ = 1.0;
 };
 
+/// How much a route on a carved model can be trusted: the voxels of its descent (Route::voxels) that
+/// border unknown space. For each, the voxel at the actor's feet (the route voxel, or the one above
+/// it when the route voxel is the hard floor) and the 17 voxels beside and above it are looked at
+/// (not the floor level below the feet, which holds solid that is never seen); the route voxel
+/// borders unknown space when one of them is unknown. A route through well-observed space has none;
+/// a route along unobserved space may run into an obstacle nobody saw.
+struct RouteReliability {
+  std::size_t voxels = 0;           ///< descent voxels of the route
+  std::size_t borderUnknown = 0;    ///< ... with an unknown voxel beside or above the actor's feet
+  [[nodiscard]] double fraction() const {
+    return voxels == 0 ? 0.0 : static_cast<double>(borderUnknown) / static_cast<double>(voxels);
+  }
+};
+/// \param[in] route  a route (its descent voxels).
+/// \param[in] carved the carved model the route was planned on (values CarvedClass); voxels
+///                   outside the grid count as unknown.
+[[nodiscard]] RouteReliability routeReliability(const Route& route, const VoxelModel& carved);
+
 /// The standing point (m) of space voxel v: the top of the navigable floor voxel of its column
 /// at or below v, at v's x, y centre.
 [[nodiscard]] Eigen::Vector3d standingPoint(const DistanceFieldResult& field, const Eigen::Vector3i& v);

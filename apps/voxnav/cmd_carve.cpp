@@ -1,0 +1,157 @@
+/// \file cmd_carve.cpp
+/// \brief `voxnav carve SCANS... -o MODEL.nrrd`: scans with poses carved into a three-class model
+///        (unknown / transparent / hard), optionally evaluated against a truth model.
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include <voxnav/carving/carving_evaluation.h>
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/io/atomic_file.h>
+#include <voxnav/io/nrrd.h>
+#include <voxnav/io/scan_file.h>
+
+#include "carving_job.h"
+#include "cli.h"
+
+namespace voxnav::cli {
+namespace {
+
+struct CarveArgs {
+  std::vector<std::string> scans;
+  std::string output, like, truth, misses = "ignore", keepAt;
+  double voxelSize = NAN, maxRange = 0.0, cutZ = NAN;
+  int padding = 1, threads = 0;
+  bool noPictures = false;
+};
+
+void runCarve(Context& ctx, const CarveArgs& a) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> inputs = a.scans;
+  if (!a.like.empty()) inputs.push_back(a.like);
+  if (!a.truth.empty()) inputs.push_back(a.truth);
+  io::refuseToOverwriteInput(a.output, inputs);
+  if (!a.like.empty() && std::isfinite(a.voxelSize)) {
+    throw std::invalid_argument("give --like MODEL or --voxel-size M, not both");
+  }
+  Stopwatch total;
+
+  // The grid: --like, else the truth's, else the scans' bounds at --voxel-size.
+  ThreeClassCarver carver;
+  carver.setThreads(a.threads);
+  carver.setMissPolicy(a.misses == "carve" ? MissPolicy::CarveToMaxRange : MissPolicy::Ignore, a.maxRange);
+  std::optional<io::ModelFile> truth;
+  if (!a.truth.empty()) truth = io::readModel(a.truth);
+  if (!a.like.empty()) {
+    carver.setGeometry(io::readNrrdInfo(a.like).geometry);
+  } else if (std::isfinite(a.voxelSize)) {
+    carver.setVoxelSize(a.voxelSize, a.padding);
+  } else if (truth) {
+    carver.setGeometry(truth->grid.geometry());
+  } else {
+    throw std::invalid_argument("carve needs the grid: --like MODEL, --voxel-size M or --truth MODEL");
+  }
+
+  // Read every scan first (a bad file fails before any work), then carve them in one pass.
+  Stopwatch sw;
+  std::vector<ScanCloudConstPtr> scans;
+  nlohmann::json perScan = nlohmann::json::array();
+  for (const std::string& path : a.scans) {
+    for (ScanCloud& s : io::readScans(path)) {
+      perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
+                         {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}}});
+      scans.push_back(std::make_shared<const ScanCloud>(std::move(s)));
+    }
+  }
+  if (scans.empty()) throw std::invalid_argument("the scan files hold no scans");
+  const double readSeconds = sw.seconds();
+  carver.setInputClouds(scans);
+  CarvedModel carved;
+  carver.compute(carved);
+  if (truth && !(carved.model.geometry() == truth->grid.geometry())) {
+    throw std::invalid_argument("--truth " + a.truth + " has the grid " + truth->grid.geometry().describe() +
+                                ", the carved model " + carved.model.geometry().describe() +
+                                ": carve --like the truth (or leave --like and --voxel-size out)");
+  }
+  sw = Stopwatch();
+  io::writeModel(a.output, carved.model, ClassScheme::Carved,
+                 {{"voxnav_source", std::to_string(carved.stats.scans) + " scans carved"}});
+  const double writeSeconds = sw.seconds();
+
+  ctx.summary = carvingJson(carved);
+  ctx.summary["output"] = a.output;
+  ctx.summary["scan_files"] = perScan;
+  ctx.summary["miss_policy"] = a.misses;
+  const ClassCounts n = countClasses(carved.model);
+  ctx.say("carved " + std::to_string(carved.stats.scans) + " scans (" + std::to_string(carved.stats.beams()) +
+          " beams) into " + carved.model.geometry().describe() + ": " + std::to_string(n.hard) + " hard, " +
+          std::to_string(n.transparent) + " transparent, " + std::to_string(n.unknown) + " unknown (" +
+          formatted("%.2f", carved.stats.seconds) + " s, " +
+          formatted("%.1f", static_cast<double>(carved.stats.beams()) / std::max(carved.stats.seconds, 1e-9) / 1e6) +
+          " M beams/s)");
+
+  if (truth) {
+    sw = Stopwatch();
+    std::optional<Eigen::Vector3d> seed;
+    if (!a.keepAt.empty()) seed = parseVec3(a.keepAt, "--keep-at");
+    const TruthComparison cmp = compareWithTruth(carved.model, truth->grid, seed);
+    ctx.summary["truth"] = truthJson(cmp);
+    ctx.summary["truth"]["file"] = a.truth;
+    ctx.summary["seconds_evaluation"] = sw.seconds();
+    const CarvingEvaluation& e = cmp.classes;
+    ctx.say("against " + a.truth + ": " + formatted("%.1f", 100 * e.surfaceObservedFraction()) +
+            "% of the hard surface observed (" + formatted("%.1f", 100 * e.surfaceNearFraction()) + "% within a voxel), " +
+            formatted("%.1f", 100 * e.airRecoveredFraction()) + "% of the air transparent; navigable floor precision " +
+            formatted("%.3f", cmp.floors.precision()) + ", recall " + formatted("%.3f", cmp.floors.recall()) +
+            ", IoU " + formatted("%.3f", cmp.floors.iou()));
+  }
+  if (!a.noPictures) {
+    sw = Stopwatch();
+    const fs::path outPath(a.output);
+    const std::string dir = outPath.has_parent_path() ? outPath.parent_path().string() : ".";
+    std::string stem = outPath.filename().string();
+    if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".nrrd") stem.resize(stem.size() - 5);
+    ctx.summary["pictures"] = writeCarvedPictures(carved.model, dir, stem + "_", a.cutZ);
+    ctx.summary["seconds_pictures"] = sw.seconds();
+  }
+  ctx.summary["seconds_read"] = readSeconds;
+  ctx.summary["seconds_write"] = writeSeconds;
+  ctx.summary["seconds_total"] = total.seconds();
+}
+
+}  // namespace
+
+Command addCarveCommand(CLI::App& app) {
+  auto a = std::make_shared<CarveArgs>();
+  CLI::App* c = app.add_subcommand(
+      "carve", "Scans with poses carved into a three-class model: 0 unknown, 1 transparent (crossed by a beam), "
+               "2 hard (a beam ended there; hard wins over transparent)");
+  c->footer("Scan files: " + io::describeScanFormats());
+  c->add_option("scans", a->scans, "Scan files (.pcd .ply .3d .ptx .e57), each with its pose")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("-o,--output", a->output, "The carved model (.nrrd, voxnav_classes unknown/transparent/hard)")->required();
+  c->add_option("--like", a->like, "Carve into the grid (dims, origin, voxel size) of this model")->check(CLI::ExistingFile);
+  c->add_option("--voxel-size", a->voxelSize, "Voxel size (m) of a grid around the scans' returns and positions");
+  c->add_option("--padding", a->padding, "With --voxel-size: empty voxels around the scans' bounds")->capture_default_str();
+  c->add_option("--truth", a->truth,
+                "A hand-made model (air/hard) to evaluate against: class counts, hard surface observed, air "
+                "recovered, navigable-floor precision and recall (its grid is used when --like and --voxel-size are absent)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--keep-at", a->keepAt,
+                "With --truth: compare the navigable floor component at X,Y,Z (m; e.g. the exit) instead of the largest");
+  c->add_option("--misses", a->misses,
+                "Beams without a return: ignore (carve nothing: a dark or shiny surface is not open space) or carve "
+                "(transparent up to --max-range or the scanner's)")
+      ->check(CLI::IsMember({"ignore", "carve"}))
+      ->capture_default_str();
+  c->add_option("--max-range", a->maxRange, "With --misses carve: range (m) of a beam without a return (0: the scan's own)")
+      ->capture_default_str();
+  c->add_option("--threads", a->threads, "Threads (0: all cores); the result does not depend on it")->capture_default_str();
+  c->add_option("--cut-z", a->cutZ, "Pictures: cut the oblique views at this height (m)");
+  c->add_flag("--no-pictures", a->noPictures, "Write the model only (else also <stem>_hard.png, _transparent.png, _hard_unknown.png)");
+  return {c, [a](Context& ctx) { runCarve(ctx, *a); }};
+}
+
+}  // namespace voxnav::cli

@@ -1,0 +1,32 @@
+#pragma once
+/// \file demo_carving.h
+/// \brief The demo's part of the paper's section 4 after the scans: the seven simulated scans
+///        carved into three classes, navigation on the carved model, the comparison with the
+///        hand-made model, and the number-of-stations study (1 to 7 stations).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <voxnav/scan/scan_simulator.h>
+
+#include "cli.h"
+#include "navigation_job.h"
+
+namespace voxnav::cli {
+
+struct CarvingDemoInputs {
+  const VoxelModel* truth = nullptr;              ///< the hand-made model the scans were taken in
+  const std::vector<ScanResult>* scans = nullptr;  ///< the simulated scans, in station order
+  const NavigationOutcome* truthNavigation = nullptr;  ///< navigation on the hand-made model
+  NavigationOptions navigation;                   ///< the settings it used (exits, actor)
+  std::vector<double> storeyFloorZ;               ///< top of each storey's floor (m), for cut-aways
+};
+
+/// Runs the section, writes its files and pictures into outDir, appends to `report` and `pictures`,
+/// and returns its JSON summary.
+nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const CarvingDemoInputs& in,
+                              const std::string& outDir, std::vector<std::string>& pictures);
+
+}  // namespace voxnav::cli

@@ -1,0 +1,461 @@
+/// \file wall_extraction.cpp
+/// \brief Walls from CAD plan drawings by colour and stroke thickness; scoring against truth.
+///
+/// What: the manual edit of the paper ("remove annotations, ornaments, furniture, doors, ...
+/// basically only keep the walls"), automated for CAD exports where walls have their own layer
+/// colour (or are the dark ink) and are thicker than everything else once their outlines are filled.
+///
+/// How (wall_extraction.h lists the steps): one pass over the drawing composites alpha onto white,
+/// tests the colour distance and ORs the result into the reduced mask. Morphology uses exact
+/// Euclidean distance transforms (OpenCV's DIST_MASK_PRECISE, Felzenszwalb-Huttenlocher): with
+/// rho = (D - 1) / 2 for a disc of diameter D pixels, erosion keeps pixels farther than rho from the
+/// background and dilation adds pixels within rho of the set, so opening = erode then dilate and
+/// closing = dilate then erode, each two linear-time transforms whatever the disc size (a direct
+/// structuring element would cost D^2 per pixel: 900 at the wall width of a 188 px/m drawing).
+/// Outlined walls are filled by labelling the 4-connected background pockets and filling those that
+/// do not touch the border and whose largest distance to ink (the inscribed radius) is small:
+/// a pocket of inscribed width 2 r - 1 <= maxWallThickness is a wall interior, a room is not.
+///
+/// Cost: O(drawing pixels) for the ink pass; O(output pixels) per transform and for the labelling.
+/// Memory: the reduced mask (1 byte), a label image and a distance image (4 bytes each) per output
+/// pixel, checked against the budget first; the drawing itself is held by OpenCV while it is read.
+///
+/// Reference: distance-transform morphology, e.g. Fabbri et al., "2D Euclidean distance transform
+/// algorithms: a comparative survey", ACM Computing Surveys 40 (2008); the MLStructFP dataset
+/// (Pizarro et al., 2023) for the drawings and wall rectangles used in the evaluation.
+
+#include <voxnav/builders/wall_extraction.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
+
+namespace voxnav {
+namespace {
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+inline unsigned over(unsigned c, unsigned a) { return (c * a + 255u * (255u - a) + 127u) / 255u; }
+
+cv::Mat readUnchanged(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open the image: no such file");
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, std::string("cannot read the image: ") + e.what());
+  }
+  if (m.empty() || m.dims != 2) throw InputError(path, "cannot read the image (not an image format OpenCV reads, or damaged)");
+  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257.0);
+  if (m.depth() != CV_8U) throw InputError(path, "unsupported pixel type (expected 8 or 16 bits per channel)");
+  return m;
+}
+
+/// Calls f(row, col, r, g, b) for every pixel of an 8-bit OpenCV image, alpha composited onto white.
+template <typename F>
+void forEachRgb(const cv::Mat& m, F&& f) {
+  const int ch = m.channels();
+  for (int r = 0; r < m.rows; ++r) {
+    const std::uint8_t* p = m.ptr<std::uint8_t>(r);
+    for (int c = 0; c < m.cols; ++c, p += ch) {
+      switch (ch) {
+        case 1: f(r, c, p[0], p[0], p[0]); break;
+        case 2: {
+          const auto v = static_cast<std::uint8_t>(over(p[0], p[1]));
+          f(r, c, v, v, v);
+          break;
+        }
+        case 3: f(r, c, p[2], p[1], p[0]); break;
+        default: {
+          const unsigned a = p[3];
+          f(r, c, static_cast<std::uint8_t>(over(p[2], a)), static_cast<std::uint8_t>(over(p[1], a)),
+            static_cast<std::uint8_t>(over(p[0], a)));
+        }
+      }
+    }
+  }
+}
+
+/// Ink test for one composited pixel. A pixel of ink colour c covering a fraction a of the pixel
+/// on white paper reads p = a c + (1 - a) w (w = white, whether the drawing had alpha or was
+/// anti-aliased onto white), so p - w lies on the line through 0 and c - w: the coverage is
+/// a = (p - w).(c - w) / |c - w|^2 and the distance of p from that line says whether it is this
+/// ink at all. Ink: a >= minCoverage and the distance <= colourTolerance.
+class InkTest {
+ public:
+  explicit InkTest(const WallExtractionOptions& o) : dark_(o.darkThreshold), minCoverage_(o.minCoverage) {
+    tol2_ = o.colourTolerance * o.colourTolerance;
+    for (const Rgb& c : o.colours) {
+      Ink k;
+      k.d = {c[0] - 255.0, c[1] - 255.0, c[2] - 255.0};
+      k.norm2 = k.d[0] * k.d[0] + k.d[1] * k.d[1] + k.d[2] * k.d[2];
+      inks_.push_back(k);
+    }
+  }
+  [[nodiscard]] bool operator()(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
+    if (inks_.empty()) return (299 * r + 587 * g + 114 * b + 500) / 1000 < dark_;
+    if ((r & g & b) == 255) return false;  // paper
+    const double p[3] = {r - 255.0, g - 255.0, b - 255.0};
+    for (const Ink& k : inks_) {
+      const double a = (p[0] * k.d[0] + p[1] * k.d[1] + p[2] * k.d[2]) / k.norm2;
+      if (a < minCoverage_) continue;
+      double e2 = 0.0;
+      for (int i = 0; i < 3; ++i) e2 += (p[i] - a * k.d[i]) * (p[i] - a * k.d[i]);
+      if (e2 <= tol2_) return true;
+    }
+    return false;
+  }
+
+ private:
+  struct Ink {
+    std::array<double, 3> d{};
+    double norm2 = 1.0;
+  };
+  std::vector<Ink> inks_;
+  int dark_;
+  double minCoverage_;
+  double tol2_ = 0.0;
+};
+
+void checkOptions(double pixelsPerMetre, const WallExtractionOptions& o) {
+  auto bad = [](const std::string& m) { throw std::invalid_argument("extractWalls: " + m); };
+  if (!(pixelsPerMetre > 0.0) || !std::isfinite(pixelsPerMetre)) bad("pixels per metre must be > 0");
+  if (o.reduce < 1) bad("reduce must be >= 1");
+  if (!(o.colourTolerance >= 0.0)) bad("colour tolerance must be >= 0");
+  if (!(o.minCoverage > 0.0) || o.minCoverage > 1.0) bad("minimum coverage must be in (0, 1]");
+  for (const Rgb& c : o.colours) {
+    if (c[0] == 255 && c[1] == 255 && c[2] == 255) bad("white cannot be a wall colour (it is the paper)");
+  }
+  if (o.darkThreshold < 0 || o.darkThreshold > 256) bad("dark threshold must be in 0..256");
+  if (!(o.closeGap >= 0.0) || !(o.maxWallThickness >= 0.0) || !(o.minWallThickness >= 0.0) || !(o.minArea >= 0.0)) {
+    bad("thicknesses and gaps must be >= 0 (metres)");
+  }
+}
+
+/// Distance (pixels, exact Euclidean) from every nonzero pixel of `src` to the nearest zero pixel.
+cv::Mat distanceToZero(const cv::Mat& src) {
+  cv::Mat d;
+  cv::distanceTransform(src, d, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  return d;
+}
+
+/// mask (CV_8U, 0/255) eroded by the disc {|v| <= rho}: pixels farther than rho from the background.
+cv::Mat erode(const cv::Mat& mask, double rho) {
+  const cv::Mat d = distanceToZero(mask);
+  cv::Mat out;
+  cv::threshold(d, out, rho, 255, cv::THRESH_BINARY);  // d > rho
+  out.convertTo(out, CV_8U);
+  return out;
+}
+/// mask dilated by the disc {|v| <= rho}: pixels within rho of the set.
+cv::Mat dilate(const cv::Mat& mask, double rho) {
+  cv::Mat inv;
+  cv::bitwise_not(mask, inv);
+  const cv::Mat d = distanceToZero(inv);
+  cv::Mat out;
+  cv::threshold(d, out, rho, 255, cv::THRESH_BINARY_INV);  // d <= rho
+  out.convertTo(out, CV_8U);
+  return out;
+}
+
+GreyImage finish(cv::Mat mask, double ppm, const WallExtractionOptions& o, WallExtractionReport& rep) {
+  const auto t = std::chrono::steady_clock::now();
+  requireMemory(checkedBytes(mask.total(), 10, "wall extraction"), "the wall extraction images");
+  rep.inkPixels = static_cast<std::size_t>(cv::countNonZero(mask));
+  if (o.closeGap > 0.0) {
+    const double rho = (o.closeGap * ppm - 1.0) / 2.0;
+    if (rho > 0.0) mask = erode(dilate(mask, rho), rho);
+  }
+  if (o.maxWallThickness > 0.0) {
+    cv::Mat background;
+    cv::bitwise_not(mask, background);
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(background, labels, stats, centroids, 4, CV_32S);
+    const cv::Mat dist = distanceToZero(background);
+    std::vector<float> radius(static_cast<std::size_t>(n), 0.0f);
+    for (int r = 0; r < labels.rows; ++r) {
+      const int* l = labels.ptr<int>(r);
+      const float* d = dist.ptr<float>(r);
+      for (int c = 0; c < labels.cols; ++c) radius[static_cast<std::size_t>(l[c])] = std::max(radius[static_cast<std::size_t>(l[c])], d[c]);
+    }
+    const double maxWidth = o.maxWallThickness * ppm;
+    std::vector<std::uint8_t> fill(static_cast<std::size_t>(n), 0);
+    for (int k = 1; k < n; ++k) {
+      const int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
+      const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+      const bool border = x == 0 || y == 0 || x + w == mask.cols || y + h == mask.rows;
+      if (!border && 2.0 * radius[static_cast<std::size_t>(k)] - 1.0 <= maxWidth) fill[static_cast<std::size_t>(k)] = 1;
+    }
+    for (int r = 0; r < labels.rows; ++r) {
+      const int* l = labels.ptr<int>(r);
+      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+      for (int c = 0; c < labels.cols; ++c) {
+        if (m[c] == 0 && fill[static_cast<std::size_t>(l[c])]) {
+          m[c] = 255;
+          ++rep.filledPixels;
+        }
+      }
+    }
+  }
+  if (o.minWallThickness > 0.0) {
+    const double rho = (o.minWallThickness * ppm - 1.0) / 2.0;
+    if (rho > 0.0) mask = dilate(erode(mask, rho), rho);
+  }
+  if (o.minArea > 0.0) {
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    const double minPixels = o.minArea * ppm * ppm;
+    std::vector<std::uint8_t> drop(static_cast<std::size_t>(n), 0);
+    for (int k = 1; k < n; ++k) drop[static_cast<std::size_t>(k)] = stats.at<int>(k, cv::CC_STAT_AREA) < minPixels;
+    for (int r = 0; r < labels.rows; ++r) {
+      const int* l = labels.ptr<int>(r);
+      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+      for (int c = 0; c < labels.cols; ++c) {
+        if (drop[static_cast<std::size_t>(l[c])]) m[c] = 0;
+      }
+    }
+  }
+  GreyImage out(mask.cols, mask.rows, 255);
+  for (int r = 0; r < mask.rows; ++r) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+    std::uint8_t* q = out.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(mask.cols);
+    for (int c = 0; c < mask.cols; ++c) {
+      if (m[c]) {
+        q[c] = 0;
+        ++rep.wallPixels;
+      }
+    }
+  }
+  rep.width = out.width;
+  rep.height = out.height;
+  rep.pixelsPerMetre = ppm;
+  rep.secondsMorphology = since(t);
+  return out;
+}
+
+/// The reduced ink mask of an image given as a pixel visitor.
+template <typename Visit>
+cv::Mat inkMask(int width, int height, const WallExtractionOptions& o, Visit&& visit) {
+  const int rw = (width + o.reduce - 1) / o.reduce, rh = (height + o.reduce - 1) / o.reduce;
+  requireMemory(checkedBytes(static_cast<std::size_t>(rw) * static_cast<std::size_t>(rh), 10, "wall extraction"),
+                "the wall extraction images");
+  cv::Mat mask(rh, rw, CV_8U, cv::Scalar(0));
+  const InkTest ink(o);
+  const int k = o.reduce;
+  visit([&](int r, int c, std::uint8_t R, std::uint8_t G, std::uint8_t B) {
+    if (ink(R, G, B)) mask.at<std::uint8_t>(r / k, c / k) = 255;
+  });
+  return mask;
+}
+
+}  // namespace
+
+Rgb parseColour(const std::string& text) {
+  static const std::map<std::string, Rgb> names = {
+      {"black", {0, 0, 0}},       {"red", {255, 0, 0}},     {"green", {0, 255, 0}},   {"blue", {0, 0, 255}},
+      {"cyan", {0, 255, 255}},    {"magenta", {255, 0, 255}}, {"yellow", {255, 255, 0}}, {"white", {255, 255, 255}}};
+  std::string t = text;
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  if (const auto it = names.find(t); it != names.end()) return it->second;
+  if (!t.empty() && t[0] == '#') t.erase(0, 1);
+  if (t.size() == 6 && t.find_first_not_of("0123456789abcdef") == std::string::npos) {
+    const unsigned long v = std::stoul(t, nullptr, 16);
+    return {static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>((v >> 8) & 0xff), static_cast<std::uint8_t>(v & 0xff)};
+  }
+  throw std::invalid_argument("not a colour: '" + text + "' (expected #RRGGBB or black, red, green, blue, cyan, magenta, yellow)");
+}
+
+ColourImage readColourImage(const std::string& path) {
+  const cv::Mat m = readUnchanged(path);
+  requireMemory(checkedBytes(m.total(), 3, "colour image"), "the colour copy of " + path);
+  ColourImage out;
+  out.width = m.cols;
+  out.height = m.rows;
+  out.rgb.resize(m.total() * 3);
+  forEachRgb(m, [&](int r, int c, std::uint8_t R, std::uint8_t G, std::uint8_t B) {
+    std::uint8_t* q = out.rgb.data() + (static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) + static_cast<std::size_t>(c)) * 3;
+    q[0] = R, q[1] = G, q[2] = B;
+  });
+  return out;
+}
+
+GreyImage extractWalls(const ColourImage& image, double pixelsPerMetre, const WallExtractionOptions& options,
+                       WallExtractionReport* report) {
+  checkOptions(pixelsPerMetre, options);
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
+    throw std::invalid_argument("extractWalls: empty or inconsistent image");
+  }
+  WallExtractionReport rep;
+  const auto t = std::chrono::steady_clock::now();
+  cv::Mat mask = inkMask(image.width, image.height, options, [&](auto&& f) {
+    const std::uint8_t* p = image.rgb.data();
+    for (int r = 0; r < image.height; ++r)
+      for (int c = 0; c < image.width; ++c, p += 3) f(r, c, p[0], p[1], p[2]);
+  });
+  rep.secondsInk = since(t);
+  GreyImage out = finish(std::move(mask), pixelsPerMetre / options.reduce, options, rep);
+  if (report) *report = rep;
+  return out;
+}
+
+GreyImage extractWallsFromFile(const std::string& path, double pixelsPerMetre, const WallExtractionOptions& options,
+                               WallExtractionReport* report) {
+  checkOptions(pixelsPerMetre, options);
+  WallExtractionReport rep;
+  const auto t = std::chrono::steady_clock::now();
+  cv::Mat mask;
+  {
+    const cv::Mat m = readUnchanged(path);
+    mask = inkMask(m.cols, m.rows, options, [&](auto&& f) { forEachRgb(m, f); });
+  }
+  rep.secondsInk = since(t);
+  GreyImage out = finish(std::move(mask), pixelsPerMetre / options.reduce, options, rep);
+  if (report) *report = rep;
+  return out;
+}
+
+GreyImage rasterizePolygons(const std::vector<std::vector<Eigen::Vector2d>>& polygons, int width, int height,
+                            double pixelsPerMetre, const Eigen::Vector2d& topLeft) {
+  if (width <= 0 || height <= 0 || !(pixelsPerMetre > 0.0)) throw std::invalid_argument("rasterizePolygons: bad size or scale");
+  GreyImage out(width, height);
+  // Scanlines through the pixel centres, even-odd within one polygon, union over polygons (the
+  // wall rectangles of a plan overlap at their corners). In pixel units u = (x - left) S,
+  // v = (top - y) S, pixel (c, r) is inside when its centre (c + 0.5, r + 0.5) is.
+  std::vector<double> xs;
+  for (const auto& poly : polygons) {
+    if (poly.size() < 3) continue;
+    std::vector<Eigen::Vector2d> p;
+    double vmin = INFINITY, vmax = -INFINITY;
+    for (const auto& q : poly) {
+      p.emplace_back((q.x() - topLeft.x()) * pixelsPerMetre, (topLeft.y() - q.y()) * pixelsPerMetre);
+      vmin = std::min(vmin, p.back().y());
+      vmax = std::max(vmax, p.back().y());
+    }
+    const int r0 = std::max(0, static_cast<int>(std::floor(vmin - 0.5))), r1 = std::min(height - 1, static_cast<int>(std::ceil(vmax)));
+    for (int r = r0; r <= r1; ++r) {
+      const double v = r + 0.5;
+      xs.clear();
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Eigen::Vector2d& a = p[i];
+        const Eigen::Vector2d& b = p[(i + 1) % p.size()];
+        if ((a.y() > v) != (b.y() > v)) xs.push_back(a.x() + (v - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+      }
+      std::sort(xs.begin(), xs.end());
+      for (std::size_t i = 0; i + 1 < xs.size(); i += 2) {
+        const int c0 = std::max(0, static_cast<int>(std::ceil(xs[i] - 0.5)));
+        const int c1 = std::min(width, static_cast<int>(std::ceil(xs[i + 1] - 0.5)));
+        for (int c = c0; c < c1; ++c) out.at(c, r) = 0;
+      }
+    }
+  }
+  return out;
+}
+
+WallScore scoreWalls(const GreyImage& extracted, const GreyImage& truth) {
+  if (extracted.width != truth.width || extracted.height != truth.height) {
+    throw std::invalid_argument("scoreWalls: the images differ in size (" + std::to_string(extracted.width) + " x " +
+                                std::to_string(extracted.height) + " vs " + std::to_string(truth.width) + " x " +
+                                std::to_string(truth.height) + ")");
+  }
+  WallScore s;
+  for (std::size_t i = 0; i < truth.pixels.size(); ++i) {
+    const bool e = extracted.pixels[i] < 128, t = truth.pixels[i] < 128;
+    s.truePositive += e && t;
+    s.falsePositive += e && !t;
+    s.falseNegative += !e && t;
+  }
+  const auto ratio = [](std::size_t a, std::size_t b) { return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b); };
+  s.iou = ratio(s.truePositive, s.truePositive + s.falsePositive + s.falseNegative);
+  s.precision = ratio(s.truePositive, s.truePositive + s.falsePositive);
+  s.recall = ratio(s.truePositive, s.truePositive + s.falseNegative);
+  return s;
+}
+
+void writeWallOverlay(const std::string& path, const GreyImage& extracted, const GreyImage& truth) {
+  if (extracted.width != truth.width || extracted.height != truth.height) throw std::invalid_argument("writeWallOverlay: sizes differ");
+  cv::Mat m(truth.height, truth.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int r = 0; r < truth.height; ++r) {
+    auto* q = m.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < truth.width; ++c) {
+      const bool e = extracted.at(c, r) < 128, t = truth.at(c, r) < 128;
+      if (e && t) q[c] = {0, 0, 0};
+      else if (e) q[c] = {0, 0, 230};   // BGR: red
+      else if (t) q[c] = {230, 90, 0};  // blue
+    }
+  }
+  if (!cv::imwrite(path, m)) throw std::runtime_error("cannot write " + path);
+}
+
+MlstructPlan readMlstructPlan(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the MLStructFP plan");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, std::string("invalid JSON: ") + e.what());
+  }
+  auto fail = [&](const std::string& key, const std::string& m) -> void { throw InputError(path, key + ": " + m); };
+  if (!j.is_object() || !j.contains("floor") || !j["floor"].is_object() || j["floor"].empty()) fail("floor", "missing (expected an object of floors)");
+  const auto floorIt = j["floor"].begin();
+  const std::string floorKey = "floor." + floorIt.key();
+  const nlohmann::json& floor = floorIt.value();
+  if (!floor.contains("image") || !floor["image"].is_string()) fail(floorKey + ".image", "expected a file name");
+  if (!floor.contains("scale") || !floor["scale"].is_number() || !(floor["scale"].get<double>() > 0.0)) {
+    fail(floorKey + ".scale", "expected a positive number (pixels per metre)");
+  }
+  long floorId = 0;
+  try {
+    floorId = std::stol(floorIt.key());
+  } catch (const std::exception&) {
+    fail(floorKey, "expected a numeric floor id");
+  }
+  MlstructPlan plan;
+  const std::filesystem::path img(floor["image"].get<std::string>());
+  plan.image = img.is_absolute() ? img.string() : (std::filesystem::path(path).parent_path() / img).string();
+  plan.pixelsPerMetre = floor["scale"].get<double>();
+  auto polygons = [&](const char* group, std::vector<std::vector<Eigen::Vector2d>>& out) {
+    if (!j.contains(group)) return;
+    if (!j[group].is_object()) fail(group, "expected an object");
+    for (auto it = j[group].begin(); it != j[group].end(); ++it) {
+      const std::string key = std::string(group) + "." + it.key();
+      const auto& v = it.value();
+      if (!v.is_object()) fail(key, "expected an object");
+      if (v.contains("floorID") && v["floorID"].is_number_integer() && v["floorID"].get<long>() != floorId) continue;
+      if (!v.contains("x") || !v.contains("y") || !v["x"].is_array() || !v["y"].is_array() || v["x"].size() != v["y"].size() ||
+          v["x"].size() < 3) {
+        fail(key, "expected arrays x and y of equal length >= 3");
+      }
+      std::vector<Eigen::Vector2d> poly;
+      for (std::size_t i = 0; i < v["x"].size(); ++i) {
+        if (!v["x"][i].is_number() || !v["y"][i].is_number()) fail(key, "expected numbers in x and y");
+        poly.emplace_back(v["x"][i].get<double>(), v["y"][i].get<double>());
+      }
+      out.push_back(std::move(poly));
+    }
+  };
+  polygons("rect", plan.walls);
+  polygons("slab", plan.slabs);
+  return plan;
+}
+
+}  // namespace voxnav

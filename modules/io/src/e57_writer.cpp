@@ -1,0 +1,287 @@
+// A small ASTM E57 writer: scans with poses, returns and misses, in checked pages.
+//
+// What: one `/data3D` child per ScanCloud, its points in the scan's local frame as a
+// CompressedVector of three coordinates (Float, ScaledInteger or spherical Float) and an invalid
+// state (0 return, 1 direction only), the pose as a quaternion and a translation (e57.h).
+//
+// How: the logical file is built in memory: a 48-byte header placeholder, then per scan a
+// CompressedVector section (32-byte header, data packets) and finally the XML, which can only be
+// written once every section's offset is known. Each field's values are bit-packed into one
+// continuous little-endian stream (Float: 4 or 8 bytes; integers: value - minimum in
+// bitsNeeded(minimum, maximum) bits, LSB first). The streams are cut into packets of at most
+// ~60 KB in step: packet k holds records [r0, r1) and, of each stream, the bytes
+// [floor(r0 * bits / 8), floor(r1 * bits / 8)) (the last one up to the stream's end), so the
+// concatenated buffers are the streams again, as the standard's decoders read them. Every scan
+// has at least one data packet (libE57Format's reader expects one even for zero records). The
+// logical bytes are then cut into 1020-byte pages, each followed by its CRC-32C, big-endian.
+//
+// Cost: O(points) time; the whole file in memory twice (logical and physical) while writing.
+//
+// Reference: ASTM E2807-11; libE57Format's CheckedFile.cpp and Packet.cpp for the page checksum
+// byte order and the packet layout.
+
+#include <voxnav/io/e57.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include <voxnav/io/atomic_file.h>
+
+#include "e57_format.h"
+
+namespace voxnav::io {
+
+using namespace e57detail;
+
+namespace {
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// A little-endian bit stream.
+struct BitWriter {
+  std::vector<std::uint8_t> bytes;
+  std::uint64_t bits = 0;
+  void put(std::uint64_t value, int n) {
+    for (int i = 0; i < n;) {
+      if (bits % 8 == 0) bytes.push_back(0);
+      const int off = static_cast<int>(bits % 8);
+      const int take = std::min(8 - off, n - i);
+      const auto chunk = static_cast<std::uint8_t>((value >> i) & ((1u << take) - 1u));
+      bytes.back() = static_cast<std::uint8_t>(bytes.back() | (chunk << off));
+      i += take;
+      bits += static_cast<std::uint64_t>(take);
+    }
+  }
+};
+
+struct OutField {
+  std::string xml;  // the prototype element
+  int bits = 0;     // per record
+  BitWriter stream;
+};
+
+/// The records of one scan: local coordinates (or spherical values) and states.
+struct Records {
+  std::vector<Eigen::Vector3d> values;
+  std::vector<int> states;
+};
+
+Records localRecords(const ScanCloud& scan, const E57WriteOptions& o) {
+  Records r;
+  const Eigen::Matrix3d Rt = scan.pose.orientation.normalized().toRotationMatrix().transpose();
+  const Eigen::Vector3d t = scan.pose.position;
+  const bool spherical = o.coordinates == E57Coordinates::Spherical;
+  r.values.reserve(scan.points.size() + (o.writeMisses ? scan.misses.size() : 0));
+  for (const Eigen::Vector3f& p : scan.points) {
+    const Eigen::Vector3d q = Rt * (p.cast<double>() - t);
+    if (spherical) {
+      const double range = q.norm();
+      const double el = range > 0.0 ? std::asin(std::clamp(q.z() / range, -1.0, 1.0)) : 0.0;
+      r.values.emplace_back(range, std::atan2(q.y(), q.x()), el);
+    } else {
+      r.values.push_back(q);
+    }
+    r.states.push_back(0);
+  }
+  if (o.writeMisses) {
+    for (const Eigen::Vector3f& m : scan.misses) {
+      const Eigen::Vector3d d = (Rt * m.cast<double>()).normalized();
+      if (spherical) {
+        r.values.emplace_back(0.0, std::atan2(d.y(), d.x()), std::asin(std::clamp(d.z(), -1.0, 1.0)));
+      } else {
+        r.values.push_back(d);
+      }
+      r.states.push_back(1);
+    }
+  }
+  return r;
+}
+
+std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
+  static const char* const kCartesian[] = {"cartesianX", "cartesianY", "cartesianZ"};
+  static const char* const kSpherical[] = {"sphericalRange", "sphericalAzimuth", "sphericalElevation"};
+  const bool spherical = o.coordinates == E57Coordinates::Spherical;
+  std::vector<OutField> fields(4);
+  for (int a = 0; a < 3; ++a) {
+    OutField& f = fields[static_cast<std::size_t>(a)];
+    const std::string name = spherical ? kSpherical[a] : kCartesian[a];
+    if (o.coordinates == E57Coordinates::CartesianScaled) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& v : r.values) lo = std::min(lo, v[a]), hi = std::max(hi, v[a]);
+      if (r.values.empty()) lo = hi = 0.0;
+      const auto rawLo = static_cast<std::int64_t>(std::floor(lo / o.scale)) - 1;
+      const auto rawHi = static_cast<std::int64_t>(std::ceil(hi / o.scale)) + 1;
+      f.bits = bitsNeeded(rawLo, rawHi);
+      f.xml = "<" + name + " type=\"ScaledInteger\" minimum=\"" + std::to_string(rawLo) + "\" maximum=\"" +
+              std::to_string(rawHi) + "\" scale=\"" + num(o.scale) + "\" offset=\"0\"/>";
+      for (const auto& v : r.values) {
+        const auto raw = static_cast<std::int64_t>(std::llround(v[a] / o.scale));
+        f.stream.put(static_cast<std::uint64_t>(raw - rawLo), f.bits);
+      }
+    } else {
+      f.bits = o.doublePrecision ? 64 : 32;
+      // No minimum / maximum: optional for Floats (they default to the type's range).
+      f.xml = "<" + name + " type=\"Float\"" + (o.doublePrecision ? "" : " precision=\"single\"") + "/>";
+      for (const auto& v : r.values) {
+        if (o.doublePrecision) {
+          std::uint64_t raw;
+          const double x = v[a];
+          std::memcpy(&raw, &x, sizeof raw);
+          f.stream.put(raw, 64);
+        } else {
+          std::uint32_t raw;
+          const auto x = static_cast<float>(v[a]);
+          std::memcpy(&raw, &x, sizeof raw);
+          f.stream.put(raw, 32);
+        }
+      }
+    }
+  }
+  OutField& s = fields[3];
+  s.bits = bitsNeeded(0, 2);
+  s.xml = std::string("<") + (spherical ? "sphericalInvalidState" : "cartesianInvalidState") +
+          " type=\"Integer\" minimum=\"0\" maximum=\"2\"/>";
+  for (int st : r.states) s.stream.put(static_cast<std::uint64_t>(st), s.bits);
+  return fields;
+}
+
+void align4(std::vector<std::uint8_t>& L) {
+  while (L.size() % 4 != 0) L.push_back(0);
+}
+
+/// Appends one CompressedVector section; returns its physical offset.
+std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::vector<OutField>& fields, std::size_t records) {
+  align4(L);
+  const std::size_t start = L.size();
+  L.resize(start + kSectionHeaderSize, 0);
+  L[start] = kCompressedVectorSection;
+  std::uint64_t bitsPerRecord = 0;
+  for (const OutField& f : fields) bitsPerRecord += static_cast<std::uint64_t>(f.bits);
+  const std::size_t perPacket = static_cast<std::size_t>(
+      std::max<std::uint64_t>(1, (60000ull * 8ull) / std::max<std::uint64_t>(1, bitsPerRecord)));
+  auto boundary = [&](const OutField& f, std::size_t r) -> std::size_t {
+    if (r >= records) return f.stream.bytes.size();
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(f.bits)) / 8u);
+  };
+  const std::size_t firstPacket = L.size();
+  std::size_t r0 = 0;
+  do {
+    const std::size_t r1 = std::min(records, r0 + perPacket);
+    const std::size_t packetStart = L.size();
+    L.push_back(kDataPacket);
+    L.push_back(0);
+    putLE<std::uint16_t>(L, 0);  // length - 1, set below
+    putLE<std::uint16_t>(L, static_cast<std::uint16_t>(fields.size()));
+    for (const OutField& f : fields)
+      putLE<std::uint16_t>(L, static_cast<std::uint16_t>(boundary(f, r1) - boundary(f, r0)));
+    for (const OutField& f : fields) {
+      L.insert(L.end(), f.stream.bytes.begin() + static_cast<std::ptrdiff_t>(boundary(f, r0)),
+               f.stream.bytes.begin() + static_cast<std::ptrdiff_t>(boundary(f, r1)));
+    }
+    align4(L);
+    setLE<std::uint16_t>(L, packetStart + 2, static_cast<std::uint16_t>(L.size() - packetStart - 1));
+    r0 = r1;
+  } while (r0 < records);
+  setLE<std::uint64_t>(L, start + 8, static_cast<std::uint64_t>(L.size() - start));
+  setLE<std::uint64_t>(L, start + 16, logicalToPhysical(firstPacket));
+  setLE<std::uint64_t>(L, start + 24, 0);  // no index packet
+  return logicalToPhysical(start);
+}
+
+std::string guidFor(const std::string& path, std::size_t i) {
+  const std::size_t h =
+      std::hash<std::string>{}(std::filesystem::path(path).filename().string() + "#" + std::to_string(i));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "{voxnav-%016zx-%zu}", h, i);
+  return buf;
+}
+
+}  // namespace
+
+void writeE57(const std::string& path, const std::vector<ScanCloud>& scans, const E57WriteOptions& options) {
+  if (options.coordinates == E57Coordinates::CartesianScaled && !(options.scale > 0.0)) {
+    throw std::invalid_argument("writeE57: " + path + ": the ScaledInteger scale must be positive");
+  }
+  std::vector<std::uint8_t> L(kFileHeaderSize, 0);
+  std::string data3D;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const ScanCloud& scan = scans[i];
+    const Records records = localRecords(scan, options);
+    std::vector<OutField> fields = encode(records, options);
+    const std::uint64_t offset = appendSection(L, fields, records.values.size());
+    const Eigen::Quaterniond q = scan.pose.orientation.normalized();
+    const Eigen::Vector3d& t = scan.pose.position;
+    data3D += "    <vectorChild type=\"Structure\">\n";
+    data3D += "      <guid type=\"String\">" + xmlEscape(guidFor(path, i)) + "</guid>\n";
+    data3D += "      <name type=\"String\">" + xmlEscape(scan.name) + "</name>\n";
+    data3D += "      <pose type=\"Structure\">\n        <rotation type=\"Structure\">\n";
+    data3D += "          <w type=\"Float\">" + num(q.w()) + "</w>\n          <x type=\"Float\">" + num(q.x()) +
+              "</x>\n          <y type=\"Float\">" + num(q.y()) + "</y>\n          <z type=\"Float\">" + num(q.z()) +
+              "</z>\n";
+    data3D += "        </rotation>\n        <translation type=\"Structure\">\n";
+    data3D += "          <x type=\"Float\">" + num(t.x()) + "</x>\n          <y type=\"Float\">" + num(t.y()) +
+              "</y>\n          <z type=\"Float\">" + num(t.z()) + "</z>\n";
+    data3D += "        </translation>\n      </pose>\n";
+    data3D += "      <points type=\"CompressedVector\" fileOffset=\"" + std::to_string(offset) + "\" recordCount=\"" +
+              std::to_string(records.values.size()) + "\">\n        <prototype type=\"Structure\">\n";
+    for (const OutField& f : fields) data3D += "          " + f.xml + "\n";
+    data3D += "        </prototype>\n        <codecs type=\"Vector\" allowHeterogeneousChildren=\"1\"></codecs>\n";
+    data3D += "      </points>\n    </vectorChild>\n";
+  }
+  const std::string xml =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<e57Root type=\"Structure\" xmlns=\"http://www.astm.org/COMMIT/E57/2010-e57-v1.0\">\n"
+      "  <formatName type=\"String\"><![CDATA[ASTM E57 3D Imaging Data File]]></formatName>\n"
+      "  <guid type=\"String\">" +
+      xmlEscape(guidFor(path, scans.size() + 1000000)) +
+      "</guid>\n"
+      "  <versionMajor type=\"Integer\">1</versionMajor>\n"
+      "  <versionMinor type=\"Integer\">0</versionMinor>\n"
+      "  <e57LibraryVersion type=\"String\">voxnav</e57LibraryVersion>\n"
+      "  <coordinateMetadata type=\"String\"></coordinateMetadata>\n"
+      "  <data3D type=\"Vector\" allowHeterogeneousChildren=\"1\">\n" +
+      data3D +
+      "  </data3D>\n"
+      "  <images2D type=\"Vector\" allowHeterogeneousChildren=\"1\"></images2D>\n"
+      "</e57Root>\n";
+  align4(L);
+  const std::size_t xmlLogical = L.size();
+  L.insert(L.end(), xml.begin(), xml.end());
+
+  const std::size_t pages = (L.size() + kLogicalPage - 1) / kLogicalPage;
+  std::memcpy(L.data(), "ASTM-E57", 8);
+  setLE<std::uint32_t>(L, 8, 1);
+  setLE<std::uint32_t>(L, 12, 0);
+  setLE<std::uint64_t>(L, 16, static_cast<std::uint64_t>(pages) * kPhysicalPage);
+  setLE<std::uint64_t>(L, 24, logicalToPhysical(xmlLogical));
+  setLE<std::uint64_t>(L, 32, xml.size());
+  setLE<std::uint64_t>(L, 40, kPhysicalPage);
+
+  std::vector<std::uint8_t> physical(pages * kPhysicalPage, 0);
+  for (std::size_t p = 0; p < pages; ++p) {
+    const std::size_t from = p * kLogicalPage;
+    const std::size_t n = std::min<std::size_t>(kLogicalPage, L.size() - from);
+    std::memcpy(physical.data() + p * kPhysicalPage, L.data() + from, n);
+  }
+  fixE57PageChecksums(physical);
+  writeAtomically(path, [&](const std::string& temp) {
+    std::ofstream out(temp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + path);
+    out.write(reinterpret_cast<const char*>(physical.data()), static_cast<std::streamsize>(physical.size()));
+    if (!out.flush()) throw std::runtime_error("cannot write " + path);
+  });
+}
+
+}  // namespace voxnav::io

@@ -1,0 +1,208 @@
+// Leica PTX scans: reader (several organised scans per file) and writer.
+//
+// What: each scan of a PTX file is a 10-line header (grid size, registered position and axes,
+// the 4x4 scanner-to-world matrix in row-vector form) and columns x rows point lines in the
+// scanner's frame, column after column, with `0 0 0` for beams without a return (ptx.h).
+//
+// How: lines are read one at a time and split with std::from_chars. A scan's header gives the
+// pose (R(i, j) = M(j, i), t = the fourth row), checked to be a rotation; each point goes to
+// the world as R p + t, a zero point becomes a NaN placeholder. The grid, in file order, is an
+// organised cloud whose lines are PTX's columns (vertical profiles), so scanCloudFromOrganised
+// (width = rows, height = columns) finds the returns' constant-azimuth and constant-elevation
+// lines and gives each hole its direction.
+//
+// Cost: O(points) time; one scan's grid (12 bytes per beam) in memory at a time, besides the
+// output.
+//
+// Reference: Leica Cyclone's PTX description (as collected by P. Bourke, "PTX plain text data
+// format", 2015); CloudCompare's and LAStools' PTX importers apply the matrix the same way.
+
+#include <voxnav/io/ptx.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include <voxnav/core/errors.h>
+#include <voxnav/io/atomic_file.h>
+
+#include "text_numbers.h"
+
+namespace voxnav::io {
+
+namespace {
+
+class LineSource {
+ public:
+  explicit LineSource(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    if (!in_) throw InputError(path, "cannot open the PTX file");
+  }
+  /// The next line with at least one number (blank lines are skipped); false at the end.
+  bool next(std::vector<double>& numbers) {
+    while (std::getline(in_, line_)) {
+      ++number_;
+      if (!detail::parseNumbers(line_, numbers, bad_)) {
+        throw InputError(path_, "not a number: '" + bad_ + "'", number_);
+      }
+      if (!numbers.empty()) return true;
+    }
+    return false;
+  }
+  [[nodiscard]] int line() const { return number_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::string line_, bad_;
+  int number_ = 0;
+};
+
+[[noreturn]] void truncatedHeader(const LineSource& src, int scan, const char* what) {
+  throw InputError(src.path(),
+                   "scan " + std::to_string(scan + 1) + ": the header ends before " + what + " (truncated file?)",
+                   src.line());
+}
+
+int gridCount(const LineSource& src, const std::vector<double>& v, const char* what) {
+  if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 1.0e8) {
+    throw InputError(src.path(), std::string("expected the number of ") + what + " (one positive integer)", src.line());
+  }
+  return static_cast<int>(v[0]);
+}
+
+std::string fmt(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<ScanCloud> readPtx(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a PTX file");
+  LineSource src(path);
+  const std::string stem = std::filesystem::path(path).stem().string();
+  std::vector<ScanCloud> scans;
+  std::vector<double> v;
+  for (int scan = 0; src.next(v); ++scan) {
+    const int columns = gridCount(src, v, "columns");
+    if (!src.next(v)) truncatedHeader(src, scan, "the number of rows");
+    const int rows = gridCount(src, v, "rows");
+    const std::size_t count = static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows);
+    static const char* const kThree[] = {"the scanner position", "the scanner's X axis", "the scanner's Y axis",
+                                         "the scanner's Z axis"};
+    for (const char* what : kThree) {
+      if (!src.next(v)) truncatedHeader(src, scan, what);
+      if (v.size() != 3) {
+        throw InputError(path, std::string("expected 3 numbers (") + what + "), got " + std::to_string(v.size()),
+                         src.line());
+      }
+    }
+    Eigen::Matrix4d M;
+    for (int r = 0; r < 4; ++r) {
+      if (!src.next(v)) truncatedHeader(src, scan, "the end of the 4x4 matrix");
+      if (v.size() != 4) {
+        throw InputError(
+            path,
+            "expected 4 numbers (row " + std::to_string(r + 1) + " of the 4x4 matrix), got " + std::to_string(v.size()),
+            src.line());
+      }
+      for (int c = 0; c < 4; ++c) M(r, c) = v[static_cast<std::size_t>(c)];
+    }
+    const Eigen::Matrix3d R = M.topLeftCorner<3, 3>().transpose();
+    const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (orth > 1e-3 || R.determinant() < 0.0 || std::abs(M(0, 3)) > 1e-6 || std::abs(M(1, 3)) > 1e-6 ||
+        std::abs(M(2, 3)) > 1e-6 || std::abs(M(3, 3) - 1.0) > 1e-6) {
+      throw InputError(path,
+                       "scan " + std::to_string(scan + 1) +
+                           ": the 4x4 matrix is not a rotation and translation (rows r11 r12 r13 0 ... tx ty tz 1)",
+                       src.line());
+    }
+    Pose pose;
+    pose.position = M.block<1, 3>(3, 0).transpose();
+    pose.orientation = Eigen::Quaterniond(R).normalized();
+    const Eigen::Matrix3d Rn = pose.orientation.toRotationMatrix();
+
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    PointSet grid;
+    grid.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!src.next(v)) {
+        throw InputError(path,
+                         "scan " + std::to_string(scan + 1) + ": the file ends after " + std::to_string(i) + " of " +
+                             std::to_string(count) + " points (" + std::to_string(columns) + " columns x " +
+                             std::to_string(rows) + " rows)",
+                         src.line());
+      }
+      if (v.size() != 3 && v.size() != 4 && v.size() != 6 && v.size() != 7) {
+        throw InputError(path,
+                         "expected a point: x y z [intensity] [r g b], got " + std::to_string(v.size()) + " numbers",
+                         src.line());
+      }
+      const Eigen::Vector3d p(v[0], v[1], v[2]);
+      if (p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0) {
+        grid.emplace_back(nan, nan, nan);
+      } else {
+        grid.push_back((Rn * p + pose.position).cast<float>());
+      }
+    }
+    // Lines of the organised cloud = PTX columns (rows points each).
+    scans.push_back(scanCloudFromOrganised(grid, rows, columns, pose, stem));
+  }
+  if (scans.empty()) throw InputError(path, "no scan in the PTX file (empty file?)");
+  if (scans.size() > 1) {
+    for (std::size_t i = 0; i < scans.size(); ++i) scans[i].name = stem + "_" + std::to_string(i);
+  }
+  return scans;
+}
+
+void writePtx(const std::string& path, const std::vector<ScanResult>& scans) {
+  if (scans.empty()) throw std::invalid_argument("writePtx: " + path + ": no scans");
+  for (const ScanResult& s : scans) {
+    const std::size_t n = static_cast<std::size_t>(s.image.rows) * static_cast<std::size_t>(s.image.columns);
+    if (s.image.rows <= 0 || s.image.columns <= 0 || s.points.size() != n) {
+      throw std::invalid_argument("writePtx: " + path + ": scan '" + s.station.name + "' holds " +
+                                  std::to_string(s.points.size()) + " points for a " + std::to_string(s.image.rows) +
+                                  " x " + std::to_string(s.image.columns) + " range image");
+    }
+  }
+  writeAtomically(path, [&](const std::string& temp) {
+    std::ofstream out(temp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + path);
+    std::string line;
+    for (const ScanResult& s : scans) {
+      const Eigen::Matrix3d R = s.station.pose.orientation.normalized().toRotationMatrix();
+      const Eigen::Vector3d t = s.station.pose.position;
+      out << s.image.columns << '\n' << s.image.rows << '\n';
+      out << fmt(t.x()) << ' ' << fmt(t.y()) << ' ' << fmt(t.z()) << '\n';
+      for (int a = 0; a < 3; ++a) out << fmt(R(0, a)) << ' ' << fmt(R(1, a)) << ' ' << fmt(R(2, a)) << '\n';
+      for (int a = 0; a < 3; ++a) out << fmt(R(0, a)) << ' ' << fmt(R(1, a)) << ' ' << fmt(R(2, a)) << " 0\n";
+      out << fmt(t.x()) << ' ' << fmt(t.y()) << ' ' << fmt(t.z()) << " 1\n";
+      const Eigen::Matrix3d Rt = R.transpose();
+      const auto C = static_cast<std::size_t>(s.image.columns), Rows = static_cast<std::size_t>(s.image.rows);
+      for (std::size_t c = 0; c < C; ++c) {
+        for (std::size_t r = 0; r < Rows; ++r) {
+          const Eigen::Vector3f& p = s.points[r * C + c];
+          if (!p.allFinite()) {
+            out << "0 0 0 0\n";
+            continue;
+          }
+          const Eigen::Vector3d q = Rt * (p.cast<double>() - t);
+          line = fmt(q.x()) + ' ' + fmt(q.y()) + ' ' + fmt(q.z()) + " 0.5\n";
+          out << line;
+        }
+      }
+    }
+    if (!out.flush()) throw std::runtime_error("cannot write " + path);
+  });
+}
+
+}  // namespace voxnav::io

@@ -1,0 +1,45 @@
+#pragma once
+// Whitespace-separated numbers on one line of text, for io's ASCII scan readers (3DTK, PTX).
+// Internal to the io module.
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace voxnav::io::detail {
+
+inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || c == ','; }
+
+/// Parses the numbers of [begin, end) (blank- or comma-separated; `#` starts a comment) into
+/// `out`. Returns false, with the offending token (up to 40 characters) in `bad`, when a token is
+/// not a finite number. Locale-independent (std::from_chars).
+inline bool parseNumbers(const char* begin, const char* end, std::vector<double>& out, std::string& bad) {
+  out.clear();
+  const char* p = begin;
+  while (p < end) {
+    while (p < end && isBlank(*p)) ++p;
+    if (p >= end || *p == '#') break;
+    const char* tokenEnd = p;
+    while (tokenEnd < end && !isBlank(*tokenEnd) && *tokenEnd != '#') ++tokenEnd;
+    const char* q = p;
+    if (*q == '+') ++q;  // from_chars does not take a leading '+'
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(q, tokenEnd, v);
+    if (ec != std::errc() || ptr != tokenEnd || !std::isfinite(v)) {
+      bad.assign(p, static_cast<std::size_t>(std::min<std::ptrdiff_t>(tokenEnd - p, 40)));
+      return false;
+    }
+    out.push_back(v);
+    p = tokenEnd;
+  }
+  return true;
+}
+
+inline bool parseNumbers(const std::string& line, std::vector<double>& out, std::string& bad) {
+  return parseNumbers(line.data(), line.data() + line.size(), out, bad);
+}
+
+}  // namespace voxnav::io::detail

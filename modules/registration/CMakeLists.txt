@@ -1,0 +1,15 @@
+# owned by the registration module
+# Scan registration (ICP, GICP, NDT) through PCL. PCL is included by src/scan_registration.cpp
+# only; the public header speaks ScanCloud, Pose and Eigen.
+voxnav_add_module(registration
+  SOURCES
+    src/scan_registration.cpp
+  PUBLIC_DEPS voxnav::core voxnav::scan
+  PRIVATE_DEPS ${PCL_LIBRARIES})
+# PCL's headers and definitions stay on this target; SYSTEM keeps PCL's own warnings out of our
+# warning-clean build.
+target_include_directories(voxnav_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(voxnav_registration PRIVATE ${PCL_DEFINITIONS})
+# GCC 12 reports -Warray-bounds inside Eigen's unaligned SSE loads of 3-vectors inlined from PCL's
+# SVD transformation estimation (a known false positive); it would be the only warning of the build.
+target_compile_options(voxnav_registration PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)

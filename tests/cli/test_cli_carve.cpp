@@ -1,0 +1,137 @@
+// `voxnav carve`: simulated scans of a closed room carved into three classes and evaluated against
+// the room; bad input; and the real 3DTK corridor (register, carve, navigate) when ../shared is here.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include <voxnav/io/nrrd.h>
+
+#include "../common/temp_dir.h"
+#include "cli_runner.h"
+
+using voxnav::test::runCli;
+using voxnav::test::TempDir;
+
+namespace {
+
+// A closed room of 10 cm voxels: 2.8 x 2.8 x 2.3 m of air inside one-voxel walls, floor top at 0.1 m.
+const char* kRoom =
+    "grid(size = (3, 3, 2.5), voxel = 0.1)\n"
+    "add box((0, 0, 0), (3, 3, 2.5))\n"
+    "sub box((0.1, 0.1, 0.1), (2.9, 2.9, 2.4))\n";
+
+const char* kStations =
+    "name,x,y,z\n"
+    "a,1.03,1.52,1.47\n"
+    "b,2.02,0.96,1.21\n";
+
+void simulate(TempDir& dir) {
+  std::ofstream(dir.file("room.boxes")) << kRoom;
+  std::ofstream(dir.file("stations.csv")) << kStations;
+  ASSERT_EQ(runCli("-q build boxes " + dir.file("room.boxes") + " -o " + dir.file("room.nrrd")).exitCode, 0);
+  // 1-degree steps over the whole sphere: at most 3 m away, beams are 5 cm apart, finer than a voxel.
+  const auto r = runCli("-q simulate " + dir.file("room.nrrd") + " --stations " + dir.file("stations.csv") +
+                        " --scanner demo --h-res 1 --v-res 1 --elevation-min -90 --no-ply -o " + dir.file("scans"));
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+}
+
+}  // namespace
+
+TEST(CliCarve, TwoScansOfAClosedRoomRecoverItsAirAndWalls) {
+  TempDir dir;
+  simulate(dir);
+  const auto r = runCli("--json carve " + dir.file("scans/a.pcd") + " " + dir.file("scans/b.pcd") + " --truth " +
+                            dir.file("room.nrrd") + " -o " + dir.file("carved.nrrd"),
+                        true);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["scans"], 2);
+  // The room's air: 28 x 28 x 23 voxels, every one crossed by some beam from the middle of a convex room.
+  EXPECT_EQ(j["voxels"]["transparent"].get<std::size_t>(), 28u * 28u * 23u);
+  EXPECT_EQ(j["truth"]["air_recovered_fraction"].get<double>(), 1.0);
+  // Every inner wall voxel is hit; the outer shell is solid the scanner cannot see (not surface).
+  EXPECT_EQ(j["truth"]["errors"]["truth_air_carved_hard"], 0);
+  EXPECT_EQ(j["truth"]["errors"]["truth_hard_carved_transparent"], 0);
+  EXPECT_GT(j["truth"]["surface_observed_fraction"].get<double>(), 0.95);
+  // Navigable floor equal to the hand-made one: precision and recall 1 (unknown blocks nothing here).
+  EXPECT_DOUBLE_EQ(j["truth"]["navigable_floor"]["precision"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["truth"]["navigable_floor"]["recall"].get<double>(), 1.0);
+  const auto model = voxnav::io::readModel(dir.file("carved.nrrd"));
+  EXPECT_EQ(model.scheme, voxnav::ClassScheme::Carved);
+  for (const char* p : {"carved_hard.png", "carved_transparent.png", "carved_hard_unknown.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file(p))) << p;
+  }
+  // Navigation on the carved model works through `voxnav navigate`; routes carry their reliability.
+  const auto nav = runCli("--json navigate " + dir.file("carved.nrrd") + " --exit 0.5,0.5,0.1 --from 2.4,2.4,0.1 --no-pictures -o " +
+                              dir.file("nav"),
+                          true);
+  ASSERT_EQ(nav.exitCode, 0) << nav.output;
+  const auto n = nlohmann::json::parse(nav.output);
+  ASSERT_EQ(n["routes"].size(), 1u);
+  EXPECT_TRUE(n["routes"][0]["reached"].get<bool>());
+  EXPECT_EQ(n["routes"][0]["border_unknown_voxels"], 0);
+}
+
+TEST(CliCarve, OneScanLeavesTheHiddenSideUnknownAndItsOrderDoesNotMatter) {
+  TempDir dir;
+  simulate(dir);
+  ASSERT_EQ(runCli("-q carve " + dir.file("scans/a.pcd") + " " + dir.file("scans/b.pcd") + " --like " + dir.file("room.nrrd") +
+                   " --no-pictures -o " + dir.file("ab.nrrd")).exitCode, 0);
+  ASSERT_EQ(runCli("-q carve " + dir.file("scans/b.pcd") + " " + dir.file("scans/a.pcd") + " --like " + dir.file("room.nrrd") +
+                   " --threads 1 --no-pictures -o " + dir.file("ba.nrrd")).exitCode, 0);
+  const auto ab = voxnav::io::readModel(dir.file("ab.nrrd"));
+  const auto ba = voxnav::io::readModel(dir.file("ba.nrrd"));
+  ASSERT_EQ(ab.grid.size(), ba.grid.size());
+  EXPECT_TRUE(std::equal(ab.grid.data(), ab.grid.data() + ab.grid.size(), ba.grid.data()));
+}
+
+TEST(CliCarve, BadInputIsRefusedWithTheFileNamedAndInputsAreNeverOverwritten) {
+  TempDir dir;
+  simulate(dir);
+  std::ofstream(dir.file("junk.pcd")) << "this is not a point cloud\n";
+  const auto junk = runCli("carve " + dir.file("junk.pcd") + " --voxel-size 0.1 -o " + dir.file("c.nrrd"));
+  EXPECT_EQ(junk.exitCode, 3) << junk.output;
+  EXPECT_NE(junk.output.find("junk.pcd"), std::string::npos) << junk.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.nrrd")));
+  const auto noGrid = runCli("carve " + dir.file("scans/a.pcd") + " -o " + dir.file("c.nrrd"));
+  EXPECT_EQ(noGrid.exitCode, 2) << noGrid.output;
+  const auto over = runCli("carve " + dir.file("scans/a.pcd") + " --like " + dir.file("room.nrrd") + " -o " + dir.file("room.nrrd"));
+  EXPECT_EQ(over.exitCode, 2) << over.output;
+  EXPECT_EQ(voxnav::io::readModel(dir.file("room.nrrd")).scheme, voxnav::ClassScheme::Model);
+  const auto noRange = runCli("carve " + dir.file("scans/a.pcd") + " --voxel-size 0.1 --misses carve -o " + dir.file("c.nrrd"));
+  EXPECT_EQ(noRange.exitCode, 0) << "a closed room has no misses to carve: " << noRange.output;
+}
+
+TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
+  const std::string data = std::string(VOXNAV_SOURCE_DIR) + "/../shared/data/scans/3dtk";
+  if (!std::filesystem::exists(data + "/scan000.3d")) GTEST_SKIP() << "no " << data << " (the shared data is not here)";
+  TempDir dir;
+  const auto reg = runCli("--json register " + data + "/scan000.3d " + data + "/scan001.3d " + data + "/scan002.3d -o " +
+                              dir.file("reg"),
+                          true);
+  ASSERT_EQ(reg.exitCode, 0) << reg.output;
+  const auto carve = runCli("--json carve " + dir.file("reg/scan000.pcd") + " " + dir.file("reg/scan001.pcd") + " " +
+                                dir.file("reg/scan002.pcd") + " --voxel-size 0.05 --no-pictures -o " + dir.file("corridor.nrrd"),
+                            true);
+  ASSERT_EQ(carve.exitCode, 0) << carve.output;
+  const auto c = nlohmann::json::parse(carve.output);
+  EXPECT_EQ(c["scans"], 3);
+  EXPECT_GT(c["voxels"]["hard"].get<std::size_t>(), 10000u);
+  // The corridor floor lies about 0.40 m below the first scanner (at the origin; the raw floor is
+  // tilted by 4-5 degrees, docs/scans.md): a navigable floor is found there. The scans are sparse
+  // (81,359 points from a tilting 2D scanner), so at 5 cm most of the floor stays unobserved and
+  // blocks: only a small patch near the scanner is navigable (the closing note says so).
+  const auto nav = runCli("--json navigate " + dir.file("corridor.nrrd") + " --exit 0,0,-0.4 --snap 3.0 --no-pictures -o " +
+                              dir.file("nav"),
+                          true);
+  ASSERT_EQ(nav.exitCode, 0) << nav.output;
+  const auto n = nlohmann::json::parse(nav.output);
+  EXPECT_GT(n["navigable_floor_voxels"].get<std::size_t>(), 100u);
+  for (const auto& s : n["storeys"]) {
+    if (s["floor_z_m"].is_number()) EXPECT_NEAR(s["floor_z_m"].get<double>(), -0.4, 0.25) << s.dump();
+  }
+}
