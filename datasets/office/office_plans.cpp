@@ -348,9 +348,11 @@ const OfficeFacts& officeFacts() {
     Stair a{"stair A", 0, {snap(kAX0), snap(kRunLow), snap(kAX1), runHigh()}, true, kRisers, kRiser, tread, snap(kAX1) - snap(kAX0)};
     Stair b{"stair B", 1, {snap(kBX0), snap(kRunLow), snap(kBX1), runHigh()}, false, kRisers, kRiser, tread, snap(kBX1) - snap(kBX0)};
     f.stairs = {a, b};
+    // The exit point: the centre (x, y) of the door's middle voxel column (the lower one where the
+    // door is an even number of voxels across), on top of the floor voxel.
     const auto exitOf = [&](const std::string& name, const Box2& door) {
-      const Box2 d = snapped(door);
-      return Exit{name, {0.5 * (d.x0 + d.x1), 0.5 * (d.y0 + d.y1), f.storeys[0].floorZ}, d};
+      const int cx = (vox(door.x0) + vox(door.x1) - 1) / 2, cy = (vox(door.y0) + vox(door.y1) - 1) / 2;
+      return Exit{name, {(cx + 0.5) * kVoxelSize, (cy + 0.5) * kVoxelSize, f.storeys[0].floorZ}, snapped(door)};
     };
     f.mainEntrance = exitOf("main entrance", kMainDoor);
     f.emergencyExit = exitOf("emergency exit", kEmergencyDoor);

@@ -87,7 +87,7 @@ struct Storey {
 
 struct Exit {
   std::string name;
-  std::array<double, 3> point{};  ///< world (m): on the floor, in the middle of the door
+  std::array<double, 3> point{};  ///< world (m): on the floor, at the centre of the door's middle voxel column
   Box2 door;                      ///< the gap in the outer wall
 };
 

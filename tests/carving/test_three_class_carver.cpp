@@ -349,3 +349,49 @@ TEST(ThreeClassCarver, AScanFromTheMiddleOfAClosedRoomSeesItAll) {
 
 }  // namespace
 }  // namespace voxnav
+
+namespace voxnav {
+namespace {
+
+TEST(ThreeClassCarver, CarvingARangeImageWithItsPoseEqualsCarvingTheScan) {
+  // The same closed room as above, scanned once; the range image and the pose alone carve the
+  // same model as the scan's points (misses carved to the maximum range in both).
+  const GridGeometry g(Eigen::Vector3i(22, 22, 22), Eigen::Vector3d::Constant(-0.1), 0.1);
+  auto truth = std::make_shared<VoxelModel>(g, kHard);
+  for (int z = 1; z < 21; ++z)
+    for (int y = 1; y < 21; ++y)
+      for (int x = 1; x < 21; ++x) truth->at(x, y, z) = kAir;
+  truth->at(10, 10, 20) = kAir;  // a hole in the ceiling: some beams leave and return nothing
+  truth->at(10, 10, 21) = kAir;
+  ScannerModel scanner = ScannerModel::demo();
+  scanner.columns = 180;
+  scanner.azimuthStepDeg = 2.0;
+  scanner.rows = 76;
+  scanner.elevationStepDeg = 2.0;
+  scanner.minRange = 0.0;
+  scanner.maxRange = 5.0;
+  ScanSimulator sim;
+  sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
+  sim.setScanner(scanner);
+  Station st;
+  st.name = "s";
+  st.pose = Pose::fromYawPitchRoll({1.01, 0.97, 1.03}, 30.0, 5.0, -3.0);
+  ScanResult r;
+  sim.simulate(st, r);
+  const ScanCloud fromScan = scanCloudFrom(r);
+  const ScanCloud fromImage = scanCloudFromRangeImage(r.image, scanner, st.pose, "s");
+  EXPECT_EQ(fromImage.points.size(), fromScan.points.size());
+  EXPECT_EQ(fromImage.misses.size(), fromScan.misses.size());
+  const CarvedModel a = carve(g, {std::make_shared<ScanCloud>(fromScan)}, 1, MissPolicy::CarveToMaxRange);
+  const CarvedModel b = carve(g, {std::make_shared<ScanCloud>(fromImage)}, 1, MissPolicy::CarveToMaxRange);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.model.size(); ++i) differ += a.model[i] != b.model[i] ? 1 : 0;
+  // Points rebuilt from float ranges differ from the simulator's by rounding (micrometres): a voxel
+  // or two at faces may flip; no more.
+  EXPECT_LE(differ, 2u);
+  EXPECT_EQ(a.model.at(10, 10, 21), kTransparent) << "the miss through the hole is carved";
+  EXPECT_THROW((void)scanCloudFromRangeImage(r.image, ScannerModel::demo(), st.pose, "s"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace voxnav
