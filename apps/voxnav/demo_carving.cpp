@@ -134,12 +134,29 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   pictures.insert(pictures.end(), fig5.begin(), fig5.end());
 
   // 2. Against the hand-made model.
-  const TruthComparison cmp = compareWithTruth(carved.model, truth, in.navigation.exits.front().position);
+  // The component at the exit, or, when these stations left the exit's surroundings unobserved,
+  // the largest one (said in the report).
+  std::string unreachableExit;
+  TruthComparison cmp;
+  try {
+    cmp = compareWithTruth(carved.model, truth, in.navigation.exits.front().position);
+  } catch (const std::invalid_argument& e) {
+    unreachableExit = e.what();
+    cmp = compareWithTruth(carved.model, truth);
+  }
   summary["truth"] = truthJson(cmp);
 
   // 3. Navigation on the carved model, from the hand-made model's route sources.
-  const NavigationOutcome carvedNav = runNavigation(carved.model, ClassScheme::Carved, nav, outDir);
+  NavigationOutcome carvedNav;
+  if (unreachableExit.empty()) {
+    try {
+      carvedNav = runNavigation(carved.model, ClassScheme::Carved, nav, outDir);
+    } catch (const std::invalid_argument& e) {
+      unreachableExit = e.what();
+    }
+  }
   summary["navigation"] = carvedNav.summary;
+  summary["exit_unreachable"] = unreachableExit;
   pictures.insert(pictures.end(), carvedNav.pictures.begin(), carvedNav.pictures.end());
 
   // 4. The number-of-stations study (measured above).
@@ -199,37 +216,45 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   report.line("| navigable floor in common | " + formatted("%.2f", static_cast<double>(cmp.floors.common) * cell) +
               " m²: IoU " + formatted("%.3f", cmp.floors.iou()) + ", precision " + formatted("%.3f", cmp.floors.precision()) +
               ", recall " + formatted("%.3f", cmp.floors.recall()) + " | |");
-  report.line("| farthest point from the exit | " + formatted("%.2f", in.truthNavigation->field->maxDistance) + " m | " +
-              formatted("%.2f", carvedNav.field->maxDistance) + " m |");
-  report.line();
-  report.line("Routes from the same 20 sources: field distance at the source, route length (smoothed), and how many");
-  report.line("of the carved route's voxels border unknown space (its reliability: 0 = seen all around).");
-  report.line();
-  report.line("| route | distance hand-made (m) | distance carved (m) | difference (m) | length hand-made (m) | length carved (m) | voxels next to unknown |");
-  report.line("|---|---|---|---|---|---|---|");
-  double sumAbs = 0.0;
-  std::size_t both = 0;
-  for (std::size_t k = 0; k < carvedNav.routes.size() && k < in.truthNavigation->routes.size(); ++k) {
-    const Route& t = in.truthNavigation->routes[k];
-    const Route& c = carvedNav.routes[k];
-    const RouteReliability& rel = carvedNav.reliability[k];
-    if (c.reached && t.reached) {
-      sumAbs += std::abs(static_cast<double>(c.fieldDistance - t.fieldDistance));
-      ++both;
+  if (!unreachableExit.empty()) {
+    report.line();
+    report.line("These stations did not observe the exit's surroundings as navigable, so the carved model has no route");
+    report.line("out (`" + unreachableExit + "`); the floors above are the largest components.");
+    report.line();
+  } else {
+    report.line("| farthest point from the exit | " + formatted("%.2f", in.truthNavigation->field->maxDistance) + " m | " +
+                formatted("%.2f", carvedNav.field->maxDistance) + " m |");
+    report.line();
+    report.line("Routes from the same 20 sources: field distance at the source, route length (smoothed), and how many");
+    report.line("of the carved route's voxels border unknown space (its reliability: 0 = seen all around).");
+    report.line();
+    report.line("| route | distance hand-made (m) | distance carved (m) | difference (m) | length hand-made (m) | length carved (m) | voxels next to unknown |");
+    report.line("|---|---|---|---|---|---|---|");
+    double sumAbs = 0.0;
+    std::size_t both = 0;
+    for (std::size_t k = 0; k < carvedNav.routes.size() && k < in.truthNavigation->routes.size(); ++k) {
+      const Route& t = in.truthNavigation->routes[k];
+      const Route& c = carvedNav.routes[k];
+      const RouteReliability& rel = carvedNav.reliability[k];
+      if (c.reached && t.reached) {
+        sumAbs += std::abs(static_cast<double>(c.fieldDistance - t.fieldDistance));
+        ++both;
+      }
+      report.line("| " + std::to_string(k) + " | " + formatted("%.2f", t.fieldDistance) + " | " +
+                  (c.reached ? formatted("%.2f", c.fieldDistance) : std::string("not routable")) + " | " +
+                  (c.reached ? formatted("%+.2f", static_cast<double>(c.fieldDistance - t.fieldDistance)) : std::string("")) + " | " +
+                  formatted("%.2f", t.smoothedLength) + " | " + (c.reached ? formatted("%.2f", c.smoothedLength) : std::string("")) +
+                  " | " + (c.reached ? std::to_string(rel.borderUnknown) + " of " + std::to_string(rel.voxels) : std::string("")) + " |");
     }
-    report.line("| " + std::to_string(k) + " | " + formatted("%.2f", t.fieldDistance) + " | " +
-                (c.reached ? formatted("%.2f", c.fieldDistance) : std::string("not routable")) + " | " +
-                (c.reached ? formatted("%+.2f", static_cast<double>(c.fieldDistance - t.fieldDistance)) : std::string("")) + " | " +
-                formatted("%.2f", t.smoothedLength) + " | " + (c.reached ? formatted("%.2f", c.smoothedLength) : std::string("")) +
-                " | " + (c.reached ? std::to_string(rel.borderUnknown) + " of " + std::to_string(rel.voxels) : std::string("")) + " |");
+    report.line();
+    report.line(std::to_string(both) + " of " + std::to_string(carvedNav.routes.size()) +
+                " sources are routable on both; their field distances differ by " +
+                formatted("%.2f", both == 0 ? 0.0 : sumAbs / static_cast<double>(both)) + " m on average.");
+    summary["mean_abs_distance_difference_m"] = both == 0 ? 0.0 : sumAbs / static_cast<double>(both);
+    summary["routable_on_both"] = both;
+    report.line();
+
   }
-  report.line();
-  report.line(std::to_string(both) + " of " + std::to_string(carvedNav.routes.size()) +
-              " sources are routable on both; their field distances differ by " +
-              formatted("%.2f", both == 0 ? 0.0 : sumAbs / static_cast<double>(both)) + " m on average.");
-  summary["mean_abs_distance_difference_m"] = both == 0 ? 0.0 : sumAbs / static_cast<double>(both);
-  summary["routable_on_both"] = both;
-  report.line();
   for (const auto& p : carvedNav.pictures) report.line("![" + p + "](" + p + ")");
   report.line();
   report.line("### More stations, more navigable space");
