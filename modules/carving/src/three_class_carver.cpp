@@ -30,7 +30,9 @@
 // though GCC keeps a few well-predicted branches). Tried and measured slower here: t as 64-bit
 // fixed point (integer compares instead of floating-point ones: 18 % slower), and four walks
 // interleaved per thread to overlap their dependency chains (3x slower: the lanes' state spills to
-// the stack and the per-lane "done?" tests mispredict).
+// the stack and the per-lane "done?" tests mispredict), and two passes per scan (all walks marking
+// transparent with plain stores, then all end voxels hard) instead of the compare-and-swap (12 %
+// slower: every return is converted twice).
 //
 // Cost: O(sum over beams of the voxels they cross), about range / voxel size * 1.5 steps per beam,
 // a few nanoseconds each; no memory beyond the grid (1 byte per voxel). OctoMap instead collects
