@@ -39,7 +39,13 @@
 
 #include "office_plans.h"
 
+#include "bench_memory.h"
+
 namespace {
+
+using voxnav::bench::residentBytes;
+using voxnav::bench::resetPeakResident;
+void inChild(const std::function<void()>& fn) { voxnav::bench::inChild("bench_office", fn); }
 
 using voxnav::VoxelModel;
 using ModelPtr = std::shared_ptr<const VoxelModel>;
@@ -114,49 +120,8 @@ std::vector<voxnav::Route> routes(const FieldPtr& f) {
 // ---------------------------------------------------------------------------------------------
 // Memory (the method of bench_navigation.cpp)
 
-bool resetPeakResident() {
-  std::ofstream f("/proc/self/clear_refs");
-  f << "5";
-  f.flush();
-  return static_cast<bool>(f);
-}
 
-std::size_t residentBytes() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;
-  }
-  return 0;
-}
 
-/// Runs `fn` in a forked child and exits the program when the child failed.
-void inChild(const std::function<void()>& fn) {
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    std::perror("fork");
-    std::exit(EXIT_FAILURE);
-  }
-  if (pid == 0) {
-    int rc = 0;
-    try {
-      fn();
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "bench_office: %s\n", e.what());
-      rc = 1;
-    }
-    std::fflush(stdout);
-    std::fflush(stderr);
-    _exit(rc);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "bench_office: a memory measurement child failed\n");
-    std::exit(EXIT_FAILURE);
-  }
-}
 
 /// What a step needs, built before the peak is reset.
 struct Inputs {

@@ -303,22 +303,35 @@ TEST(ThreeClassCarver, ResultIsTheSameForAnyScanOrderAndThreadCount) {
 
 // ---- a scanned room ------------------------------------------------------------------------
 
+/// A 2 x 2 x 2 m room of 10 cm voxels inside one-voxel walls (22^3 grid, origin -0.1).
+std::shared_ptr<VoxelModel> closedRoom() {
+  const GridGeometry g(Eigen::Vector3i(22, 22, 22), Eigen::Vector3d::Constant(-0.1), 0.1);
+  auto room = std::make_shared<VoxelModel>(g, kHard);
+  for (int z = 1; z < 21; ++z)
+    for (int y = 1; y < 21; ++y)
+      for (int x = 1; x < 21; ++x) room->at(x, y, z) = kAir;
+  return room;
+}
+
+/// The demo scanner over the whole sphere at `stepDeg` degrees, from 0 m.
+ScannerModel sphereScanner(double stepDeg) {
+  ScannerModel scanner = ScannerModel::demo();
+  scanner.azimuthStepDeg = stepDeg;
+  scanner.columns = static_cast<int>(std::lround(360.0 / stepDeg));
+  scanner.elevationStepDeg = stepDeg;
+  scanner.rows = static_cast<int>(std::lround(180.0 / stepDeg)) + 1;
+  scanner.minRange = 0.0;
+  return scanner;
+}
+
 TEST(ThreeClassCarver, AScanFromTheMiddleOfAClosedRoomSeesItAll) {
   // A 2 x 2 x 2 m room of 10 cm voxels inside one-voxel walls (22^3 grid, origin -0.1), scanned at
   // 1 degree over the whole sphere from its centre: every air voxel is crossed (each lies on a
   // segment from the centre to a wall), every inner wall voxel is hit, and no air voxel is hard
   // (wall edges may be: a beam can end within a hair of an edge).
-  const GridGeometry g(Eigen::Vector3i(22, 22, 22), Eigen::Vector3d::Constant(-0.1), 0.1);
-  auto truth = std::make_shared<VoxelModel>(g, kHard);
-  for (int z = 1; z < 21; ++z)
-    for (int y = 1; y < 21; ++y)
-      for (int x = 1; x < 21; ++x) truth->at(x, y, z) = kAir;
-  ScannerModel scanner = ScannerModel::demo();
-  scanner.azimuthStepDeg = 1.0;
-  scanner.columns = 360;
-  scanner.elevationStepDeg = 1.0;
-  scanner.rows = 181;
-  scanner.minRange = 0.0;
+  auto truth = closedRoom();
+  const GridGeometry& g = truth->geometry();
+  const ScannerModel scanner = sphereScanner(1.0);
   ScanSimulator sim;
   sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
   sim.setScanner(scanner);
@@ -347,28 +360,14 @@ TEST(ThreeClassCarver, AScanFromTheMiddleOfAClosedRoomSeesItAll) {
   EXPECT_EQ(airHard, 0u);
 }
 
-}  // namespace
-}  // namespace voxnav
-
-namespace voxnav {
-namespace {
-
 TEST(ThreeClassCarver, CarvingARangeImageWithItsPoseEqualsCarvingTheScan) {
   // The same closed room as above, scanned once; the range image and the pose alone carve the
   // same model as the scan's points (misses carved to the maximum range in both).
-  const GridGeometry g(Eigen::Vector3i(22, 22, 22), Eigen::Vector3d::Constant(-0.1), 0.1);
-  auto truth = std::make_shared<VoxelModel>(g, kHard);
-  for (int z = 1; z < 21; ++z)
-    for (int y = 1; y < 21; ++y)
-      for (int x = 1; x < 21; ++x) truth->at(x, y, z) = kAir;
+  auto truth = closedRoom();
+  const GridGeometry& g = truth->geometry();
   truth->at(10, 10, 20) = kAir;  // a hole in the ceiling: some beams leave and return nothing
   truth->at(10, 10, 21) = kAir;
-  ScannerModel scanner = ScannerModel::demo();
-  scanner.columns = 180;
-  scanner.azimuthStepDeg = 2.0;
-  scanner.rows = 76;
-  scanner.elevationStepDeg = 2.0;
-  scanner.minRange = 0.0;
+  ScannerModel scanner = sphereScanner(2.0);
   scanner.maxRange = 5.0;
   ScanSimulator sim;
   sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));

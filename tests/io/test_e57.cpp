@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../common/input_error.h"
+
 #include "../common/temp_dir.h"
 #include "room_scan.h"
 
@@ -40,18 +42,6 @@ void patchFile(const std::string& path, const std::string& from, const std::stri
   std::memcpy(b.data() + at, to.data(), to.size());
   fixE57PageChecksums(b);
   writeBytes(path, b);
-}
-
-/// The message of the InputError that `f` throws (fails the test when it throws none).
-template <typename F>
-std::string inputError(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
 }
 
 ScanCloud roomCloud(const Pose& pose, const std::string& name = "room") { return scanCloudFrom(roomScan(pose, name)); }

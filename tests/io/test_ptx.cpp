@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../common/input_error.h"
+
 #include "../common/temp_dir.h"
 #include "room_scan.h"
 
@@ -15,22 +17,6 @@ using namespace voxnav::io;
 using namespace voxnav::test;
 
 namespace {
-
-void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-template <typename F>
-std::string inputError(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
 
 const char* const kIdentityHeader =
     "0 0 0\n1 0 0\n0 1 0\n0 0 1\n"

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../common/input_error.h"
+
 #include "../common/temp_dir.h"
 #include "room_scan.h"
 
@@ -24,22 +26,6 @@ using namespace voxnav::io;
 using namespace voxnav::test;
 
 namespace {
-
-void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-template <typename F>
-std::string inputError(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
 
 const std::string kRealDir = std::string(VOXNAV_SOURCE_DIR) + "/../shared/data/scans/3dtk";
 
