@@ -51,6 +51,7 @@ void MarkdownReport::write(const std::string& path) const {
   io::writeAtomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp);
     out << text_;
+    out.close();
     if (!out) throw std::runtime_error("cannot write " + path);
   });
 }

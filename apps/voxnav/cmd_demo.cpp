@@ -54,12 +54,6 @@ struct DemoOptions {
   double scanStep = 0.2;
 };
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 void runDemo(Context& ctx, const DemoOptions& o) {
   namespace fs = std::filesystem;
   ensureDirectory(o.outDir);
@@ -94,18 +88,18 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   sw = Stopwatch();
   ObliqueView view;
   view.title = "The " + ds.name + " (" + std::to_string(g.dims.x()) + " x " + std::to_string(g.dims.y()) + " x " +
-               std::to_string(g.dims.z()) + " voxels of " + fmt("%.0f", g.voxelSize * 100) + " cm)";
+               std::to_string(g.dims.z()) + " voxels of " + formatted("%.0f", g.voxelSize * 100) + " cm)";
   writePng(out(ds.name + ".png"), renderOblique(model, ClassScheme::Model, view));
   std::vector<std::string> pictures = {ds.name + ".png"};
   for (std::size_t s = 0; s < ds.storeys.size(); ++s) {
     const Storey& st = ds.storeys[s];
     ObliqueView cut = view;
     cut.maxZ = st.floorZ + 1.2;
-    cut.title = "The " + ds.name + ", " + st.name + " (cut at " + fmt("%.2f", cut.maxZ) + " m)";
+    cut.title = "The " + ds.name + ", " + st.name + " (cut at " + formatted("%.2f", cut.maxZ) + " m)";
     const std::string name = ds.name + "_storey" + std::to_string(s) + ".png";
     writePng(out(name), renderOblique(model, ClassScheme::Model, cut));
     PlanView plan;
-    plan.title = st.name + ": horizontal cut at " + fmt("%.2f", st.floorZ + 1.2) + " m";
+    plan.title = st.name + ": horizontal cut at " + formatted("%.2f", st.floorZ + 1.2) + " m";
     const std::string planName = ds.name + "_plan" + std::to_string(s) + ".png";
     writePng(out(planName), renderPlanCut(model, ClassScheme::Model, st.floorZ + 1.2, plan));
     pictures.push_back(name);
@@ -113,7 +107,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   }
   PlanView top;
   top.maxZ = ds.storeys.back().floorZ + 2.1;  // below the roof, so the upper floor shows
-  top.title = "Height map below " + fmt("%.2f", top.maxZ) + " m (top-down, highest hard voxel)";
+  top.title = "Height map below " + formatted("%.2f", top.maxZ) + " m (top-down, highest hard voxel)";
   writePng(out(ds.name + "_height.png"), renderHeightMap(model, ClassScheme::Model, top));
   pictures.push_back(ds.name + "_height.png");
   steps["render"] = sw.seconds();
@@ -124,11 +118,11 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   report.line("|---|---|");
   report.line("| source | `datasets/" + ds.script + "` (" + std::to_string(program.operations.size()) + " boxes) |");
   report.line("| grid | " + g.describe() + " |");
-  report.line("| extent | " + fmt("%.2f", g.extent().x()) + " x " + fmt("%.2f", g.extent().y()) + " x " +
-              fmt("%.2f", g.extent().z()) + " m |");
-  report.line("| hard voxels | " + std::to_string(hard) + " (" + fmt("%.1f", 100.0 * static_cast<double>(hard) / static_cast<double>(g.voxelCount())) + "% of the grid) |");
+  report.line("| extent | " + formatted("%.2f", g.extent().x()) + " x " + formatted("%.2f", g.extent().y()) + " x " +
+              formatted("%.2f", g.extent().z()) + " m |");
+  report.line("| hard voxels | " + std::to_string(hard) + " (" + formatted("%.1f", 100.0 * static_cast<double>(hard) / static_cast<double>(g.voxelCount())) + "% of the grid) |");
   report.line("| boxes clipped at the grid's edge | " + std::to_string(clipped) + " |");
-  report.line("| build time | " + fmt("%.3f", steps["build"].get<double>()) + " s |");
+  report.line("| build time | " + formatted("%.3f", steps["build"].get<double>()) + " s |");
   report.line();
   for (const auto& p : pictures) report.line("![" + p + "](" + p + ")");
   report.line();
@@ -150,7 +144,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   report.line("## Navigation (section 3 of the paper)");
   report.line();
   report.line("Actor: the paper's pedestrian, 1.80 m high, 0.20 m clearance, steps up to 0.25 m, a 0.30 m layer. At " +
-              fmt("%.0f", g.voxelSize * 100) + " cm its kernel is a " + std::to_string(space.kernel.stick) +
+              formatted("%.0f", g.voxelSize * 100) + " cm its kernel is a " + std::to_string(space.kernel.stick) +
               "-voxel stick under a cylinder " + std::to_string(space.kernel.cylinderHeight) + " voxels high and " +
               std::to_string(2 * space.kernel.reach() + 1) + " voxels across (" + std::to_string(space.kernel.taps()) +
               " taps), and a " + std::to_string(space.kernel.layer) + "-voxel layer.");
@@ -160,17 +154,17 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   report.line("| floor candidates | " + std::to_string(space.candidates) + " voxels |");
   report.line("| layer components | " + std::to_string(space.components.size()) + " found, the largest kept (" +
               std::to_string(space.components.empty() ? 0 : space.components[0].layerVoxels) + " layer voxels) |");
-  report.line("| navigable floor | " + fmt("%.2f", space.floorArea()) + " m² (" + std::to_string(space.floorVoxels) + " voxels) |");
+  report.line("| navigable floor | " + formatted("%.2f", space.floorArea()) + " m² (" + std::to_string(space.floorVoxels) + " voxels) |");
   for (const auto& s : space.storeys()) {
-    report.line("| &nbsp;&nbsp;" + (std::isfinite(s.floorZ) ? "at z = " + fmt("%.2f", s.floorZ) + " m" : std::string("other levels (stairs)")) +
-                " | " + fmt("%.2f", s.area) + " m² |");
+    report.line("| &nbsp;&nbsp;" + (std::isfinite(s.floorZ) ? "at z = " + formatted("%.2f", s.floorZ) + " m" : std::string("other levels (stairs)")) +
+                " | " + formatted("%.2f", s.area) + " m² |");
   }
-  report.line("| exit | " + ds.exits[0].name + " at (" + fmt("%.3f", ds.exits[0].position.x()) + ", " +
-              fmt("%.3f", ds.exits[0].position.y()) + ", " + fmt("%.3f", ds.exits[0].position.z()) + ") |");
-  report.line("| farthest navigable voxel from the exit | " + fmt("%.2f", navOut.field->maxDistance) + " m (chamfer <3,4,5>) |");
-  report.line("| time: navigable space / distance field / 20 routes | " + fmt("%.3f", ns["seconds"]["navigable_space"].get<double>()) +
-              " s / " + fmt("%.3f", ns["seconds"]["distance_field"].get<double>()) + " s / " +
-              fmt("%.3f", ns["seconds"]["routes"].get<double>()) + " s |");
+  report.line("| exit | " + ds.exits[0].name + " at (" + formatted("%.3f", ds.exits[0].position.x()) + ", " +
+              formatted("%.3f", ds.exits[0].position.y()) + ", " + formatted("%.3f", ds.exits[0].position.z()) + ") |");
+  report.line("| farthest navigable voxel from the exit | " + formatted("%.2f", navOut.field->maxDistance) + " m (chamfer <3,4,5>) |");
+  report.line("| time: navigable space / distance field / 20 routes | " + formatted("%.3f", ns["seconds"]["navigable_space"].get<double>()) +
+              " s / " + formatted("%.3f", ns["seconds"]["distance_field"].get<double>()) + " s / " +
+              formatted("%.3f", ns["seconds"]["routes"].get<double>()) + " s |");
   report.line();
   report.line("Routes from 20 random navigable floor voxels (seed 1): the descent through the field and its");
   report.line("line-of-sight smoothed version.");
@@ -179,9 +173,9 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   report.line("|---|---|---|---|---|");
   for (std::size_t k = 0; k < navOut.routes.size(); ++k) {
     const Route& r = navOut.routes[k];
-    report.line("| " + std::to_string(k) + " | (" + fmt("%.2f", r.from.x()) + ", " + fmt("%.2f", r.from.y()) + ", " +
-                fmt("%.2f", r.from.z()) + ") | " + fmt("%.2f", r.fieldDistance) + " | " + fmt("%.2f", r.length) + " | " +
-                fmt("%.2f", r.smoothedLength) + " |");
+    report.line("| " + std::to_string(k) + " | (" + formatted("%.2f", r.from.x()) + ", " + formatted("%.2f", r.from.y()) + ", " +
+                formatted("%.2f", r.from.z()) + ") | " + formatted("%.2f", r.fieldDistance) + " | " + formatted("%.2f", r.length) + " | " +
+                formatted("%.2f", r.smoothedLength) + " |");
   }
   report.line();
   for (const auto& p : navOut.pictures) report.line("![" + p + "](" + p + ")");
@@ -194,7 +188,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   const std::vector<Station> stations = io::parseStations(*stationsText, "datasets/" + ds.stations);
   ScannerModel scanner = ScannerModel::demo();
   if (o.scanStep != scanner.azimuthStepDeg) {
-    scanner.name = "demo at " + fmt("%g", o.scanStep) + " deg";
+    scanner.name = "demo at " + formatted("%g", o.scanStep) + " deg";
     scanner.azimuthStepDeg = o.scanStep;
     scanner.elevationStepDeg = o.scanStep;
     scanner.columns = static_cast<int>(std::lround(360.0 / o.scanStep));
@@ -212,37 +206,37 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   for (const auto& p : simOut.pictures) pictures.push_back(scanDir + "/" + p);
   ctx.say("simulated " + std::to_string(stations.size()) + " scans: " + std::to_string(sim["hits"].get<std::size_t>()) +
           " returns of " + std::to_string(sim["beams"].get<std::size_t>()) + " beams, " +
-          fmt("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M rays/s");
+          formatted("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M rays/s");
 
   report.line("## Scan simulation (section 4 of the paper)");
   report.line();
   report.line("The seven stations of `datasets/" + ds.stations + "`, scanned in the voxel model: a beam stops where it");
   report.line("enters the first hard voxel (an exact voxel traversal), as the paper's simulation does. Scanner `" +
               scanner.name + "`: " + std::to_string(scanner.columns) + " x " + std::to_string(scanner.rows) + " beams (" +
-              fmt("%.1f", scanner.azimuthStepDeg) + " deg steps, elevation " + fmt("%.0f", scanner.elevationMaxDeg) +
-              " to " + fmt("%.0f", sim["scanner"]["elevation_min_deg"].get<double>()) + " deg), " +
-              fmt("%.1f", scanner.minRange) + "-" + fmt("%.0f", scanner.maxRange) + " m, no noise.");
+              formatted("%.1f", scanner.azimuthStepDeg) + " deg steps, elevation " + formatted("%.0f", scanner.elevationMaxDeg) +
+              " to " + formatted("%.0f", sim["scanner"]["elevation_min_deg"].get<double>()) + " deg), " +
+              formatted("%.1f", scanner.minRange) + "-" + formatted("%.0f", scanner.maxRange) + " m, no noise.");
   report.line();
   report.line("| station | position (m) | returns | of the beams | time (s) | rays/s |");
   report.line("|---|---|---|---|---|---|");
   for (const auto& st : sim["stations"]) {
     const auto& p = st["position"];
     const double beams = st["beams"].get<double>();
-    report.line("| " + st["name"].get<std::string>() + " | (" + fmt("%.2f", p[0].get<double>()) + ", " +
-                fmt("%.2f", p[1].get<double>()) + ", " + fmt("%.2f", p[2].get<double>()) + ") | " +
+    report.line("| " + st["name"].get<std::string>() + " | (" + formatted("%.2f", p[0].get<double>()) + ", " +
+                formatted("%.2f", p[1].get<double>()) + ", " + formatted("%.2f", p[2].get<double>()) + ") | " +
                 std::to_string(st["hits"].get<std::size_t>()) + " | " +
-                fmt("%.1f", 100.0 * st["hits"].get<double>() / beams) + "% | " + fmt("%.3f", st["seconds"].get<double>()) +
-                " | " + fmt("%.1f", st["rays_per_second"].get<double>() / 1e6) + " M |");
+                formatted("%.1f", 100.0 * st["hits"].get<double>() / beams) + "% | " + formatted("%.3f", st["seconds"].get<double>()) +
+                " | " + formatted("%.1f", st["rays_per_second"].get<double>() / 1e6) + " M |");
   }
   report.line("| **all** | | **" + std::to_string(sim["hits"].get<std::size_t>()) + "** | " +
-              fmt("%.1f", 100.0 * sim["hits"].get<double>() / sim["beams"].get<double>()) + "% of " +
-              std::to_string(sim["beams"].get<std::size_t>()) + " | " + fmt("%.3f", sim["seconds"]["simulate"].get<double>()) +
-              " | " + fmt("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M |");
+              formatted("%.1f", 100.0 * sim["hits"].get<double>() / sim["beams"].get<double>()) + "% of " +
+              std::to_string(sim["beams"].get<std::size_t>()) + " | " + formatted("%.3f", sim["seconds"]["simulate"].get<double>()) +
+              " | " + formatted("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M |");
   report.line();
-  report.line("Writing the clouds and range images took " + fmt("%.2f", sim["seconds"]["write"].get<double>()) +
-              " s, the pictures " + fmt("%.2f", sim["seconds"]["render"].get<double>()) + " s.");
+  report.line("Writing the clouds and range images took " + formatted("%.2f", sim["seconds"]["write"].get<double>()) +
+              " s, the pictures " + formatted("%.2f", sim["seconds"]["render"].get<double>()) + " s.");
   report.line("Beams without a return leave the building through a window, a door or the open balcony and meet");
-  report.line("nothing within " + fmt("%.0f", scanner.maxRange) + " m; they are NaN points in the organised clouds and 0 in the range PNGs.");
+  report.line("nothing within " + formatted("%.0f", scanner.maxRange) + " m; they are NaN points in the organised clouds and 0 in the range PNGs.");
   report.line();
   report.line("Range images (Fig. 3 of the paper), seen from the station: azimuth grows to the left.");
   report.line();

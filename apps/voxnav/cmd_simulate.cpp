@@ -43,12 +43,6 @@ std::string withCommas(std::size_t n) {
   return s;
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 /// Points shown in one point view at most: beyond that every k-th point is drawn (a 1600 px
 /// picture has 2 M pixels; more points only cost time).
 constexpr std::size_t kMaxPicturePoints = 6'000'000;
@@ -201,7 +195,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       const std::string name = "scan_" + st.name + ".png";
       writePng(path(name), pointPicture(hits, nullptr, {}, &ranges, maxRange, sceneBounds, maxZ, {st},
                                         "Point cloud of the scan at " + st.name + " (" + withCommas(r.hits) +
-                                            " points; above " + fmt("%.2f", maxZ) + " m cut away)"));
+                                            " points; above " + formatted("%.2f", maxZ) + " m cut away)"));
       wrote(name);
       out.pictures.push_back(o.prefix + name);
     }
@@ -242,7 +236,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
     writePng(path("scans_all.png"),
              pointPicture(merged, &stationOf, names, nullptr, 0.0, sceneBounds, maxZ, stations,
                           "Point clouds of " + std::to_string(stations.size()) + " scans combined (" +
-                              withCommas(merged.size()) + " points; above " + fmt("%.2f", maxZ) + " m cut away)"));
+                              withCommas(merged.size()) + " points; above " + formatted("%.2f", maxZ) + " m cut away)"));
     wrote("scans_all.png");
     out.pictures.push_back(o.prefix + "scans_all.png");
   }
@@ -396,11 +390,11 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   for (const auto& st : res.summary["stations"]) {
     ctx.say("  " + st["name"].get<std::string>() + ": " + withCommas(st["hits"].get<std::size_t>()) + " of " +
             withCommas(st["beams"].get<std::size_t>()) + " beams returned, " +
-            fmt("%.3f", st["seconds"].get<double>()) + " s");
+            formatted("%.3f", st["seconds"].get<double>()) + " s");
   }
   ctx.say(withCommas(res.summary["beams"].get<std::size_t>()) + " beams, " +
           withCommas(res.summary["hits"].get<std::size_t>()) + " returns, " +
-          fmt("%.1f", res.summary["rays_per_second"].get<double>() / 1e6) + " M rays/s; " +
+          formatted("%.1f", res.summary["rays_per_second"].get<double>() / 1e6) + " M rays/s; " +
           std::to_string(res.files.size()) + " files in " + a.outDir);
 }
 
