@@ -127,7 +127,7 @@ Command addCarveCommand(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "carve", "Scans with poses carved into a three-class model: 0 unknown, 1 transparent (crossed by a beam), "
                "2 hard (a beam ended there; hard wins over transparent)");
-  c->footer("Scan files: " + io::describeScanFormats());
+  c->footer(io::describeScanFormats());
   c->add_option("scans", a->scans, "Scan files (.pcd .ply .3d .ptx .e57), each with its pose")
       ->required()
       ->check(CLI::ExistingFile);
