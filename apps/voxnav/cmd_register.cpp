@@ -248,6 +248,8 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
     j["rms_m"] = number(s.rms);
     j["inlier_fraction"] = s.inlierFraction;
     j["plane_rms_m"] = number(s.planeRms);
+    j["initial_fitness_m2"] = number(s.initialFitness);
+    j["initial_plane_rms_m"] = number(s.initialPlaneRms);
     j["observability"] = s.observability;
     j["weakest_motion"] = {s.weakestMotion[0], s.weakestMotion[1], s.weakestMotion[2],
                            s.weakestMotion[3], s.weakestMotion[4], s.weakestMotion[5]};

@@ -11,8 +11,10 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <filesystem>
 #include <vector>
 
+#include <voxnav/io/threedtk.h>
 #include <voxnav/registration/scan_registration.h>
 
 #include "registration_worlds.h"
@@ -107,9 +109,15 @@ TEST(ScanRegistration, RecoversPosesOffByThirtyCentimetresAndFiveDegrees) {
 TEST(ScanRegistration, EveryMethodEitherRecoversThePoseOrSaysItDidNot) {
   // ICP and NDT are weaker than GICP on this case (docs/registration.md); whatever they find, a
   // claimed convergence must be a correct one.
+  // 10 cm voxels keep this affordable under ASan (GICP at the default 5 cm is the test above).
   const RoomScans& s = roomScans();
   for (const auto m : {RegistrationMethod::Icp, RegistrationMethod::Gicp, RegistrationMethod::Ndt}) {
-    const RegistrationResult r = registerScans({s.given[0], s.given[1]}, m);
+    ScanRegistration reg;
+    reg.setInputScans({s.given[0], s.given[1]});
+    reg.setMethod(m);
+    reg.setVoxelSize(0.1);
+    RegistrationResult r;
+    reg.compute(r);
     const ScanAlignment& a = r.scans[1];
     SCOPED_TRACE(registrationMethodName(m));
     std::printf("[ measured ] %s b: converged %d (%s), position error %.4f m, angle error %.4f deg, fitness %.3g, "
@@ -119,8 +127,8 @@ TEST(ScanRegistration, EveryMethodEitherRecoversThePoseOrSaysItDidNot) {
                 angleBetweenDeg(toPose(a.found * toIsometry(a.initial)).orientation, s.truth[1].pose.orientation),
                 a.fitness, a.inlierFraction, a.observability, a.iterations, a.seconds);
     if (a.converged) {
-      EXPECT_LT(positionError(a.corrected, s.truth[1].pose), 0.05);
-      EXPECT_LT(angleBetweenDeg(a.corrected.orientation, s.truth[1].pose.orientation), 0.5);
+      EXPECT_LT(positionError(a.corrected, s.truth[1].pose), 0.03);
+      EXPECT_LT(angleBetweenDeg(a.corrected.orientation, s.truth[1].pose.orientation), 0.3);
     } else {
       EXPECT_FALSE(a.reason.empty());
       EXPECT_TRUE(a.correction.isApprox(Eigen::Isometry3d::Identity()));
@@ -224,7 +232,7 @@ TEST(ScanRegistration, RepeatedRunsGiveIdenticalPoses) {
     ScanRegistration reg;
     reg.setInputScans({rs.given[0], rs.given[1]});
     reg.setMethod(m);
-    reg.setVoxelSize(0.1);
+    reg.setVoxelSize(0.2);
     RegistrationResult r1, r2;
     reg.compute(r1);
     reg.compute(r2);
@@ -255,6 +263,43 @@ TEST(ScanRegistration, AChosenReferenceStaysAndTheOthersFollowIt) {
   // A was moved by the inverse of B's error (about 0.3 m at A's scanner is not implied: the error
   // turns about B's scanner), so its correction is about 5 degrees.
   EXPECT_NEAR(r.scans[0].rotationDeg, 5.0, 0.2);
+}
+
+TEST(ScanRegistration, RealCorridorScansConvergeWithOdometrySizedCorrections) {
+  const std::string dir = VOXNAV_SOURCE_DIR "/../shared/data/scans/3dtk";
+  if (!std::filesystem::exists(dir + "/scan000.3d")) GTEST_SKIP() << "no 3DTK scans at " << dir;
+  ScanRegistration reg;
+  reg.setInputScans(io::readThreeDtkDirectory(dir));
+  ASSERT_EQ(reg.scans().size(), 3u);
+  RegistrationResult r;
+  reg.compute(r);
+  for (std::size_t i = 1; i < 3; ++i) {
+    const ScanAlignment& a = r.scans[i];
+    SCOPED_TRACE(a.name);
+    std::printf("[ measured ] 3dtk %s: shift %.3f m, rotation %.2f deg, fitness %.4f -> %.4f m^2, plane RMS %.4f -> %.4f m, "
+                "inliers %.3f, observability %.3f, iterations %d, %.2f s\n",
+                a.name.c_str(), a.shiftM, a.rotationDeg, a.initialFitness, a.fitness, a.initialPlaneRms, a.planeRms,
+                a.inlierFraction, a.observability, a.iterations, a.seconds);
+    EXPECT_TRUE(a.converged) << a.reason;
+    // The poses are odometry-grade and already fit to within the scanner's noise (docs/scans.md):
+    // the corrections are centimetres and tenths of a degree, and the fit stays as good (the RMS
+    // figures barely move, docs/registration.md).
+    EXPECT_LT(a.shiftM, 0.1);
+    EXPECT_LT(a.rotationDeg, 1.0);
+    EXPECT_LT(a.planeRms, a.initialPlaneRms + 0.002);
+  }
+  // From 0.3 m and 5 degrees off, GICP comes back to where it went from the odometry pose
+  // (measured: within 1.0 cm and 0.14 degrees; ICP 0.1 cm / 0.04, NDT 4 cm / 0.46, docs/registration.md).
+  ScanCloud moved = reg.scans()[1];
+  applyCorrection(moved, test::poseError(moved.pose, {1, -0.7, 0.3}, {0.1, 0.2, 1}));
+  ScanRegistration again;
+  again.setInputScans({reg.scans()[0], moved});
+  RegistrationResult r2;
+  again.compute(r2);
+  const ScanAlignment& b = r2.scans[1];
+  EXPECT_TRUE(b.converged) << b.reason;
+  EXPECT_LT((b.corrected.position - r.scans[1].corrected.position).norm(), 0.02);
+  EXPECT_LT(angleBetweenDeg(b.corrected.orientation, r.scans[1].corrected.orientation), 0.3);
 }
 
 TEST(ScanRegistration, MisuseThrowsNamingTheClass) {

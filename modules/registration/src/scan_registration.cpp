@@ -52,7 +52,7 @@
 // at 5 cm): downsampling O(N) expected (hash map) for the N raw points; a k-d tree on the target
 // O(m log m); per iteration ICP O(n log m), GICP O(n log m) plus up to 20 BFGS steps of O(n) (and
 // once O((n + m) k log) for the covariances), NDT O(n) per line-search evaluation; the judgement
-// one more O(n log m) pass plus O(inliers * 10 log m) for the normals. Memory O(N + m). Measured
+// two more O(n log m) passes (before and after) plus O(inliers * 20 log m) for the normals. Memory O(N + m). Measured
 // times are in docs/registration.md.
 
 #include <voxnav/registration/scan_registration.h>
@@ -478,6 +478,9 @@ void ScanRegistration::compute(RegistrationResult& result) const {
     a.shiftM = (movedPosition - a.initial.position).norm();
     a.rotationDeg = Eigen::AngleAxisd(a.found.linear()).angle() / kDeg;
 
+    const Judgement before = judge(*src, tgt, Eigen::Matrix4f::Identity(), inlierD, voxelSize_);
+    a.initialFitness = before.fitness;
+    a.initialPlaneRms = before.planeRms;
     const Judgement j = judge(*src, tgt, run.transform, inlierD, voxelSize_);
     a.fitness = j.fitness;
     a.rms = std::sqrt(j.fitness);

@@ -82,6 +82,9 @@ struct ScanAlignment {
   double observability = 0.0;
   /// The least constrained motion (unit 6-vector: translation, rotation * L) when observability is low.
   Eigen::Matrix<double, 6, 1> weakestMotion = Eigen::Matrix<double, 6, 1>::Zero();
+  /// Fitness and plane RMS of the scan as it came (identity correction), for comparison.
+  double initialFitness = std::numeric_limits<double>::quiet_NaN();
+  double initialPlaneRms = std::numeric_limits<double>::quiet_NaN();
   int iterations = 0;            ///< PCL's outer iterations
   bool pclConverged = false;     ///< PCL's hasConverged(), reported as it is
   bool converged = false;        ///< the strict verdict above
