@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -217,30 +218,7 @@ struct Pictures {
   /// The part of `all` that belongs to storey s's picture: markers and polyline pieces between the
   /// storey below's floor (+0.5 m) and this storey's cut, so routes of other storeys do not clutter it.
   [[nodiscard]] Overlay band(const Overlay& all, std::size_t s) const {
-    const auto inBand = [&](double z) { return z <= cutOf(s) && (s == 0 || z > cutOf(s - 1) - 0.7); };
-    Overlay ov = all;
-    ov.markers.clear();
-    ov.markerLabels.clear();
-    ov.polylines.clear();
-    for (std::size_t m = 0; m < all.markers.size(); ++m) {
-      if (inBand(all.markers[m].z())) {
-        ov.markers.push_back(all.markers[m]);
-        ov.markerLabels.push_back(all.markerLabels[m]);
-      }
-    }
-    for (const auto& line : all.polylines) {
-      std::vector<Eigen::Vector3d> piece;
-      for (const auto& p : line) {
-        if (inBand(p.z())) {
-          piece.push_back(p);
-          continue;
-        }
-        if (piece.size() > 1) ov.polylines.push_back(piece);
-        piece.clear();
-      }
-      if (piece.size() > 1) ov.polylines.push_back(piece);
-    }
-    return ov;
+    return overlayBetweenHeights(all, s == 0 ? -std::numeric_limits<double>::infinity() : cutOf(s - 1) - 0.7, cutOf(s));
   }
 
   /// One oblique cut-away per storey (cut 1.2 m above its floor), all framed alike; `overlay(s)`

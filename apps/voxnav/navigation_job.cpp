@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -211,30 +212,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
     // Each storey's picture shows only its own markers and route pieces (points below its cut and
     // above the cut of the storey beneath), so routes of other storeys do not clutter it.
     auto storeyOverlay = [&](const Overlay& all, std::size_t s) {
-      auto inBand = [&](double z) { return z <= cuts[s] && (s == 0 || z > cuts[s - 1] - 0.7); };
-      Overlay ov = all;
-      ov.markers.clear();
-      ov.markerLabels.clear();
-      ov.polylines.clear();
-      for (std::size_t m = 0; m < all.markers.size(); ++m) {
-        if (inBand(all.markers[m].z())) {
-          ov.markers.push_back(all.markers[m]);
-          ov.markerLabels.push_back(all.markerLabels[m]);
-        }
-      }
-      for (const auto& line : all.polylines) {
-        std::vector<Eigen::Vector3d> piece;
-        for (const auto& p : line) {
-          if (inBand(p.z())) {
-            piece.push_back(p);
-          } else {
-            if (piece.size() > 1) ov.polylines.push_back(piece);
-            piece.clear();
-          }
-        }
-        if (piece.size() > 1) ov.polylines.push_back(piece);
-      }
-      return ov;
+      return overlayBetweenHeights(all, s == 0 ? -std::numeric_limits<double>::infinity() : cuts[s - 1] - 0.7, cuts[s]);
     };
     for (const Pic& p : pics) {
       for (std::size_t s = 0; s < cuts.size(); ++s) {

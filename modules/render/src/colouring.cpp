@@ -89,4 +89,31 @@ void ColourResolver::addLegend(Legend& legend) const {
 }
 
 }  // namespace detail
+Overlay overlayBetweenHeights(const Overlay& all, double zMin, double zMax) {
+  const auto inBand = [&](double z) { return z <= zMax && z > zMin; };
+  Overlay ov = all;
+  ov.markers.clear();
+  ov.markerLabels.clear();
+  ov.polylines.clear();
+  for (std::size_t m = 0; m < all.markers.size(); ++m) {
+    if (inBand(all.markers[m].z())) {
+      ov.markers.push_back(all.markers[m]);
+      if (m < all.markerLabels.size()) ov.markerLabels.push_back(all.markerLabels[m]);
+    }
+  }
+  for (const auto& line : all.polylines) {
+    std::vector<Eigen::Vector3d> piece;
+    for (const auto& p : line) {
+      if (inBand(p.z())) {
+        piece.push_back(p);
+        continue;
+      }
+      if (piece.size() > 1) ov.polylines.push_back(piece);
+      piece.clear();
+    }
+    if (piece.size() > 1) ov.polylines.push_back(piece);
+  }
+  return ov;
+}
+
 }  // namespace voxnav

@@ -72,4 +72,10 @@ struct Overlay {
   [[nodiscard]] bool empty() const { return polylines.empty() && markers.empty(); }
 };
 
+/// The part of `all` between two heights (m), for one storey's picture: the markers with
+/// zMin < z <= zMax, and the pieces (of at least two points) of each polyline whose points lie there,
+/// so that routes of other storeys do not clutter it. Colours, labels of kept markers and the line
+/// width are kept.
+[[nodiscard]] Overlay overlayBetweenHeights(const Overlay& all, double zMin, double zMax);
+
 }  // namespace voxnav
