@@ -209,13 +209,9 @@ void memoryReport(const Input& in) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool report = true, benchmarks = true;
-  std::vector<char*> rest = {argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-report") == 0) report = false;
-    else if (std::strcmp(argv[i], "--report-only") == 0) benchmarks = false;
-    else rest.push_back(argv[i]);
-  }
+  voxnav::bench::ReportFlags flags = voxnav::bench::parseReportFlags(argc, argv);
+  const bool report = flags.report, benchmarks = flags.benchmarks;
+  std::vector<char*>& rest = flags.rest;
   const Input& in = input();
   const CarvedModel probe = carveAll(in, 2, in.scans.size());
   std::printf("apartment %s; %zu scans, %zu beams, %zu returns; %zu voxel visits (%.1f per return)\n",

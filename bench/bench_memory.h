@@ -1,5 +1,5 @@
 #pragma once
-// Peak-memory measurement for the benchmark programs' reports (Linux): each measured step runs
+// What the benchmark programs' reports share: their flags, and peak-memory measurement (Linux): each measured step runs
 // in a forked child, which resets its peak RSS (echo 5 > /proc/self/clear_refs) after building its
 // input and reads VmHWM (voxnav::peakResidentBytes) after the step.
 
@@ -7,13 +7,34 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace voxnav::bench {
+
+/// The report flags every benchmark program with a report takes: `--no-report` (benchmarks only)
+/// and `--report-only` (no benchmarks). `rest` is argv without them (argv[0] first), for
+/// benchmark::Initialize and the program's own flags.
+struct ReportFlags {
+  bool report = true;
+  bool benchmarks = true;
+  std::vector<char*> rest;
+};
+
+inline ReportFlags parseReportFlags(int argc, char** argv) {
+  ReportFlags f;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--no-report") == 0) f.report = false;
+    else if (std::strcmp(argv[i], "--report-only") == 0) f.benchmarks = false;
+    else f.rest.push_back(argv[i]);
+  }
+  return f;
+}
 
 /// Resets VmHWM to the current RSS (Linux >= 4.0). False when the kernel refuses.
 inline bool resetPeakResident() {

@@ -566,17 +566,13 @@ BENCHMARK_CAPTURE(BM_FloorCandidates, office, office)->Unit(benchmark::kMillisec
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool report = true, benchmarks = true, officeRecast = false;
+  const voxnav::bench::ReportFlags flags = voxnav::bench::parseReportFlags(argc, argv);
+  const bool report = flags.report, benchmarks = flags.benchmarks;
+  bool officeRecast = false;
   std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-report") == 0)
-      report = false;
-    else if (std::strcmp(argv[i], "--report-only") == 0)
-      benchmarks = false;
-    else if (std::strcmp(argv[i], "--office-recast") == 0)
-      officeRecast = true;
-    else
-      args.push_back(argv[i]);
+  for (char* a : flags.rest) {
+    if (std::strcmp(a, "--office-recast") == 0) officeRecast = true;
+    else args.push_back(a);
   }
   if (officeRecast) {
     benchmark::RegisterBenchmark("BM_RecastMesh/office", BM_RecastMesh, office)

@@ -287,16 +287,9 @@ BENCHMARK_CAPTURE(BM_Routes, pedestrian_20, Variant::Pedestrian)->Unit(benchmark
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool report = true, benchmarks = true;
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-report") == 0)
-      report = false;
-    else if (std::strcmp(argv[i], "--report-only") == 0)
-      benchmarks = false;
-    else
-      args.push_back(argv[i]);
-  }
+  voxnav::bench::ReportFlags flags = voxnav::bench::parseReportFlags(argc, argv);
+  const bool report = flags.report, benchmarks = flags.benchmarks;
+  std::vector<char*>& args = flags.rest;
   if (report) {
     memoryReport();  // first: the children are forked before anything is cached in this process
     std::printf("\n");
