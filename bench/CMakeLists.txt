@@ -39,7 +39,7 @@ voxnav_add_bench(bench_distance SOURCES bench_distance.cpp DEPS voxnav::builders
 target_compile_definitions(bench_distance PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Scan simulation: MeshScene and VoxelScene against a bare Embree loop (bench_scan.cpp has its own
 # main for the --no-report flag, and includes Embree for the baseline).
-voxnav_add_bench(bench_scan NO_MAIN SOURCES bench_scan.cpp DEPS voxnav::scan voxnav::builders)
+voxnav_add_bench(bench_scan NO_MAIN SOURCES bench_scan.cpp DEPS voxnav::simulation voxnav::builders)
 target_link_libraries(bench_scan PRIVATE embree)
 target_compile_definitions(bench_scan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Carving: ThreeClassCarver against OctoMap (Debian's liboctomap-dev, a benchmark-only peer) on the
@@ -47,7 +47,7 @@ target_compile_definitions(bench_scan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURC
 find_package(octomap QUIET)
 if(octomap_FOUND)
   voxnav_add_bench(bench_carving NO_MAIN SOURCES bench_carving.cpp
-    DEPS voxnav::carving voxnav::scan voxnav::builders voxnav::io)
+    DEPS voxnav::carving voxnav::simulation voxnav::builders voxnav::io)
   target_include_directories(bench_carving SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
   target_link_libraries(bench_carving PRIVATE ${OCTOMAP_LIBRARIES})
   target_compile_definitions(bench_carving PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -36,8 +36,8 @@
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/io/stations.h>
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include "bench_memory.h"
 

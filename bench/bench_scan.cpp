@@ -33,9 +33,9 @@
 #include <vector>
 
 #include <voxnav/builders/box_script.h>
-#include <voxnav/scan/mesh_scene.h>
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/mesh_scene.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 namespace {
 

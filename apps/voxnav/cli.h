@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include <voxnav/core/errors.h>
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/simulation/scan_simulator.h>
 
 namespace voxnav::cli {
 

@@ -17,7 +17,7 @@
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/stations.h>
 #include <voxnav/render/render.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include "cli.h"
 #include "demo_carving.h"

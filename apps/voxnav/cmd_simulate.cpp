@@ -26,8 +26,8 @@
 #include <voxnav/render/image.h>
 #include <voxnav/render/point_view.h>
 #include <voxnav/render/range_image.h>
-#include <voxnav/scan/mesh_scene.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/mesh_scene.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include "cli.h"
 

@@ -12,7 +12,7 @@
 #include <voxnav/io/nrrd.h>
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/routes.h>
-#include <voxnav/scan/scan_cloud.h>
+#include <voxnav/sensor/scan_cloud.h>
 
 #include "carving_job.h"
 

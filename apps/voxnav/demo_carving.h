@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/simulation/scan_simulator.h>
 
 #include "cli.h"
 #include "navigation_job.h"

@@ -1,8 +1,8 @@
-# The carving module: scans (ScanCloud, from the scan module) into three-class models, and their
+# The carving module: scans (ScanCloud, from the sensor module) into three-class models, and their
 # evaluation against a truth model. No heavy dependency of its own: the standard library and Eigen.
 voxnav_add_module(carving
   SOURCES
     src/three_class_carver.cpp
     src/carving_evaluation.cpp
-  PUBLIC_DEPS voxnav::core voxnav::scan
+  PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS Threads::Threads)

@@ -1,8 +1,7 @@
 # owned by the io module
 # NRRD grids (zlib), point clouds and organised scans (PCL: only src/cloud_export.cpp and
 # src/organised_cloud.cpp include it), meshes (assimp: only src/mesh_import.cpp), scanner stations,
-# atomic outputs. io depends on scan for its value types (Station, Pose, ScanResult); scan depends
-# on core only, so there is no cycle.
+# atomic outputs. io depends on sensor (Eigen-only value types: Station, Pose, ScanResult, ScanCloud).
 voxnav_add_module(io
   SOURCES
     src/atomic_file.cpp
@@ -18,7 +17,7 @@ voxnav_add_module(io
     src/e57.cpp
     src/e57_writer.cpp
     src/e57_xml.cpp
-  PUBLIC_DEPS voxnav::core voxnav::scan
+  PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp)
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps
 # PCL's own warnings out of our warning-clean build.

@@ -12,8 +12,8 @@
 #include <set>
 #include <vector>
 
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 namespace voxnav {
 namespace {

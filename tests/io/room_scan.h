@@ -12,9 +12,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav::test {
 

@@ -2,4 +2,4 @@
 # and the real 3DTK corridor scans (read through io) when shared/data is there.
 voxnav_add_test(test_registration
   SOURCES test_scan_registration.cpp
-  DEPS voxnav::registration voxnav::scan voxnav::builders voxnav::io)
+  DEPS voxnav::registration voxnav::simulation voxnav::builders voxnav::io)

@@ -10,9 +10,9 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/builders/box_script.h>
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 namespace voxnav::test {
 

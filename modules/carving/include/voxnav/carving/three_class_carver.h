@@ -38,7 +38,7 @@
 
 #include <voxnav/core/grid_geometry.h>
 #include <voxnav/core/voxel_class.h>
-#include <voxnav/scan/scan_cloud.h>
+#include <voxnav/sensor/scan_cloud.h>
 
 namespace voxnav {
 

@@ -37,8 +37,8 @@
 #include <string>
 #include <vector>
 
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav::io {
 

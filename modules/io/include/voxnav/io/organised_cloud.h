@@ -26,7 +26,7 @@
 #include <string>
 
 #include <voxnav/core/point_set.h>
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/sensor/scan_result.h>
 
 namespace voxnav::io {
 

@@ -29,8 +29,8 @@
 #include <string>
 #include <vector>
 
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scan_result.h>
 
 namespace voxnav::io {
 

@@ -22,8 +22,8 @@
 #include <vector>
 
 #include <voxnav/io/threedtk.h>
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav::io {
 

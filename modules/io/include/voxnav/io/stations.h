@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/sensor/scan_result.h>
 
 namespace voxnav::io {
 

@@ -35,8 +35,8 @@
 
 #include <Eigen/Core>
 
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav::io {
 

@@ -38,8 +38,8 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/core/point_set.h>
-#include <voxnav/scan/scan_cloud.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav {
 

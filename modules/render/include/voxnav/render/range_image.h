@@ -17,7 +17,7 @@
 
 #include <voxnav/render/colouring.h>
 #include <voxnav/render/image.h>
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/sensor/scan_result.h>
 
 namespace voxnav {
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include "scan_worlds.h"
 

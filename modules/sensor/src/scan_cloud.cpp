@@ -17,7 +17,7 @@
 //
 // Cost: O(width * height) time; O(width + height) extra memory beyond the output.
 
-#include <voxnav/scan/scan_cloud.h>
+#include <voxnav/sensor/scan_cloud.h>
 
 #include <algorithm>
 #include <cmath>

@@ -37,7 +37,7 @@
 // Reference: I. Wald, S. Woop, C. Benthin, G. S. Johnson, M. Ernst, "Embree: a kernel framework
 // for efficient CPU ray tracing", ACM Transactions on Graphics 33(4), 2014.
 
-#include <voxnav/scan/mesh_scene.h>
+#include <voxnav/simulation/mesh_scene.h>
 
 #include <embree3/rtcore.h>
 

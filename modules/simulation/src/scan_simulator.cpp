@@ -28,7 +28,7 @@
 // "Parallel random numbers: as easy as 1, 2, 3", SC 2011 (counter-based generators). G. Steele,
 // D. Lea, C. Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014 (SplitMix64).
 
-#include <voxnav/scan/scan_simulator.h>
+#include <voxnav/simulation/scan_simulator.h>
 
 #include <atomic>
 #include <chrono>
@@ -37,7 +37,7 @@
 #include <stdexcept>
 
 #include <voxnav/core/parallel.h>
-#include "scanner_angles.h"
+#include <voxnav/sensor/scanner_angles.h>
 
 namespace voxnav {
 
@@ -185,19 +185,6 @@ void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
   });
   result.hits = hitCount.load();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-PointSet mergeScans(const std::vector<ScanResult>& scans) {
-  std::size_t total = 0;
-  for (const ScanResult& s : scans) total += s.hits;
-  PointSet merged;
-  merged.reserve(total);
-  for (const ScanResult& s : scans) {
-    for (const Eigen::Vector3f& p : s.points) {
-      if (p.allFinite()) merged.push_back(p);
-    }
-  }
-  return merged;
 }
 
 }  // namespace voxnav

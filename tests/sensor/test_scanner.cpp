@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav {
 namespace {

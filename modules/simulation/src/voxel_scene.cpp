@@ -54,7 +54,7 @@
 // Z. Sheffer, "Proximity clouds - an acceleration technique for 3D grid traversal", The Visual
 // Computer 11, 1994.
 
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include <algorithm>
 #include <cmath>

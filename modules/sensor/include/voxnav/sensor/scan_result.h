@@ -1,14 +1,17 @@
 #pragma once
-/// \file scan_simulator.h
-/// \brief Simulated laser scans: one station = one range image and one organised point cloud.
+/// \file scan_result.h
+/// \brief What one scanner station records: a range image and an organised point cloud, with the
+///        station (name and pose) and the scanner model that took it. Simulated scans
+///        (simulation/scan_simulator.h) and scan files (io/organised_cloud.h) both produce it.
 
-#include <memory>
+#include <cstddef>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include <voxnav/core/point_set.h>
-#include <voxnav/scan/ray_scene.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav {
 
@@ -21,6 +24,7 @@ struct RangeImage {
   }
 };
 
+/// A scanner position: a name for messages and file names, and the scanner-to-world pose.
 struct Station {
   std::string name;
   Pose pose;
@@ -37,27 +41,6 @@ struct ScanResult {
   std::vector<float> incidenceDeg;       ///< angle between beam and surface normal (degrees), when requested
   std::size_t beams = 0, hits = 0;
   double seconds = 0.0;
-};
-
-class ScanSimulator {
- public:
-  void setScene(RayScene::ConstPtr scene) { scene_ = std::move(scene); }
-  void setScanner(const ScannerModel& s) { scanner_ = s; }
-  /// 0 (default): all cores.
-  void setThreads(int n) { threads_ = n; }
-  /// Compute the hit normals and incidence angles too.
-  void setWantNormals(bool w) { normals_ = w; }
-
-  /// Casts every beam of the scanner from the station. Noise (if any) is drawn per beam from a
-  /// counter-based generator keyed by (seed, beam index), so results do not depend on threads.
-  void simulate(const Station& station, ScanResult& result) const;
-  [[nodiscard]] const char* className() const { return "ScanSimulator"; }
-
- private:
-  RayScene::ConstPtr scene_;
-  ScannerModel scanner_ = ScannerModel::demo();
-  int threads_ = 0;
-  bool normals_ = false;
 };
 
 /// The hit points of several scans in one cloud (NaNs dropped).

@@ -20,8 +20,8 @@
 #include <Eigen/Core>
 
 #include <voxnav/core/point_set.h>
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scan_result.h>
+#include <voxnav/sensor/scanner.h>
 
 namespace voxnav {
 

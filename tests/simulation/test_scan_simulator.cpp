@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <string>
 
-#include <voxnav/scan/mesh_scene.h>
-#include <voxnav/scan/scan_simulator.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/mesh_scene.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include "scan_worlds.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include <voxnav/scan/mesh_scene.h>
+#include <voxnav/simulation/mesh_scene.h>
 
 #include "scan_worlds.h"
 

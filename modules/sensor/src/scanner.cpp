@@ -12,13 +12,13 @@
 //
 // Cost: direction() is two sin/cos pairs; validate() is O(1).
 
-#include <voxnav/scan/scanner.h>
+#include <voxnav/sensor/scanner.h>
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "scanner_angles.h"
+#include <voxnav/sensor/scanner_angles.h>
 
 namespace voxnav {
 

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include <voxnav/core/triangle_mesh.h>
-#include <voxnav/scan/ray_scene.h>
+#include <voxnav/simulation/ray_scene.h>
 
 namespace voxnav {
 

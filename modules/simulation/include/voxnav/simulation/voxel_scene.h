@@ -35,7 +35,7 @@
 #include <Eigen/Core>
 
 #include <voxnav/core/voxel_class.h>
-#include <voxnav/scan/ray_scene.h>
+#include <voxnav/simulation/ray_scene.h>
 
 namespace voxnav {
 

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <vector>
 
-#include <voxnav/scan/mesh_scene.h>
-#include <voxnav/scan/scanner.h>
-#include <voxnav/scan/voxel_scene.h>
+#include <voxnav/simulation/mesh_scene.h>
+#include <voxnav/sensor/scanner.h>
+#include <voxnav/simulation/voxel_scene.h>
 
 #include "scan_worlds.h"
 
