@@ -42,7 +42,7 @@
 
 #include <voxnav/builders/box_script.h>
 #include <voxnav/core/memory.h>
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/core/voxel_surface.h>
 #include <voxnav/simulation/mesh_scene.h>
 #include <voxnav/simulation/scan_simulator.h>
 #include <voxnav/simulation/voxel_scene.h>

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 
 using namespace voxnav;
 

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/mesh_export.h>
 

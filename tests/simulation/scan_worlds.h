@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 #include <voxnav/core/voxel_class.h>
 
 namespace voxnav::test {

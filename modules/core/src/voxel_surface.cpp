@@ -15,7 +15,7 @@
 // Cost: O(nx ny nz) neighbour tests, O(nx ny) index memory, output proportional to the surface.
 // This is the "cuberille" surface (Herman and Liu, 1979): exact to the voxels, not smoothed.
 
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 
 #include <array>
 #include <limits>

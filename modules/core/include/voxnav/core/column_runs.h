@@ -43,7 +43,6 @@ class ColumnRuns {
   [[nodiscard]] std::size_t voxelCount() const { return voxels_; }
   [[nodiscard]] std::size_t runCount() const { return runs_.size(); }
   [[nodiscard]] bool empty() const { return voxels_ == 0; }
-  [[nodiscard]] std::size_t columnCount() const { return columnStart_.empty() ? 0 : columnStart_.size() - 1; }
 
   /// The runs of column (x, y) as [begin, end) indices into runs(). Precondition: x, y inside.
   [[nodiscard]] std::uint32_t columnBegin(int x, int y) const { return columnStart_[column(x, y)]; }
@@ -80,11 +79,6 @@ class ColumnRuns {
         for (std::uint32_t r = columnStart_[c]; r < columnStart_[c + 1]; ++r) f(x, y, runs_[r]);
       }
     }
-  }
-
-  /// Bytes held (for memory reports).
-  [[nodiscard]] std::size_t memoryBytes() const {
-    return runs_.capacity() * sizeof(Run) + columnStart_.capacity() * sizeof(std::uint32_t);
   }
 
  private:

@@ -1,9 +1,9 @@
 #pragma once
-// A minimal fork-join loop (scan simulation, carving): the items [0, count) are cut into chunks of
-// `chunk` items, and `threads` std::threads take chunks in turn from an atomic counter (dynamic
-// scheduling, so a core that another process slows down takes fewer chunks). Which thread runs a
-// chunk never changes what the chunk computes, so callers that write each item's result to its
-// own slot get identical output for any thread count.
+// A minimal fork-join loop (scan simulation, carving, the demos' pictures): the items [0, count)
+// are cut into chunks of `chunk` items, and `threads` std::threads take chunks in turn from an
+// atomic counter (dynamic scheduling, so a core that another process slows down takes fewer
+// chunks). Which thread runs a chunk never changes what the chunk computes, so callers that write
+// each item's result to its own slot get identical output for any thread count.
 //
 // Cost: one thread creation per extra thread per call (tens of microseconds), nothing per chunk
 // beyond one atomic increment. threads == 1 runs inline in the caller.
@@ -67,6 +67,17 @@ void parallelChunks(std::size_t count, std::size_t chunk, int threads, Fn&& fn) 
   work();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+/// Calls fn(i) for every i in [0, count), one item per chunk: for a few coarse, unequal tasks
+/// (rendering one picture each) where parallelChunks' fixed chunks would leave cores idle.
+/// `threads` as in parallelChunks (0: every hardware thread). fn must write only to item i's own
+/// slot; the first exception thrown by fn is rethrown once every thread has stopped.
+template <class Fn>
+void parallelFor(std::size_t count, int threads, Fn&& fn) {
+  parallelChunks(count, 1, threads, [&fn](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) fn(i);
+  });
 }
 
 }  // namespace voxnav::detail
