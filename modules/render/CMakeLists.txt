@@ -4,6 +4,7 @@
 voxnav_add_module(render
   SOURCES
     src/colouring.cpp
+    src/compose.cpp
     src/image.cpp
     src/layout.cpp
     src/oblique.cpp

@@ -4,6 +4,7 @@
 ///        the oblique 3D view, plan cuts and height maps.
 
 #include <voxnav/render/colouring.h>
+#include <voxnav/render/compose.h>
 #include <voxnav/render/image.h>
 #include <voxnav/render/oblique.h>
 #include <voxnav/render/plan.h>
