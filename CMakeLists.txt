@@ -45,6 +45,7 @@ add_subdirectory(modules/carving)
 if(EXISTS ${PROJECT_SOURCE_DIR}/modules/registration/CMakeLists.txt)
   add_subdirectory(modules/registration)
 endif()
+add_subdirectory(modules/pipeline)
 add_subdirectory(apps/voxnav)
 
 if(VOXNAV_BUILD_TESTS)

@@ -1,0 +1,52 @@
+#pragma once
+/// \file carving_study.h
+/// \brief "Carve scans and evaluate": a carved model against the hand-made model it was scanned
+///        from (classes and navigable floors), and one row of the number-of-stations study (what
+///        the first k stations recovered: floor, reachability of the exit, routable sources).
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <voxnav/carving/carving_evaluation.h>
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/navigation/navigable_space.h>
+#include <voxnav/pipeline/navigate.h>
+
+namespace voxnav::pipeline {
+
+/// A carved model against the truth it was scanned from: the class cross-tabulation, and the
+/// navigable floors of both (the same actor and settings) compared.
+struct TruthComparison {
+  CarvingEvaluation classes;
+  std::shared_ptr<NavigableSpaceResult> carvedSpace, truthSpace;
+  FloorAgreement floors;
+};
+
+/// Evaluates `carved` (ClassScheme::Carved) against `truth` (ClassScheme::Model, the same grid) and
+/// navigates both with the pedestrian actor, keeping in both the component at `keepAt` (m) when
+/// given, else the largest. Throws std::invalid_argument when keepAt lies in no component.
+[[nodiscard]] TruthComparison compareWithTruth(const VoxelModel& carved, const VoxelModel& truth,
+                                               const std::optional<Eigen::Vector3d>& keepAt = std::nullopt);
+
+/// What a set of stations recovered (one row of the number-of-stations study). Areas in m^2.
+struct StationsStudyRow {
+  std::size_t stations = 0;
+  ClassCounts classes;
+  double surfaceObserved = 0.0;  ///< fraction of the truth's surface voxels observed hard
+  double floorArea = 0.0;        ///< the component at nav.seedPoint (0 when there is none)
+  double allFloorArea = 0.0;     ///< every component of at least 1 m^2
+  FloorAgreement floors;         ///< the component at the seed against truthSpace
+  bool exitReached = false;      ///< the exits snap to that component
+  std::size_t routable = 0;      ///< sources with a route to an exit
+};
+
+/// Navigates `carved` (the first `stations` stations carved) with nav.actor: all components of at
+/// least 1 m^2, then the one containing nav.seedPoint, a distance field from nav.exits over it, and
+/// routes from `sources`. Where the seed's surroundings or the exits were not observed as
+/// navigable, the row says so (floorArea 0 or exitReached false) instead of throwing.
+[[nodiscard]] StationsStudyRow stationsStudyRow(const VoxelModel& carved, std::size_t stations, const VoxelModel& truth,
+                                                const NavigableSpaceResult& truthSpace, const NavigationSettings& nav,
+                                                const std::vector<Eigen::Vector3d>& sources);
+
+}  // namespace voxnav::pipeline
