@@ -39,5 +39,6 @@ add_executable(voxnav
   ${embedded_cpp})
 target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE
-  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::simulation voxnav::registration voxnav::carving voxnav_office_dataset
+  voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::simulation voxnav::registration voxnav::carving
+  voxnav::pipeline voxnav_office_dataset
   CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)

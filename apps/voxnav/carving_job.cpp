@@ -76,26 +76,7 @@ nlohmann::json carvingJson(const CarvedModel& c) {
           {"beams_per_second", s.seconds > 0.0 ? static_cast<double>(s.beams()) / s.seconds : 0.0}};
 }
 
-TruthComparison compareWithTruth(const VoxelModel& carved, const VoxelModel& truth,
-                                 const std::optional<Eigen::Vector3d>& keepAt) {
-  TruthComparison c;
-  c.classes = evaluateCarving(carved, truth);
-  auto navigate = [&keepAt](const VoxelModel& m, ClassScheme scheme) {
-    auto grid = std::shared_ptr<const VoxelModel>(&m, [](const VoxelModel*) {});  // borrowed for compute()
-    NavigableSpace nav;
-    nav.setInputGrid(grid, scheme);
-    if (keepAt) nav.keepContaining(*keepAt);
-    auto result = std::make_shared<NavigableSpaceResult>();
-    nav.compute(*result);
-    return result;
-  };
-  c.carvedSpace = navigate(carved, ClassScheme::Carved);
-  c.truthSpace = navigate(truth, ClassScheme::Model);
-  c.floors = compareFloors(*c.carvedSpace, *c.truthSpace);
-  return c;
-}
-
-nlohmann::json truthJson(const TruthComparison& c) {
+nlohmann::json truthJson(const pipeline::TruthComparison& c) {
   const CarvingEvaluation& e = c.classes;
   const double cell = c.truthSpace->geometry.voxelSize * c.truthSpace->geometry.voxelSize;
   return {{"truth_hard", e.truthHard},

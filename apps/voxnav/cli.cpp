@@ -36,12 +36,6 @@ Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
   return v;
 }
 
-std::string formatted(const char* format, double value) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, value);
-  return buf;
-}
-
 void MarkdownReport::line(const std::string& s) {
   text_ += s;
   text_ += '\n';

@@ -6,15 +6,19 @@
 #include <chrono>
 #include <functional>
 #include <string>
-#include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
 
 #include <voxnav/core/errors.h>
-#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/core/format.h>
+
+// CLI11 only where options are declared (the cmd_*.cpp files and main.cpp): its header costs
+// seconds per translation unit.
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace voxnav::cli {
 
@@ -60,9 +64,6 @@ Command addFloorplanCommand(CLI::App& app);
 Command addRegisterCommand(CLI::App& app);
 Command addCarveCommand(CLI::App& app);
 
-/// printf-formats one number: formatted("%.2f", 3.14159) == "3.14".
-[[nodiscard]] std::string formatted(const char* format, double value);
-
 /// The lines of a Markdown report (report.md), written atomically at the end.
 class MarkdownReport {
  public:
@@ -78,32 +79,5 @@ class MarkdownReport {
 
 /// The directory for outputs: created when missing; throws std::runtime_error when impossible.
 void ensureDirectory(const std::string& dir);
-
-/// What the scan simulation of `voxnav simulate` and `voxnav demo` writes (cmd_simulate.cpp).
-struct SimulationOptions {
-  int threads = 0;             ///< 0: all cores
-  bool normals = false;        ///< compute normals (written to the PCDs) and incidence angles
-  bool clouds = true;          ///< <name>.pcd (organised, VIEWPOINT) per station and merged.pcd
-  bool ply = true;             ///< <name>.ply per station (the returns)
-  bool rangePng16 = true;      ///< <name>_range.png (16-bit millimetres)
-  bool rangeColour = true;     ///< <name>_range_colour.png
-  bool pointViews = true;      ///< scan_<first>.png and scans_all.png
-  bool keepScans = false;      ///< keep every ScanResult in the outcome (memory: ~16 bytes per beam)
-  std::string prefix;          ///< file name prefix inside the output directory
-  std::vector<std::string> inputs;  ///< files the run reads: never overwritten
-};
-
-struct SimulationOutcome {
-  std::vector<ScanResult> scans;      ///< with keepScans; else empty
-  std::vector<std::string> files;     ///< written, relative to the output directory
-  std::vector<std::string> pictures;  ///< written PNGs, relative to the output directory
-  nlohmann::json summary;             ///< beams, hits, rays per second, per-station figures
-};
-
-/// Simulates every station in `scene` with `scanner` and writes the files of `o` into `outDir`.
-/// \param[in] sceneBounds the box the point views frame (m; the scene's bounds).
-[[nodiscard]] SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::AlignedBox3d& sceneBounds,
-                                              const std::vector<Station>& stations, const ScannerModel& scanner,
-                                              const SimulationOptions& o, const std::string& outDir);
 
 }  // namespace voxnav::cli

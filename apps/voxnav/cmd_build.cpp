@@ -4,11 +4,13 @@
 
 #include <voxnav/builders/box_script.h>
 #include <voxnav/builders/floorplan.h>
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/mesh_export.h>
 #include <voxnav/io/nrrd.h>
+
+#include <CLI/CLI.hpp>
 
 #include "cli.h"
 

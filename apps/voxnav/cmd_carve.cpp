@@ -13,6 +13,8 @@
 #include <voxnav/io/scan_file.h>
 
 #include "carving_job.h"
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 
 namespace voxnav::cli {
@@ -95,7 +97,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     sw = Stopwatch();
     std::optional<Eigen::Vector3d> seed;
     if (!a.keepAt.empty()) seed = parseVec3(a.keepAt, "--keep-at");
-    const TruthComparison cmp = compareWithTruth(carved.model, truth->grid, seed);
+    const pipeline::TruthComparison cmp = pipeline::compareWithTruth(carved.model, truth->grid, seed);
     ctx.summary["truth"] = truthJson(cmp);
     ctx.summary["truth"]["file"] = a.truth;
     ctx.summary["seconds_evaluation"] = sw.seconds();

@@ -11,6 +11,8 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 
 namespace voxnav::cli {

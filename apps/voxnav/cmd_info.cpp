@@ -12,6 +12,8 @@
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/scan_file.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 
 namespace voxnav::cli {

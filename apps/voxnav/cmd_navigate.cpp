@@ -5,6 +5,8 @@
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/nrrd.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 #include "navigation_job.h"
 
@@ -34,7 +36,9 @@ NavigationOptions toOptions(const NavigateArgs& a) {
   if (o.mode == NavigableSpace::Mode::AirLayer && !std::isfinite(a.maxStep)) o.actor.maxStep = 0.0;
   o.actor.validate();
   o.connectivity = static_cast<Connectivity>(a.connectivity);
-  o.keep = a.keep;
+  o.keep = a.keep == "seed"  ? pipeline::KeepComponents::Containing
+           : a.keep == "all" ? pipeline::KeepComponents::AllAbove
+                             : pipeline::KeepComponents::Largest;
   if (a.keep == "seed") {
     if (a.seedPoint.empty()) throw std::invalid_argument("--keep seed needs --seed-point X,Y,Z");
     o.seedPoint = parseVec3(a.seedPoint, "--seed-point");

@@ -29,6 +29,8 @@
 #include <voxnav/io/threedtk.h>
 #include <voxnav/registration/scan_registration.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 
 namespace voxnav::cli {
@@ -55,12 +57,6 @@ struct InputScan {
   bool organised = false;
   io::OrganisedCloud layout;  ///< when organised: the points as read (world, NaN for no return)
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 bool hasExtension(const std::string& path, const char* ext) {
   std::string e = fs::path(path).extension().string();
@@ -293,10 +289,10 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
       ctx.say(s.name + ": reference (" + std::to_string(s.sourcePoints) + " points after downsampling)");
       continue;
     }
-    ctx.say(s.name + ": " + (s.converged ? "converged" : "NOT converged") + ", moved " + fmt("%.3f", s.shiftM) +
-            " m and " + fmt("%.2f", s.rotationDeg) + " deg; RMS " + fmt("%.4f", s.rms) + " m, inliers " +
-            fmt("%.1f", 100.0 * s.inlierFraction) + "%, observability " + fmt("%.3f", s.observability) + ", " +
-            std::to_string(s.iterations) + " iterations, " + fmt("%.2f", s.seconds) + " s");
+    ctx.say(s.name + ": " + (s.converged ? "converged" : "NOT converged") + ", moved " + formatted("%.3f", s.shiftM) +
+            " m and " + formatted("%.2f", s.rotationDeg) + " deg; RMS " + formatted("%.4f", s.rms) + " m, inliers " +
+            formatted("%.1f", 100.0 * s.inlierFraction) + "%, observability " + formatted("%.3f", s.observability) + ", " +
+            std::to_string(s.iterations) + " iterations, " + formatted("%.2f", s.seconds) + " s");
   }
   ctx.say(std::to_string(result.convergedCount()) + " of " + std::to_string(inputs.size()) + " scans registered (" +
           registrationMethodName(result.method) + "); " + std::to_string(files.size()) + " files in " + a.outDir);

@@ -9,6 +9,8 @@
 #include <voxnav/io/nrrd.h>
 #include <voxnav/render/render.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 #include "render_inputs.h"
 

@@ -16,7 +16,7 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/core/progress.h>
-#include <voxnav/core/triangle_mesh.h>
+#include <voxnav/core/voxel_surface.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/mesh_import.h>
@@ -24,77 +24,21 @@
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/stations.h>
 #include <voxnav/render/image.h>
-#include <voxnav/render/point_view.h>
+#include <voxnav/pipeline/scan_pictures.h>
 #include <voxnav/render/range_image.h>
 #include <voxnav/simulation/mesh_scene.h>
+#include <voxnav/simulation/scan_simulator.h>
 #include <voxnav/simulation/voxel_scene.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
+#include "simulation_job.h"
 
 namespace voxnav::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// "1,234,567".
-std::string withCommas(std::size_t n) {
-  std::string s = std::to_string(n);
-  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
-  return s;
-}
-
-/// Points shown in one point view at most: beyond that every k-th point is drawn (a 1600 px
-/// picture has 2 M pixels; more points only cost time).
-constexpr std::size_t kMaxPicturePoints = 6'000'000;
-
-/// Cut-away height of a point view: half a metre above the station (below a ceiling 2.2 m or
-/// more above the floor when the scanner stands 1.5 m high).
-constexpr double kCutAboveStation = 0.5;
-
-/// A point view of `points` framed by `frame`, cut above maxZ, with the stations as markers.
-/// Coloured by `labels` (named by `names`) when given, else by `ranges` on the range images'
-/// colour map over [0, maxRange].
-Image pointPicture(const PointSet& points, const std::vector<std::uint32_t>* labels,
-                   const std::map<std::uint32_t, std::string>& names, const std::vector<float>* ranges,
-                   double maxRange, const Eigen::AlignedBox3d& frame, double maxZ, const std::vector<Station>& shown,
-                   const std::string& title) {
-  const std::size_t stride = std::max<std::size_t>(1, (points.size() + kMaxPicturePoints - 1) / kMaxPicturePoints);
-  PointSet sub;
-  std::vector<std::uint32_t> subLabels;
-  std::vector<float> subRanges;
-  const PointSet* p = &points;
-  const std::vector<std::uint32_t>* l = labels;
-  const std::vector<float>* v = ranges;
-  if (stride > 1) {
-    for (std::size_t i = 0; i < points.size(); i += stride) {
-      sub.push_back(points[i]);
-      if (labels) subLabels.push_back((*labels)[i]);
-      if (ranges) subRanges.push_back((*ranges)[i]);
-    }
-    p = &sub;
-    l = labels ? &subLabels : nullptr;
-    v = ranges ? &subRanges : nullptr;
-  }
-  PointView view;
-  view.frame = frame;
-  view.maxZ = maxZ;
-  view.title = title;
-  PointColouring colouring;
-  colouring.labels = l;
-  colouring.labelNames = names;
-  colouring.values = v;
-  colouring.colourMap = RangeImageView{}.colourMap;
-  colouring.valueMin = 0.0;
-  colouring.valueMax = maxRange;
-  colouring.valueName = "range from the scanner (m)";
-  Overlay overlay;
-  for (const Station& s : shown) {
-    overlay.markers.push_back(s.pose.position);
-    overlay.markerLabels.push_back(s.name);
-  }
-  overlay.markerColours = {Rgb{20, 20, 24}};
-  return renderPoints(*p, view, colouring, overlay);
-}
 
 }  // namespace
 
@@ -108,7 +52,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   const std::size_t held = o.keepScans ? stations.size() : 1;
   const std::size_t mergedPerBeam = (o.clouds || o.pointViews) ? sizeof(Eigen::Vector3f) + sizeof(std::uint32_t) : 0;
   requireMemory(checkedBytes(beams, perBeam * held + mergedPerBeam * stations.size(), "simulate"),
-                "the range images and clouds of " + std::to_string(stations.size()) + " scans of " + withCommas(beams) +
+                "the range images and clouds of " + std::to_string(stations.size()) + " scans of " + withThousandsSeparators(beams) +
                     " beams");
 
   ensureDirectory(outDir);
@@ -128,9 +72,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   sim.setThreads(o.threads);
   sim.setWantNormals(o.normals);
 
-  PointSet merged;
-  std::vector<std::uint32_t> stationOf;
-  std::map<std::uint32_t, std::string> names;
+  pipeline::LabelledReturns merged;  // every return, labelled by station
   nlohmann::json perStation = nlohmann::json::array();
   std::size_t totalHits = 0;
   double simSeconds = 0.0, writeSeconds = 0.0, renderSeconds = 0.0;
@@ -166,50 +108,21 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
 
     Stopwatch rs;
     // One colour scale for the range image and the point view: [0, the longest range rounded up].
-    float longest = 0.0f;
-    for (const float v : r.image.range) {
-      if (std::isfinite(v)) longest = std::max(longest, v);
-    }
-    const double maxRange = longest > 0.0f ? std::ceil(static_cast<double>(longest)) : 1.0;
+    const double maxRange = pipeline::rangeScale(r.image);
     if (o.rangeColour) {
-      RangeImageView rv;
-      rv.scanner = &r.scanner;
-      rv.maxRange = maxRange;
-      rv.title = "Range image at " + st.name + " (" + std::to_string(r.image.columns) + " x " +
-                 std::to_string(r.image.rows) + " beams, " + withCommas(r.hits) + " returns)";
-      writePng(path(st.name + "_range_colour.png"), renderRangeImage(r.image, rv));
+      writePng(path(st.name + "_range_colour.png"), pipeline::rangePicture(r, maxRange));
       add(st.name + "_range_colour.png");
       out.pictures.push_back(o.prefix + st.name + "_range_colour.png");
     }
     if (o.pointViews && k == 0) {
-      PointSet hits;
-      std::vector<float> ranges;
-      hits.reserve(r.hits);
-      ranges.reserve(r.hits);
-      for (std::size_t i = 0; i < r.points.size(); ++i) {
-        if (!r.points[i].allFinite()) continue;
-        hits.push_back(r.points[i]);
-        ranges.push_back(r.image.range[i]);
-      }
-      const double maxZ = st.pose.position.z() + kCutAboveStation;
       const std::string name = "scan_" + st.name + ".png";
-      writePng(path(name), pointPicture(hits, nullptr, {}, &ranges, maxRange, sceneBounds, maxZ, {st},
-                                        "Point cloud of the scan at " + st.name + " (" + withCommas(r.hits) +
-                                            " points; above " + formatted("%.2f", maxZ) + " m cut away)"));
+      writePng(path(name), pipeline::scanPointView(r, maxRange, sceneBounds));
       wrote(name);
       out.pictures.push_back(o.prefix + name);
     }
     renderSeconds += rs.seconds();
 
-    if (o.clouds || o.pointViews) {
-      const auto label = static_cast<std::uint32_t>(k + 1);
-      names[label] = st.name;
-      for (const auto& p : r.points) {
-        if (!p.allFinite()) continue;
-        merged.push_back(p);
-        stationOf.push_back(label);
-      }
-    }
+    if (o.clouds || o.pointViews) merged.add(r, static_cast<std::uint32_t>(k + 1), st.name);
     nlohmann::json js;
     js["name"] = st.name;
     js["position"] = {st.pose.position.x(), st.pose.position.y(), st.pose.position.z()};
@@ -224,19 +137,13 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
 
   Stopwatch ws;
   if (o.clouds) {
-    io::writePointCloud(path("merged.pcd"), merged);
+    io::writePointCloud(path("merged.pcd"), merged.points);
     wrote("merged.pcd");
   }
   writeSeconds += ws.seconds();
   Stopwatch rs;
   if (o.pointViews && !stations.empty()) {
-    double top = -INFINITY;
-    for (const Station& s : stations) top = std::max(top, s.pose.position.z());
-    const double maxZ = top + kCutAboveStation;
-    writePng(path("scans_all.png"),
-             pointPicture(merged, &stationOf, names, nullptr, 0.0, sceneBounds, maxZ, stations,
-                          "Point clouds of " + std::to_string(stations.size()) + " scans combined (" +
-                              withCommas(merged.size()) + " points; above " + formatted("%.2f", maxZ) + " m cut away)"));
+    writePng(path("scans_all.png"), pipeline::mergedPointView(merged, stations, sceneBounds));
     wrote("scans_all.png");
     out.pictures.push_back(o.prefix + "scans_all.png");
   }
@@ -260,7 +167,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   s["beams_per_station"] = beams;
   s["beams"] = beams * stations.size();
   s["hits"] = totalHits;
-  s["merged_points"] = merged.size();
+  s["merged_points"] = merged.points.size();
   s["rays_per_second"] = simSeconds > 0 ? static_cast<double>(beams * stations.size()) / simSeconds : 0.0;
   s["seconds"] = {{"simulate", simSeconds}, {"write", writeSeconds}, {"render", renderSeconds}};
   s["files"] = out.files;
@@ -377,7 +284,7 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   o.rangeColour = !a.noPictures;
   o.pointViews = !a.noPictures;
   o.inputs = {a.scene, a.stations};
-  ctx.say("simulating " + std::to_string(stations.size()) + " scans of " + withCommas(scanner.beams()) + " beams (" +
+  ctx.say("simulating " + std::to_string(stations.size()) + " scans of " + withThousandsSeparators(scanner.beams()) + " beams (" +
           std::to_string(scanner.columns) + " x " + std::to_string(scanner.rows) + ") in " +
           sceneInfo["kind"].get<std::string>() + " of " + a.scene);
   SimulationOutcome res = runSimulation(scene, bounds, stations, scanner, o, a.outDir);
@@ -388,12 +295,12 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   ctx.summary["output_dir"] = a.outDir;
   ctx.summary["seconds"]["read_scene"] = sceneSeconds;
   for (const auto& st : res.summary["stations"]) {
-    ctx.say("  " + st["name"].get<std::string>() + ": " + withCommas(st["hits"].get<std::size_t>()) + " of " +
-            withCommas(st["beams"].get<std::size_t>()) + " beams returned, " +
+    ctx.say("  " + st["name"].get<std::string>() + ": " + withThousandsSeparators(st["hits"].get<std::size_t>()) + " of " +
+            withThousandsSeparators(st["beams"].get<std::size_t>()) + " beams returned, " +
             formatted("%.3f", st["seconds"].get<double>()) + " s");
   }
-  ctx.say(withCommas(res.summary["beams"].get<std::size_t>()) + " beams, " +
-          withCommas(res.summary["hits"].get<std::size_t>()) + " returns, " +
+  ctx.say(withThousandsSeparators(res.summary["beams"].get<std::size_t>()) + " beams, " +
+          withThousandsSeparators(res.summary["hits"].get<std::size_t>()) + " returns, " +
           formatted("%.1f", res.summary["rays_per_second"].get<double>() / 1e6) + " M rays/s; " +
           std::to_string(res.files.size()) + " files in " + a.outDir);
 }

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/sensor/scan_result.h>
 
 #include "cli.h"
 #include "navigation_job.h"

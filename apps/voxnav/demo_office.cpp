@@ -9,28 +9,25 @@
 /// air layer above every hard voxel, no headroom test, the largest component) and the full actor
 /// test with the pedestrian. Each runs through runNavigation() (navigation_job.h, the files of
 /// `voxnav navigate`) with both exits; a second DistanceField on the same navigable space gives the
-/// field to the main entrance alone. The figures are composed here from oblique cut-aways (the
-/// render module), one panel per storey.
+/// field to the main entrance alone; the floor census (pipeline/floor_census.h) sums each
+/// navigation per storey and stair. The figures are rows of panels, one per storey, rendered on all
+/// cores (pipeline/panels.h) and composed (render/compose.h). report.md is written from the
+/// results in one function (writeOfficeReport).
 
 #include "demo_office.h"
 
-#include <algorithm>
-#include <atomic>
-#include <exception>
-#include <functional>
-#include <mutex>
-#include <thread>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
-#include <fstream>
-#include <sstream>
+#include <thread>
 
 #include <voxnav/builders/floorplan.h>
+#include <voxnav/core/format.h>
 #include <voxnav/core/memory.h>
-#include <voxnav/io/atomic_file.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/navigation/label_grids.h>
+#include <voxnav/pipeline/floor_census.h>
+#include <voxnav/pipeline/panels.h>
 #include <voxnav/render/render.h>
 
 #include "navigation_job.h"
@@ -40,12 +37,6 @@ namespace voxnav::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string count(std::size_t n) {
-  std::string s = std::to_string(n);
-  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<std::size_t>(i), ",");
-  return s;
-}
 
 /// The paper's office variant: only the layer matters in AirLayer mode (5 voxels); the step is set
 /// below it so the actor validates, and is not used.
@@ -57,133 +48,26 @@ Actor airLayerActor(double voxelSize) {
   return a;
 }
 
-/// Where a navigable floor voxel lies: storey 0..2, a stair (3 + k), or elsewhere (-1: e.g. the
-/// pockets at other heights, none expected).
-int placeOf(const GridGeometry& g, const Eigen::Vector3i& v) {
-  const office::OfficeFacts& f = office::officeFacts();
-  const Eigen::Vector3d c = g.center(v);
-  for (std::size_t k = 0; k < f.stairs.size(); ++k) {
-    if (f.stairs[k].run.contains(c.x(), c.y())) return 3 + static_cast<int>(k);
-  }
-  const double top = c.z() + 0.5 * g.voxelSize;
-  for (std::size_t s = 0; s < f.storeys.size(); ++s) {
-    if (std::abs(top - f.storeys[s].floorZ) <= g.voxelSize) return static_cast<int>(s);
-  }
-  return -1;
-}
-
-/// What one navigation found, per place of the building.
-struct Census {
-  double storeyArea[3] = {0, 0, 0};  ///< m^2 of navigable floor
-  double stairArea[2] = {0, 0};
-  double otherArea = 0;
-  std::size_t elevatorFloor = 0;     ///< navigable floor voxels inside the elevator hole (expected 0)
-  float storeyMaxOne[3] = {0, 0, 0};  ///< farthest floor voxel from the main entrance, per storey (m)
-  float storeyMaxTwo[3] = {0, 0, 0};  ///< ... from the nearest of both exits
-  std::size_t nearest[2] = {0, 0};    ///< floor voxels whose nearest exit is the entrance / the emergency exit
-  std::size_t routesReached = 0;
-  double meanRoute = 0, meanSmoothed = 0;
-};
-
-Census census(const NavigableSpaceResult& space, const DistanceFieldResult& one, const DistanceFieldResult& two,
-              const std::vector<Route>& routes) {
-  Census c;
-  const GridGeometry& g = space.geometry;
-  const double cell = g.voxelSize * g.voxelSize;
-  const office::Box2& hole = office::officeFacts().elevatorHole;
-  for (const Eigen::Vector3i& v : space.floor()) {
-    const Eigen::Vector3d p = g.center(v);
-    if (hole.contains(p.x(), p.y())) ++c.elevatorFloor;
-    const int at = placeOf(g, v);
-    if (at >= 3) c.stairArea[at - 3] += cell;
-    else if (at >= 0) c.storeyArea[at] += cell;
-    else c.otherArea += cell;
-    if (at >= 0 && at < 3) {
-      c.storeyMaxOne[at] = std::max(c.storeyMaxOne[at], one.at(v.x(), v.y(), v.z()));
-      c.storeyMaxTwo[at] = std::max(c.storeyMaxTwo[at], two.at(v.x(), v.y(), v.z()));
-    }
-    const std::uint32_t i = two.space.find(v.x(), v.y(), v.z());
-    if (i != ColumnRuns::npos && two.nearestExit[i] < 2) ++c.nearest[two.nearestExit[i]];
-  }
-  for (const Route& r : routes) {
-    if (!r.reached) continue;
-    ++c.routesReached;
-    c.meanRoute += r.length;
-    c.meanSmoothed += r.smoothedLength;
-  }
-  if (c.routesReached > 0) {
-    c.meanRoute /= static_cast<double>(c.routesReached);
-    c.meanSmoothed /= static_cast<double>(c.routesReached);
-  }
-  return c;
+/// The office's storeys, stairs and elevator shaft, for the floor census.
+pipeline::BuildingPlaces officePlaces(const office::OfficeFacts& f) {
+  pipeline::BuildingPlaces p;
+  for (const auto& s : f.storeys) p.storeyFloorZ.push_back(s.floorZ);
+  for (const auto& st : f.stairs) p.stairs.push_back({st.run.x0, st.run.y0, st.run.x1, st.run.y1});
+  p.hole = {f.elevatorHole.x0, f.elevatorHole.y0, f.elevatorHole.x1, f.elevatorHole.y1};
+  return p;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Pictures
 
-const Rgb kWhite{255, 255, 255};
 const Rgb kFloorGreen{88, 176, 72};
 const Rgb kRejectedOrange{232, 150, 52};
 const Rgb kEntranceBlue{31, 119, 180};
 const Rgb kEmergencyRed{214, 39, 40};
 
-/// Panels side by side (one row per inner vector), white between them and around.
-Image compose(const std::vector<std::vector<const Image*>>& rows, int gap = 16) {
-  int width = 0, height = gap;
-  std::vector<int> rowHeights;
-  for (const auto& row : rows) {
-    int w = gap, h = 0;
-    for (const Image* im : row) {
-      w += im->width + gap;
-      h = std::max(h, im->height);
-    }
-    width = std::max(width, w);
-    rowHeights.push_back(h);
-    height += h + gap;
-  }
-  Image out(width, height, kWhite);
-  int y = gap;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    int x = gap;
-    for (const Image* im : rows[r]) {
-      for (int j = 0; j < im->height; ++j) {
-        std::copy(im->pixels.begin() + static_cast<std::ptrdiff_t>(j) * im->width,
-                  im->pixels.begin() + static_cast<std::ptrdiff_t>(j + 1) * im->width,
-                  out.pixels.begin() + static_cast<std::ptrdiff_t>(y + j) * width + x);
-      }
-      x += im->width + gap;
-    }
-    y += rowHeights[r] + gap;
-  }
-  return out;
-}
+using pipeline::Panel;
 
-/// The navigable layer and floor (1) and the rejected candidates and layers (2) as a label grid.
-DenseGrid<std::uint32_t> navigableLabels(const NavigableSpaceResult& nav) {
-  DenseGrid<std::uint32_t> out(nav.geometry, 0u);
-  nav.rejected.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
-    for (int z = run.z0; z < run.z1; ++z) out.at(x, y, z) = 2;
-  });
-  nav.space.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
-    for (int z = run.z0; z < run.z1; ++z) out.at(x, y, z) = 1;
-  });
-  return out;
-}
-
-/// The nearest exit (k + 1) of every voxel of the field's space.
-DenseGrid<std::uint32_t> nearestExitLabels(const DistanceFieldResult& field) {
-  DenseGrid<std::uint32_t> out(field.geometry, 0u);
-  field.space.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
-    for (int z = run.z0; z < run.z1; ++z) {
-      const std::uint16_t e = field.nearestExit[run.first + static_cast<std::uint32_t>(z - run.z0)];
-      if (e != kNoExit) out.at(x, y, z) = e + 1u;
-    }
-  });
-  return out;
-}
-
-using RenderTask = std::function<Image()>;
-
+/// The panels of the office's figures: one per storey, all framed alike.
 struct Pictures {
   const VoxelModel& model;
   const office::OfficeFacts& facts;
@@ -198,19 +82,15 @@ struct Pictures {
     return v;
   }
 
-  /// Horizontal cuts (plans) 1.2 m above each storey's floor. The colouring's grids are borrowed
-  /// until the tasks have run.
-  [[nodiscard]] std::vector<RenderTask> plans(const std::string& what, const VoxelColouring& colours,
-                                              const Overlay& groundOverlay) const {
-    std::vector<RenderTask> out;
+  /// Horizontal cuts (plans) 1.2 m above each storey's floor, `groundOverlay` on the ground floor.
+  [[nodiscard]] std::vector<Panel> plans(const std::string& what, const VoxelColouring& colours,
+                                         const Overlay& groundOverlay) const {
+    std::vector<Panel> out;
     for (std::size_t s = 0; s < facts.storeys.size(); ++s) {
       PlanView v;
       v.pixelsPerMetre = 0.7 * panelWidth / model.geometry().extent().x();
       v.title = what + ", " + facts.storeys[s].name + " (plan cut at " + formatted("%.2f", cutOf(s)) + " m)";
-      const double z = cutOf(s);
-      const Overlay ov = s == 0 ? groundOverlay : Overlay{};
-      const VoxelModel* m = &model;
-      out.push_back([m, z, v, colours, ov] { return renderPlanCut(*m, ClassScheme::Model, z, v, colours, ov); });
+      out.push_back(Panel::planCut(cutOf(s), v, colours, s == 0 ? groundOverlay : Overlay{}));
     }
     return out;
   }
@@ -221,21 +101,24 @@ struct Pictures {
     return overlayBetweenHeights(all, s == 0 ? -std::numeric_limits<double>::infinity() : cutOf(s - 1) - 0.7, cutOf(s));
   }
 
-  /// One oblique cut-away per storey (cut 1.2 m above its floor), all framed alike; `overlay(s)`
-  /// gives storey s's overlay. The colouring's grids are borrowed until the tasks have run.
-  [[nodiscard]] std::vector<RenderTask> storeys(const std::string& what, const VoxelColouring& colours,
-                                                const std::function<Overlay(std::size_t)>& overlay) const {
-    std::vector<RenderTask> out;
+  /// One oblique cut-away per storey (cut 1.2 m above its floor); `overlay(s)` gives storey s's
+  /// overlay.
+  [[nodiscard]] std::vector<Panel> storeys(const std::string& what, const VoxelColouring& colours,
+                                           const std::function<Overlay(std::size_t)>& overlay) const {
+    std::vector<Panel> out;
     for (std::size_t s = 0; s < facts.storeys.size(); ++s) {
       ObliqueView v = view();
       v.maxZ = cutOf(s);
       v.frameUncut = true;
       v.title = what + ", " + facts.storeys[s].name + " (cut at " + formatted("%.2f", v.maxZ) + " m)";
-      const Overlay ov = overlay ? overlay(s) : Overlay{};
-      const VoxelModel* m = &model;
-      out.push_back([m, v, colours, ov] { return renderOblique(*m, ClassScheme::Model, v, colours, ov); });
+      out.push_back(Panel::obliqueView(v, colours, overlay ? overlay(s) : Overlay{}));
     }
     return out;
+  }
+
+  /// Renders the panels on all cores (pipeline/panels.h).
+  [[nodiscard]] std::vector<Image> render(const std::vector<Panel>& panels) const {
+    return pipeline::renderPanels(model, ClassScheme::Model, panels);
   }
 };
 
@@ -244,36 +127,8 @@ std::function<Overlay(std::size_t)> onGround(const Overlay& ground) {
   return [ground](std::size_t s) { return s == 0 ? ground : Overlay{}; };
 }
 
-/// Runs the tasks on all cores (the renderers are single-threaded and share only read-only
-/// inputs), results in task order; the first exception is rethrown after all have finished.
-std::vector<Image> renderAll(const std::vector<RenderTask>& tasks) {
-  std::vector<Image> out(tasks.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex errorMutex;
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < tasks.size(); i = next++) {
-      try {
-        out[i] = tasks[i]();
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(errorMutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  const std::size_t n = std::max<std::size_t>(1, std::min<std::size_t>(std::thread::hardware_concurrency(), tasks.size()));
-  std::vector<std::thread> threads;
-  for (std::size_t k = 1; k < n; ++k) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
-  return out;
-}
-
 /// Appends b to a.
-void append(std::vector<RenderTask>& a, std::vector<RenderTask> b) {
-  for (auto& t : b) a.push_back(std::move(t));
-}
+void append(std::vector<Panel>& a, const std::vector<Panel>& b) { a.insert(a.end(), b.begin(), b.end()); }
 
 /// Pointers to images [first, first + n) of v.
 std::vector<const Image*> pointers(const std::vector<Image>& v, std::size_t first = 0, std::size_t n = 3) {
@@ -303,20 +158,20 @@ std::shared_ptr<DistanceFieldResult> fieldFrom(const std::shared_ptr<NavigableSp
   return out;
 }
 
-nlohmann::json checksOf(const Census& c, const NavigationOutcome& nav, const DistanceFieldResult& one) {
+nlohmann::json checksOf(const pipeline::FloorCensus& c, const NavigationOutcome& nav, const DistanceFieldResult& one) {
   nlohmann::json j;
-  j["storey_area_m2"] = {c.storeyArea[0], c.storeyArea[1], c.storeyArea[2]};
-  j["stair_area_m2"] = {c.stairArea[0], c.stairArea[1]};
+  j["storey_area_m2"] = c.storeyArea;
+  j["stair_area_m2"] = c.stairArea;
   j["other_area_m2"] = c.otherArea;
-  j["elevator_floor_voxels"] = c.elevatorFloor;
+  j["elevator_floor_voxels"] = c.holeFloorVoxels;
   j["components_kept"] = nav.summary["components_kept"];
   j["unreachable_voxels_one_exit"] = one.unreachable;
   j["unreachable_voxels_two_exits"] = nav.field->unreachable;
   j["max_distance_one_exit_m"] = one.maxDistance;
   j["max_distance_two_exits_m"] = nav.field->maxDistance;
-  j["storey_max_distance_one_exit_m"] = {c.storeyMaxOne[0], c.storeyMaxOne[1], c.storeyMaxOne[2]};
-  j["storey_max_distance_two_exits_m"] = {c.storeyMaxTwo[0], c.storeyMaxTwo[1], c.storeyMaxTwo[2]};
-  j["nearest_exit_floor_voxels"] = {c.nearest[0], c.nearest[1]};
+  j["storey_max_distance_one_exit_m"] = c.storeyMaxFirst;
+  j["storey_max_distance_two_exits_m"] = c.storeyMaxNearest;
+  j["nearest_exit_floor_voxels"] = c.nearestExitFloor;
   j["routes"] = nav.routes.size();
   j["routes_reached"] = c.routesReached;
   std::vector<int> routeExits;
@@ -325,52 +180,34 @@ nlohmann::json checksOf(const Census& c, const NavigationOutcome& nav, const Dis
   return j;
 }
 
-}  // namespace
+/// One of the report's two navigations of the office.
+struct Variant {
+  std::string key, title;
+  NavigationOptions options;
+  NavigationOutcome outcome;  ///< both exits (files written by runNavigation)
+  std::shared_ptr<DistanceFieldResult> one;  ///< the main entrance alone
+  pipeline::FloorCensus census;
+  double oneSeconds = 0;
+};
 
-void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
-  ensureDirectory(o.outDir);
-  auto out = [&](const std::string& name) { return (fs::path(o.outDir) / name).string(); };
-  const office::OfficeFacts& facts = office::officeFacts();
-  nlohmann::json steps = nlohmann::json::object();
-  Stopwatch total;
+/// What the demo measured, for report.md and the summary.
+struct OfficeRun {
+  std::vector<std::string> planFiles;  ///< the plan images and the config
+  FloorplanBuildReport built;
+  int downscale = 0;  ///< the builder's
+  GridGeometry geometry;
+  std::size_t hard = 0;
+  std::vector<ExitPoint> exits;   ///< main entrance, emergency exit
+  std::vector<Variant> variants;  ///< paper, pedestrian
+  nlohmann::json steps = nlohmann::json::object();  ///< seconds per step
+};
 
-  // 1. The plans, drawn by the dataset's generator, and the model built from them.
-  Stopwatch sw;
-  const std::vector<std::string> planFiles = office::writeOfficePlans(out("plans"));
-  steps["draw_plans"] = sw.seconds();
-  sw = Stopwatch();
-  FloorplanBuilder builder;
-  builder.setInputFile(out("plans/" + std::string(office::kConfigFile)));
-  if (o.downscale > 0) builder.setDownscale(o.downscale);
-  VoxelModel model;
-  builder.compute(model);
-  steps["build"] = sw.seconds();
-  const FloorplanBuildReport& built = builder.report();
-  const GridGeometry& g = model.geometry();
-  const std::size_t hard = model.count(kHard);
-  ctx.say("built the office from " + std::to_string(planFiles.size() - 1) + " plan images: " + g.describe() + ", " +
-          count(hard) + " hard voxels");
-  sw = Stopwatch();
-  io::writeModel(out("office.nrrd"), model, ClassScheme::Model, {{"voxnav_source", "datasets/office/office.json"}});
-  steps["write_model"] = sw.seconds();
-
-  // 2. Navigation: the paper's air layer, then the pedestrian; both exits in runNavigation, the
-  //    main entrance alone in a second field on the same space.
-  const std::vector<ExitPoint> exits = {
-      {{facts.mainEntrance.point[0], facts.mainEntrance.point[1], facts.mainEntrance.point[2]}, facts.mainEntrance.name},
-      {{facts.emergencyExit.point[0], facts.emergencyExit.point[1], facts.emergencyExit.point[2]}, facts.emergencyExit.name}};
-  struct Variant {
-    std::string key, title;
-    NavigationOptions options;
-    NavigationOutcome outcome;
-    std::shared_ptr<DistanceFieldResult> one;
-    Census census;
-    double oneSeconds = 0;
-  };
+/// The two variants: the paper's air layer and the pedestrian's actor test.
+std::vector<Variant> officeVariants(double voxelSize) {
   std::vector<Variant> variants(2);
   variants[0].key = "paper";
   variants[0].title = "paper: 5-voxel air layer, no headroom test";
-  variants[0].options.actor = airLayerActor(g.voxelSize);
+  variants[0].options.actor = airLayerActor(voxelSize);
   variants[0].options.mode = NavigableSpace::Mode::AirLayer;
   variants[0].options.pictures = false;  // its figures are Figs. 9 and 10 below
   variants[1].key = "pedestrian";
@@ -378,38 +215,29 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   variants[1].options.actor = Actor::pedestrian();
   variants[1].options.mode = NavigableSpace::Mode::Actor;
   variants[1].options.pictures = false;  // its routes are drawn below (one figure per variant is enough)
-  for (Variant& v : variants) {
-    v.options.exits = exits;
-    v.options.randomSources = 20;
-    v.options.seed = 1;
-    v.options.prefix = v.key + "_";
-    sw = Stopwatch();
-    v.outcome = runNavigation(model, ClassScheme::Model, v.options, o.outDir);
-    steps[v.key] = v.outcome.summary["seconds"];
-    steps[v.key]["total"] = sw.seconds();
-    sw = Stopwatch();
-    v.one = fieldFrom(v.outcome.space, {exits[0]});
-    v.oneSeconds = v.one->seconds;
-    steps[v.key]["distance_field_one_exit"] = v.oneSeconds;
-    v.census = census(*v.outcome.space, *v.one, *v.outcome.field, v.outcome.routes);
-    ctx.say(v.key + ": navigable floor " + formatted("%.1f", v.outcome.space->floorArea()) + " m2, farthest " +
-            formatted("%.1f", v.one->maxDistance) + " m from the entrance, " + formatted("%.1f", v.outcome.field->maxDistance) +
-            " m from the nearest exit (" + formatted("%.1f", steps[v.key]["total"].get<double>()) + " s)");
-  }
-  const Variant& paper = variants[0];
+  return variants;
+}
 
+/// The common colour scale of Fig. 10: the paper variant's farthest voxel from the main entrance.
+float fieldMaxOf(const std::vector<Variant>& variants) { return variants[0].one->maxDistance; }
+
+/// Renders and writes the figures; returns their file names.
+std::vector<std::string> writeFigures(const VoxelModel& model, const std::vector<Variant>& variants, const std::string& outDir) {
+  auto out = [&](const std::string& name) { return (fs::path(outDir) / name).string(); };
   // 3. The figures, in three batches of panels rendered in parallel (each batch holds at most two
   //    dense colouring grids of 4 bytes per voxel): Fig. 8 (the building and cut-away models at
   //    three heights) and Fig. 9 (the paper's navigable layer); Fig. 10 (distances to the main
   //    entrance and to both exits); the nearest exit (plans) and the pedestrian's routes.
-  sw = Stopwatch();
+  const office::OfficeFacts& facts = office::officeFacts();
+  const GridGeometry& g = model.geometry();
+  const Variant& paper = variants[0];
   const Pictures pics{model, facts};
   const Overlay markers = exitMarkers(*paper.outcome.field);
   Overlay entranceMarker = markers;
   entranceMarker.markers.resize(1);
   entranceMarker.markerLabels.resize(1);
   {
-    const DenseGrid<std::uint32_t> labels = navigableLabels(*paper.outcome.space);
+    const DenseGrid<std::uint32_t> labels = navigableLabels(*paper.outcome.space, NavigableVoxels::FloorAndLayer);
     VoxelColouring c;
     c.labels = &labels;
     c.labelColours = {{1, kFloorGreen}, {2, kRejectedOrange}};
@@ -417,14 +245,14 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     ObliqueView whole = pics.view();
     whole.title = "The office, " + std::to_string(g.dims.x()) + " x " + std::to_string(g.dims.y()) + " x " +
                   std::to_string(g.dims.z()) + " voxels of " + formatted("%.2f", g.voxelSize * 100) + " cm";
-    std::vector<RenderTask> tasks = {[&model, whole] { return renderOblique(model, ClassScheme::Model, whole); }};
-    append(tasks, pics.storeys("The office", {}, {}));
-    append(tasks, pics.storeys("Navigable layer", c, onGround(markers)));
-    const std::vector<Image> im = renderAll(tasks);
-    writePng(out("office_fig8.png"), compose({{&im[0], &im[1]}, {&im[2], &im[3]}}));
-    writePng(out("office_fig9.png"), compose({pointers(im, 4)}));
+    std::vector<Panel> panels = {Panel::obliqueView(whole)};
+    append(panels, pics.storeys("The office", {}, {}));
+    append(panels, pics.storeys("Navigable layer", c, onGround(markers)));
+    const std::vector<Image> im = pics.render(panels);
+    writePng(out("office_fig8.png"), composeRows({{&im[0], &im[1]}, {&im[2], &im[3]}}));
+    writePng(out("office_fig9.png"), composeRows({pointers(im, 4)}));
   }
-  const float fieldMax = paper.one->maxDistance;
+  const float fieldMax = fieldMaxOf(variants);
   {
     const DenseGrid<float> one = paper.one->denseDistance();
     const DenseGrid<float> two = paper.outcome.field->denseDistance();
@@ -435,10 +263,10 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     c1.fieldMax = c2.fieldMax = fieldMax;
     c1.fieldName = "distance to the main entrance (m)";
     c2.fieldName = "distance to the nearest exit (m)";
-    std::vector<RenderTask> tasks = pics.storeys("Distance to the main entrance", c1, onGround(entranceMarker));
-    append(tasks, pics.storeys("Distance to the nearest exit", c2, onGround(markers)));
-    const std::vector<Image> im = renderAll(tasks);
-    writePng(out("office_fig10.png"), compose({pointers(im, 0), pointers(im, 3)}));
+    std::vector<Panel> panels = pics.storeys("Distance to the main entrance", c1, onGround(entranceMarker));
+    append(panels, pics.storeys("Distance to the nearest exit", c2, onGround(markers)));
+    const std::vector<Image> im = pics.render(panels);
+    writePng(out("office_fig10.png"), composeRows({pointers(im, 0), pointers(im, 3)}));
   }
   {
     const DenseGrid<std::uint32_t> labels = nearestExitLabels(*paper.outcome.field);
@@ -460,18 +288,27 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     for (const Route& rt : ped.outcome.routes) {
       if (rt.reached) routes.polylines.push_back(rt.smoothed);
     }
-    std::vector<RenderTask> tasks = pics.plans("Nearest exit", cn, unlabelled);
-    append(tasks, pics.storeys("Pedestrian routes", cd, [&](std::size_t st) { return pics.band(routes, st); }));
-    const std::vector<Image> im = renderAll(tasks);
-    writePng(out("office_nearest_exit.png"), compose({pointers(im, 0)}));
-    writePng(out("office_routes.png"), compose({pointers(im, 3)}));
+    std::vector<Panel> panels = pics.plans("Nearest exit", cn, unlabelled);
+    append(panels, pics.storeys("Pedestrian routes", cd, [&](std::size_t st) { return pics.band(routes, st); }));
+    const std::vector<Image> im = pics.render(panels);
+    writePng(out("office_nearest_exit.png"), composeRows({pointers(im, 0)}));
+    writePng(out("office_routes.png"), composeRows({pointers(im, 3)}));
   }
-  steps["render"] = sw.seconds();
-  ctx.say("rendered the figures (" + formatted("%.1f", steps["render"].get<double>()) + " s)");
-  const std::vector<std::string> figures = {"office_fig8.png", "office_fig9.png", "office_fig10.png",
-                                            "office_nearest_exit.png", "office_routes.png"};
+  return {"office_fig8.png", "office_fig9.png", "office_fig10.png", "office_nearest_exit.png", "office_routes.png"};
+}
 
-  // 4. report.md.
+/// report.md, from what the demo measured.
+void writeOfficeReport(const OfficeRun& run, const OfficeDemoOptions& o, const Stopwatch& total, const std::string& path) {
+  const office::OfficeFacts& facts = office::officeFacts();
+  const std::vector<std::string>& planFiles = run.planFiles;
+  const FloorplanBuildReport& built = run.built;
+  const GridGeometry& g = run.geometry;
+  const std::size_t hard = run.hard;
+  const nlohmann::json& steps = run.steps;
+  const std::vector<ExitPoint>& exits = run.exits;
+  const std::vector<Variant>& variants = run.variants;
+  const Variant& paper = variants[0];
+  const float fieldMax = fieldMaxOf(variants);
   MarkdownReport r;
   r.line("# voxnav demo: the office (the paper's floor plan case)");
   r.line();
@@ -485,13 +322,13 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   r.line("| plans | `plans/`: " + std::to_string(planFiles.size() - 1) + " images of " + std::to_string(built.imageWidth) + " x " +
          std::to_string(built.imageHeight) + " px (4 slabs, 3 walls) and `office.json`, drawn by the dataset's generator |");
   r.line("| scale | 20 px per foot (" + formatted("%.3f", office::kPixelSize * 100) + " cm), downscale " +
-         std::to_string(builder.config().downscale) + " |");
+         std::to_string(run.downscale) + " |");
   r.line("| grid | " + g.describe() + " |");
   r.line("| extent | " + formatted("%.2f", g.extent().x()) + " x " + formatted("%.2f", g.extent().y()) + " x " + formatted("%.2f", g.extent().z()) + " m |");
-  r.line("| hard voxels | " + count(hard) + " (" + formatted("%.1f", 100.0 * static_cast<double>(hard) / static_cast<double>(g.voxelCount())) +
-         "% of " + count(g.voxelCount()) + ") |");
-  r.line("| wall / slab / step columns | " + count(built.wallColumns) + " / " + count(built.slabColumns) + " / " +
-         count(built.stepColumns) + " (summed over storeys and slabs) |");
+  r.line("| hard voxels | " + withThousandsSeparators(hard) + " (" + formatted("%.1f", 100.0 * static_cast<double>(hard) / static_cast<double>(g.voxelCount())) +
+         "% of " + withThousandsSeparators(g.voxelCount()) + ") |");
+  r.line("| wall / slab / step columns | " + withThousandsSeparators(built.wallColumns) + " / " + withThousandsSeparators(built.slabColumns) + " / " +
+         withThousandsSeparators(built.stepColumns) + " (summed over storeys and slabs) |");
   r.line("| draw plans / build (read + fill) / write model | " + formatted("%.2f", steps["draw_plans"].get<double>()) + " s / " +
          formatted("%.2f", steps["build"].get<double>()) + " s (" + formatted("%.2f", built.secondsRead) + " + " + formatted("%.2f", built.secondsBuild) +
          ") / " + formatted("%.2f", steps["write_model"].get<double>()) + " s |");
@@ -523,9 +360,9 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   auto row = [&](const std::string& what, const std::function<std::string(const Variant&)>& f) {
     r.line("| " + what + " | " + f(variants[0]) + " | " + f(variants[1]) + " |");
   };
-  row("floor candidates", [](const Variant& v) { return count(v.outcome.space->candidates); });
-  row("layer components (largest kept)", [](const Variant& v) { return count(v.outcome.space->components.size()); });
-  row("navigable floor", [](const Variant& v) { return formatted("%.2f", v.outcome.space->floorArea()) + " m² (" + count(v.outcome.space->floorVoxels) + " voxels)"; });
+  row("floor candidates", [](const Variant& v) { return withThousandsSeparators(v.outcome.space->candidates); });
+  row("layer components (largest kept)", [](const Variant& v) { return withThousandsSeparators(v.outcome.space->components.size()); });
+  row("navigable floor", [](const Variant& v) { return formatted("%.2f", v.outcome.space->floorArea()) + " m² (" + withThousandsSeparators(v.outcome.space->floorVoxels) + " voxels)"; });
   for (int s = 0; s < 3; ++s) {
     row("&nbsp;&nbsp;" + facts.storeys[static_cast<std::size_t>(s)].name, [s](const Variant& v) { return formatted("%.2f", v.census.storeyArea[s]) + " m²"; });
   }
@@ -533,21 +370,21 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     row("&nbsp;&nbsp;" + facts.stairs[static_cast<std::size_t>(k)].name + " (treads)", [k](const Variant& v) { return formatted("%.2f", v.census.stairArea[k]) + " m²"; });
   }
   row("&nbsp;&nbsp;elsewhere", [](const Variant& v) { return formatted("%.2f", v.census.otherArea) + " m²"; });
-  row("navigable voxels (floor + layer)", [](const Variant& v) { return count(v.outcome.space->space.voxelCount()); });
-  row("floor voxels in the elevator hole", [](const Variant& v) { return count(v.census.elevatorFloor); });
+  row("navigable voxels (floor + layer)", [](const Variant& v) { return withThousandsSeparators(v.outcome.space->space.voxelCount()); });
+  row("floor voxels in the elevator hole", [](const Variant& v) { return withThousandsSeparators(v.census.holeFloorVoxels); });
   row("farthest from the main entrance", [](const Variant& v) {
-    return formatted("%.2f", v.one->maxDistance) + " m (storeys " + formatted("%.1f", v.census.storeyMaxOne[0]) + " / " +
-           formatted("%.1f", v.census.storeyMaxOne[1]) + " / " + formatted("%.1f", v.census.storeyMaxOne[2]) + ")";
+    return formatted("%.2f", v.one->maxDistance) + " m (storeys " + formatted("%.1f", v.census.storeyMaxFirst[0]) + " / " +
+           formatted("%.1f", v.census.storeyMaxFirst[1]) + " / " + formatted("%.1f", v.census.storeyMaxFirst[2]) + ")";
   });
   row("farthest from the nearest exit", [](const Variant& v) {
-    return formatted("%.2f", v.outcome.field->maxDistance) + " m (storeys " + formatted("%.1f", v.census.storeyMaxTwo[0]) + " / " +
-           formatted("%.1f", v.census.storeyMaxTwo[1]) + " / " + formatted("%.1f", v.census.storeyMaxTwo[2]) + ")";
+    return formatted("%.2f", v.outcome.field->maxDistance) + " m (storeys " + formatted("%.1f", v.census.storeyMaxNearest[0]) + " / " +
+           formatted("%.1f", v.census.storeyMaxNearest[1]) + " / " + formatted("%.1f", v.census.storeyMaxNearest[2]) + ")";
   });
-  row("unreachable navigable voxels", [](const Variant& v) { return count(v.outcome.field->unreachable); });
+  row("unreachable navigable voxels", [](const Variant& v) { return withThousandsSeparators(v.outcome.field->unreachable); });
   row("floor nearest to entrance / emergency exit", [](const Variant& v) {
-    const double n = static_cast<double>(v.census.nearest[0] + v.census.nearest[1]);
-    return formatted("%.0f", 100.0 * static_cast<double>(v.census.nearest[0]) / n) + "% / " +
-           formatted("%.0f", 100.0 * static_cast<double>(v.census.nearest[1]) / n) + "%";
+    const double n = static_cast<double>(v.census.nearestExitFloor[0] + v.census.nearestExitFloor[1]);
+    return formatted("%.0f", 100.0 * static_cast<double>(v.census.nearestExitFloor[0]) / n) + "% / " +
+           formatted("%.0f", 100.0 * static_cast<double>(v.census.nearestExitFloor[1]) / n) + "%";
   });
   row("routes reaching an exit", [](const Variant& v) { return std::to_string(v.census.routesReached) + " of " + std::to_string(v.outcome.routes.size()); });
   row("mean route: descent / smoothed", [](const Variant& v) { return formatted("%.2f", v.census.meanRoute) + " / " + formatted("%.2f", v.census.meanSmoothed) + " m"; });
@@ -595,9 +432,78 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   r.line("Time: " + formatted("%.1f", total.seconds()) + " s for everything up to this report (the pictures " +
          formatted("%.1f", steps["render"].get<double>()) + " s on " + std::to_string(std::thread::hardware_concurrency()) + " threads), peak memory " +
          formatted("%.0f", static_cast<double>(peakResidentBytes()) / 1048576.0) + " MB.");
-  r.write(out("report.md"));
+  r.write(path);
+}
+
+}  // namespace
+
+void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
+  ensureDirectory(o.outDir);
+  auto out = [&](const std::string& name) { return (fs::path(o.outDir) / name).string(); };
+  const office::OfficeFacts& facts = office::officeFacts();
+  OfficeRun run;
+  nlohmann::json& steps = run.steps;
+  Stopwatch total;
+
+  // 1. The plans, drawn by the dataset's generator, and the model built from them.
+  Stopwatch sw;
+  run.planFiles = office::writeOfficePlans(out("plans"));
+  steps["draw_plans"] = sw.seconds();
+  sw = Stopwatch();
+  FloorplanBuilder builder;
+  builder.setInputFile(out("plans/" + std::string(office::kConfigFile)));
+  if (o.downscale > 0) builder.setDownscale(o.downscale);
+  VoxelModel model;
+  builder.compute(model);
+  steps["build"] = sw.seconds();
+  run.built = builder.report();
+  run.downscale = builder.config().downscale;
+  run.geometry = model.geometry();
+  const GridGeometry& g = run.geometry;
+  run.hard = model.count(kHard);
+  ctx.say("built the office from " + std::to_string(run.planFiles.size() - 1) + " plan images: " + g.describe() + ", " +
+          withThousandsSeparators(run.hard) + " hard voxels");
+  sw = Stopwatch();
+  io::writeModel(out("office.nrrd"), model, ClassScheme::Model, {{"voxnav_source", "datasets/office/office.json"}});
+  steps["write_model"] = sw.seconds();
+
+  // 2. Navigation: the paper's air layer, then the pedestrian; both exits in runNavigation, the
+  //    main entrance alone in a second field on the same space; the floor census of each.
+  run.exits = {
+      {{facts.mainEntrance.point[0], facts.mainEntrance.point[1], facts.mainEntrance.point[2]}, facts.mainEntrance.name},
+      {{facts.emergencyExit.point[0], facts.emergencyExit.point[1], facts.emergencyExit.point[2]}, facts.emergencyExit.name}};
+  const std::vector<ExitPoint>& exits = run.exits;
+  run.variants = officeVariants(g.voxelSize);
+  for (Variant& v : run.variants) {
+    v.options.exits = exits;
+    v.options.randomSources = 20;
+    v.options.seed = 1;
+    v.options.prefix = v.key + "_";
+    sw = Stopwatch();
+    v.outcome = runNavigation(model, ClassScheme::Model, v.options, o.outDir);
+    steps[v.key] = v.outcome.summary["seconds"];
+    steps[v.key]["total"] = sw.seconds();
+    v.one = fieldFrom(v.outcome.space, {exits[0]});
+    v.oneSeconds = v.one->seconds;
+    steps[v.key]["distance_field_one_exit"] = v.oneSeconds;
+    v.census = pipeline::floorCensus(officePlaces(facts), *v.outcome.space, *v.one, *v.outcome.field, v.outcome.routes);
+    ctx.say(v.key + ": navigable floor " + formatted("%.1f", v.outcome.space->floorArea()) + " m2, farthest " +
+            formatted("%.1f", v.one->maxDistance) + " m from the entrance, " + formatted("%.1f", v.outcome.field->maxDistance) +
+            " m from the nearest exit (" + formatted("%.1f", steps[v.key]["total"].get<double>()) + " s)");
+  }
+
+  // 3. The figures.
+  sw = Stopwatch();
+  const std::vector<std::string> figures = writeFigures(model, run.variants, o.outDir);
+  steps["render"] = sw.seconds();
+  ctx.say("rendered the figures (" + formatted("%.1f", steps["render"].get<double>()) + " s)");
+
+  // 4. report.md.
+  writeOfficeReport(run, o, total, out("report.md"));
 
   // 5. Summary.
+  const std::vector<Variant>& variants = run.variants;
+  const Variant& paper = variants[0];
   nlohmann::json checks;
   for (const Variant& v : variants) checks[v.key] = checksOf(v.census, v.outcome, *v.one);
   nlohmann::json pictures = figures;
@@ -605,8 +511,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   ctx.summary["output_dir"] = o.outDir;
   ctx.summary["dims"] = {g.dims.x(), g.dims.y(), g.dims.z()};
   ctx.summary["voxel_size"] = g.voxelSize;
-  ctx.summary["downscale"] = builder.config().downscale;
-  ctx.summary["hard_voxels"] = hard;
+  ctx.summary["downscale"] = run.downscale;
+  ctx.summary["hard_voxels"] = run.hard;
   ctx.summary["exits"] = nlohmann::json::array();
   for (std::size_t e = 0; e < exits.size(); ++e) {
     const Eigen::Vector3i& ev = paper.outcome.field->exitVoxels[e];

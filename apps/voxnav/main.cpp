@@ -14,6 +14,8 @@
 #include <voxnav/core/memory.h>
 #include <voxnav/core/progress.h>
 
+#include <CLI/CLI.hpp>
+
 #include "cli.h"
 
 using voxnav::ExitCode;

@@ -3,7 +3,6 @@
 /// \brief The navigation pipeline of `voxnav navigate` and `voxnav demo`: navigable space,
 ///        distance field, routes, their files and pictures, and a summary.
 
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,22 +11,12 @@
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>
+#include <voxnav/pipeline/navigate.h>
 
 namespace voxnav::cli {
 
-struct NavigationOptions {
-  Actor actor = Actor::pedestrian();
-  NavigableSpace::Mode mode = NavigableSpace::Mode::Actor;
-  Connectivity connectivity = Connectivity::Face6;
-  std::string keep = "largest";  ///< largest | seed | all
-  Eigen::Vector3d seedPoint{0, 0, 0};
-  double minArea = 1.0;  ///< keep = all: m^2
-  DistanceMetric metric = DistanceMetric::Chamfer345;
-  double snap = 1.0;
-  std::vector<ExitPoint> exits;
-  std::vector<Eigen::Vector3d> from;
-  std::size_t randomSources = 0;
-  std::uint64_t seed = 1;
+/// The navigation settings (pipeline/navigate.h) plus what the app does with the results.
+struct NavigationOptions : pipeline::NavigationSettings {
   bool pictures = true;
   std::string prefix;  ///< file name prefix inside the output directory
 };
@@ -43,7 +32,8 @@ struct NavigationOutcome {
   nlohmann::json summary;
 };
 
-/// Runs the pipeline on `model` and writes its outputs into `outDir`.
+/// Runs pipeline::navigate() on `model`, writes its files and (with o.pictures) its pictures into
+/// `outDir`, and summarises it.
 [[nodiscard]] NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o,
                                               const std::string& outDir);
 
