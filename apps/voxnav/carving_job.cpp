@@ -1,6 +1,5 @@
 #include "carving_job.h"
 
-#include <cmath>
 #include <filesystem>
 
 #include <voxnav/render/render.h>
@@ -8,54 +7,13 @@
 #include "cli.h"
 
 namespace voxnav::cli {
-namespace {
-
-const Rgb kHardGrey{200, 200, 196};
-const Rgb kTransparentBlue{120, 180, 230};
-const Rgb kUnknownSlate{96, 84, 120};
-
-}  // namespace
 
 std::vector<std::string> writeCarvedPictures(const VoxelModel& carved, const std::string& outDir,
                                              const std::string& prefix, double cutZ) {
-  namespace fs = std::filesystem;
-  const GridGeometry& g = carved.geometry();
-  auto out = [&](const std::string& name) { return (fs::path(outDir) / name).string(); };
-  // Each picture draws one derived air/hard model, coloured by class through a label grid.
-  VoxelModel shown(g, kAir);
-  DenseGrid<std::uint32_t> labels(g, 0u);
-  VoxelColouring colours;
-  colours.labels = &labels;
-  colours.labelColours = {{1, kHardGrey}, {2, kTransparentBlue}, {3, kUnknownSlate}};
-  const std::string cut = std::isfinite(cutZ) ? ", cut at " + formatted("%.2f", cutZ) + " m" : std::string();
-  struct Picture {
-    const char* name;
-    std::string title;
-    bool hard, transparent, unknown;
-  };
-  const Picture pictures[] = {
-      {"hard.png", "Carved model: hard voxels" + cut, true, false, false},
-      {"transparent.png", "Carved model: transparent voxels (crossed by beams)" + cut, false, true, false},
-      {"hard_unknown.png", "Carved model: hard + unknown (what blocks an actor)" + cut, true, false, true},
-  };
   std::vector<std::string> written;
-  for (const Picture& p : pictures) {
-    colours.labelNames.clear();
-    if (p.hard) colours.labelNames[1] = "hard";
-    if (p.transparent) colours.labelNames[2] = "transparent";
-    if (p.unknown) colours.labelNames[3] = "unknown";
-    for (std::size_t i = 0; i < carved.size(); ++i) {
-      const std::uint8_t v = carved[i];
-      const bool on = (p.hard && v == kCarvedHard) || (p.transparent && v == kTransparent) || (p.unknown && v == kUnknown);
-      shown[i] = on ? kHard : kAir;
-      labels[i] = on ? (v == kCarvedHard ? 1u : v == kTransparent ? 2u : 3u) : 0u;
-    }
-    ObliqueView view;
-    view.title = p.title;
-    if (std::isfinite(cutZ)) view.maxZ = cutZ;
-    const std::string name = prefix + p.name;
-    writePng(out(name), renderOblique(shown, ClassScheme::Model, view, colours));
-    written.push_back(name);
+  for (const pipeline::NamedImage& p : pipeline::carvedPictures(carved, cutZ)) {
+    writePng((std::filesystem::path(outDir) / (prefix + p.name)).string(), p.image);
+    written.push_back(prefix + p.name);
   }
   return written;
 }

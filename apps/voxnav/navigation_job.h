@@ -1,7 +1,7 @@
 #pragma once
 /// \file navigation_job.h
-/// \brief The navigation pipeline of `voxnav navigate` and `voxnav demo`: navigable space,
-///        distance field, routes, their files and pictures, and a summary.
+/// \brief The navigation job of `voxnav navigate` and the demos: pipeline::navigate() (navigable
+///        space, distance field, routes) and its pictures, written as files, and the JSON summary.
 
 #include <string>
 #include <vector>

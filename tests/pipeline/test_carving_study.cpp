@@ -60,3 +60,14 @@ TEST(StationsStudyRow, UnobservedAirLeavesNoFloorAndSaysSoWithoutThrowing) {
   EXPECT_EQ(row.routable, 0u);
   EXPECT_EQ(row.classes.unknown, truth.size() - 40u * 20u);
 }
+
+TEST(CarvedPictures, ShowsHardTransparentAndBlockingVoxels) {
+  const std::vector<pipeline::NamedImage> pictures = pipeline::carvedPictures(carvedRoom(false), 1.0);
+  ASSERT_EQ(pictures.size(), 3u);
+  EXPECT_EQ(pictures[0].name, "hard.png");
+  EXPECT_EQ(pictures[1].name, "transparent.png");
+  EXPECT_EQ(pictures[2].name, "hard_unknown.png");
+  for (const auto& p : pictures) EXPECT_FALSE(p.image.empty()) << p.name;
+  // The unknown air over the slab is drawn (slate) only in the blocking picture.
+  EXPECT_NE(pictures[2].image.pixels, pictures[0].image.pixels);
+}

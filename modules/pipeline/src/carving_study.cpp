@@ -4,12 +4,22 @@
 
 #include <voxnav/pipeline/carving_study.h>
 
+#include <cmath>
 #include <stdexcept>
 
+#include <voxnav/core/format.h>
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/routes.h>
+#include <voxnav/render/oblique.h>
 
 namespace voxnav::pipeline {
+namespace {
+
+const Rgb kHardGrey{200, 200, 196};
+const Rgb kTransparentBlue{120, 180, 230};
+const Rgb kUnknownSlate{96, 84, 120};
+
+}  // namespace
 
 TruthComparison compareWithTruth(const VoxelModel& carved, const VoxelModel& truth, const std::optional<Eigen::Vector3d>& keepAt) {
   TruthComparison c;
@@ -71,6 +81,45 @@ StationsStudyRow stationsStudyRow(const VoxelModel& carved, std::size_t stations
   rp.setSnapTolerance(nav.snap);
   for (const Route& r : rp.routes(sources)) row.routable += r.reached ? 1 : 0;
   return row;
+}
+
+std::vector<NamedImage> carvedPictures(const VoxelModel& carved, double cutZ) {
+  const GridGeometry& g = carved.geometry();
+  // Each picture draws one derived air/hard model, coloured by class through a label grid.
+  VoxelModel shown(g, kAir);
+  DenseGrid<std::uint32_t> labels(g, 0u);
+  VoxelColouring colours;
+  colours.labels = &labels;
+  colours.labelColours = {{1, kHardGrey}, {2, kTransparentBlue}, {3, kUnknownSlate}};
+  const std::string cut = std::isfinite(cutZ) ? ", cut at " + formatted("%.2f", cutZ) + " m" : std::string();
+  struct Picture {
+    const char* name;
+    std::string title;
+    bool hard, transparent, unknown;
+  };
+  const Picture pictures[] = {
+      {"hard.png", "Carved model: hard voxels" + cut, true, false, false},
+      {"transparent.png", "Carved model: transparent voxels (crossed by beams)" + cut, false, true, false},
+      {"hard_unknown.png", "Carved model: hard + unknown (what blocks an actor)" + cut, true, false, true},
+  };
+  std::vector<NamedImage> out;
+  for (const Picture& p : pictures) {
+    colours.labelNames.clear();
+    if (p.hard) colours.labelNames[1] = "hard";
+    if (p.transparent) colours.labelNames[2] = "transparent";
+    if (p.unknown) colours.labelNames[3] = "unknown";
+    for (std::size_t i = 0; i < carved.size(); ++i) {
+      const std::uint8_t v = carved[i];
+      const bool on = (p.hard && v == kCarvedHard) || (p.transparent && v == kTransparent) || (p.unknown && v == kUnknown);
+      shown[i] = on ? kHard : kAir;
+      labels[i] = on ? (v == kCarvedHard ? 1u : v == kTransparent ? 2u : 3u) : 0u;
+    }
+    ObliqueView view;
+    view.title = p.title;
+    if (std::isfinite(cutZ)) view.maxZ = cutZ;
+    out.push_back({p.name, renderOblique(shown, ClassScheme::Model, view, colours)});
+  }
+  return out;
 }
 
 }  // namespace voxnav::pipeline

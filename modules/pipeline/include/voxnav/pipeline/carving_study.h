@@ -2,7 +2,8 @@
 /// \file carving_study.h
 /// \brief "Carve scans and evaluate": a carved model against the hand-made model it was scanned
 ///        from (classes and navigable floors), and one row of the number-of-stations study (what
-///        the first k stations recovered: floor, reachability of the exit, routable sources).
+///        the first k stations recovered: floor, reachability of the exit, routable sources); the
+///        carved model's pictures.
 
 #include <memory>
 #include <optional>
@@ -48,5 +49,10 @@ struct StationsStudyRow {
 [[nodiscard]] StationsStudyRow stationsStudyRow(const VoxelModel& carved, std::size_t stations, const VoxelModel& truth,
                                                 const NavigableSpaceResult& truthSpace, const NavigationSettings& nav,
                                                 const std::vector<Eigen::Vector3d>& sources);
+
+/// The carved model in pictures (the paper's Fig. 5): oblique views of its hard voxels
+/// ("hard.png"), its transparent voxels ("transparent.png") and hard + unknown ("hard_unknown.png",
+/// what blocks an actor), each class in its own colour, cut at `cutZ` m when finite.
+[[nodiscard]] std::vector<NamedImage> carvedPictures(const VoxelModel& carved, double cutZ);
 
 }  // namespace voxnav::pipeline
