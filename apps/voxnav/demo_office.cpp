@@ -224,10 +224,10 @@ float fieldMaxOf(const std::vector<Variant>& variants) { return variants[0].one-
 /// Renders and writes the figures; returns their file names.
 std::vector<std::string> writeFigures(const VoxelModel& model, const std::vector<Variant>& variants, const std::string& outDir) {
   auto out = [&](const std::string& name) { return (fs::path(outDir) / name).string(); };
-  // 3. The figures, in three batches of panels rendered in parallel (each batch holds at most two
-  //    dense colouring grids of 4 bytes per voxel): Fig. 8 (the building and cut-away models at
-  //    three heights) and Fig. 9 (the paper's navigable layer); Fig. 10 (distances to the main
-  //    entrance and to both exits); the nearest exit (plans) and the pedestrian's routes.
+  // Three batches of panels rendered in parallel (each batch holds at most two dense colouring
+  // grids of 4 bytes per voxel): Fig. 8 (the building and cut-away models at three heights) and
+  // Fig. 9 (the paper's navigable layer); Fig. 10 (distances to the main entrance and to both
+  // exits); the nearest exit (plans) and the pedestrian's routes.
   const office::OfficeFacts& facts = office::officeFacts();
   const GridGeometry& g = model.geometry();
   const Variant& paper = variants[0];
