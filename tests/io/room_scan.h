@@ -13,7 +13,7 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/sensor/scan_cloud.h>
-#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/sensor/scan_result.h>
 #include <voxnav/sensor/scanner.h>
 
 namespace voxnav::test {
