@@ -1,7 +1,10 @@
 # owned by the io module
 # NRRD grids (zlib), point clouds and organised scans (PCL: only src/cloud_export.cpp and
 # src/organised_cloud.cpp include it), meshes (assimp: only src/mesh_import.cpp), scanner stations,
-# atomic outputs. io depends on sensor (Eigen-only value types: Station, Pose, ScanResult, ScanCloud).
+# images and range images (OpenCV codecs: only src/image_file.cpp), text files, route GeoJSON/CSV
+# (nlohmann_json: only src/routes_file.cpp), atomic outputs. Every file voxnav reads or writes goes
+# through this module, every output through its atomic writer. io depends on sensor (Eigen-only
+# value types: Station, Pose, ScanResult, ScanCloud).
 voxnav_add_module(io
   SOURCES
     src/atomic_file.cpp
@@ -17,8 +20,12 @@ voxnav_add_module(io
     src/e57.cpp
     src/e57_writer.cpp
     src/e57_xml.cpp
+    src/image_file.cpp
+    src/text_file.cpp
+    src/routes_file.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
-  PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp)
+  PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs
+    nlohmann_json::nlohmann_json)
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps
 # PCL's own warnings out of our warning-clean build.
 target_include_directories(voxnav_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

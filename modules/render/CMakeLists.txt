@@ -1,10 +1,10 @@
 # voxnav::render: pictures of models, fields and routes (oblique views, plan cuts, height maps).
-# OpenCV (text, anti-aliased lines, PNG) is used only by src/opencv_backend.cpp, and for the 16-bit
-# range PNGs by src/range_image.cpp; linked PRIVATE. render depends on sensor for RangeImage.
+# render returns Images (core/image.h) and never opens a file: io writes them (io/image_file.h).
+# OpenCV (text, anti-aliased lines) is used only by src/opencv_backend.cpp, linked PRIVATE (core
+# and imgproc; no codecs). render depends on sensor for RangeImage.
 voxnav_add_module(render
   SOURCES
     src/colouring.cpp
-    src/image.cpp
     src/layout.cpp
     src/oblique.cpp
     src/opencv_backend.cpp
@@ -12,4 +12,4 @@ voxnav_add_module(render
     src/point_view.cpp
     src/range_image.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
-  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS opencv_core opencv_imgproc)

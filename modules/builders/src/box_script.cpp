@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -812,27 +811,20 @@ class Evaluator {
 
 }  // namespace
 
-static std::optional<std::string> readFromDisk(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return text.str();
-}
-
 BoxProgram evaluateBoxScript(const std::string& text, const std::string& name, const BoxScriptReader& reader) {
   BoxProgram program;
-  Evaluator ev(program, reader ? reader : BoxScriptReader(readFromDisk));
+  // Without a reader no file can be read: every include fails with "cannot open included file".
+  Evaluator ev(program, reader ? reader : BoxScriptReader([](const std::string&) { return std::optional<std::string>(); }));
   ev.runFile(text, name, 0);
   if (!ev.gridDefined()) throw InputError(name, "the script defines no grid (add a 'grid(...)' statement)");
   return program;
 }
 
-BoxProgram evaluateBoxScriptFile(const std::string& path) {
-  const std::optional<std::string> text = readFromDisk(path);
+BoxProgram evaluateBoxScriptFile(const std::string& path, const BoxScriptReader& reader) {
+  if (!reader) throw std::invalid_argument("evaluateBoxScriptFile: no reader for " + path + " (io::tryReadTextFile reads files)");
+  const std::optional<std::string> text = reader(path);
   if (!text) throw InputError(path, "cannot open box script");
-  return evaluateBoxScript(*text, path);
+  return evaluateBoxScript(*text, path, reader);
 }
 
 VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) {
@@ -866,7 +858,10 @@ VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) 
 
 void BoxScriptBuilder::compute(VoxelModel& model) {
   if (path_.empty() && !haveText_) throw std::logic_error("BoxScriptBuilder: no script; call setInputFile() or setScript() first");
-  program_ = haveText_ ? evaluateBoxScript(text_, path_) : evaluateBoxScriptFile(path_);
+  if (!haveText_ && !reader_) {
+    throw std::logic_error("BoxScriptBuilder: no reader for " + path_ + "; pass one to setInputFile() (io::tryReadTextFile reads files)");
+  }
+  program_ = haveText_ ? evaluateBoxScript(text_, path_, reader_) : evaluateBoxScriptFile(path_, reader_);
   model = rasterizeBoxes(program_, &clipped_);
 }
 

@@ -86,15 +86,10 @@ void fillRuns(VoxelModel& model, int zFrom, const std::vector<int>& zTo) {
 
 }  // namespace
 
-GreyImage::GreyImage(int w, int h, std::uint8_t fill) : width(w), height(h) {
-  if (w < 0 || h < 0) throw std::invalid_argument("GreyImage: negative size");
-  pixels.assign(checkedBytes(static_cast<std::size_t>(w), static_cast<std::size_t>(h), "GreyImage"), fill);
-}
-
-VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanImageReader& readerIn,
+VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanImageReader& reader,
                                FloorplanBuildReport* reportOut) {
+  if (!reader) throw std::invalid_argument("buildFloorplanModel: no image reader (io::readGreyImage reads files)");
   config.validate();
-  const FloorplanImageReader reader = readerIn ? readerIn : FloorplanImageReader(readGreyImage);
   FloorplanBuildReport report;
   const int d = config.downscale;
   const double s = config.voxelSize();
@@ -248,8 +243,9 @@ VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanIma
   return model;
 }
 
-void FloorplanBuilder::setInputFile(const std::string& path) {
+void FloorplanBuilder::setInputFile(const std::string& path, TextReader reader) {
   path_ = path;
+  textReader_ = std::move(reader);
   haveConfig_ = false;
 }
 
@@ -268,7 +264,13 @@ void FloorplanBuilder::compute(VoxelModel& model) {
   if (!haveConfig_ && path_.empty()) {
     throw std::logic_error("FloorplanBuilder: no config; call setInputFile() or setConfig() first");
   }
-  if (!haveConfig_) config_ = readFloorplanConfig(path_);
+  if (!reader_) {
+    throw std::logic_error("FloorplanBuilder: no image reader; call setImageReader() first (io::readGreyImage reads files)");
+  }
+  if (!haveConfig_ && !textReader_) {
+    throw std::logic_error("FloorplanBuilder: no reader for " + path_ + "; pass one to setInputFile() (io::tryReadTextFile reads files)");
+  }
+  if (!haveConfig_) config_ = readFloorplanConfig(path_, textReader_);
   if (downscale_) config_.downscale = *downscale_;
   model = buildFloorplanModel(config_, reader_, &report_);
 }

@@ -11,7 +11,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -239,13 +238,11 @@ FloorplanConfig parseFloorplanConfig(const std::string& text, const std::string&
   return c;
 }
 
-FloorplanConfig readFloorplanConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the floor plan config");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, "cannot read the floor plan config");
-  return parseFloorplanConfig(ss.str(), path);
+FloorplanConfig readFloorplanConfig(const std::string& path, const TextReader& reader) {
+  if (!reader) throw std::invalid_argument("readFloorplanConfig: no reader for " + path + " (io::tryReadTextFile reads files)");
+  const std::optional<std::string> text = reader(path);
+  if (!text) throw InputError(path, "cannot open the floor plan config");
+  return parseFloorplanConfig(*text, path);
 }
 
 }  // namespace voxnav

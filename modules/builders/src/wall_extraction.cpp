@@ -5,8 +5,9 @@
 /// basically only keep the walls"), automated for CAD exports where walls have their own layer
 /// colour (or are the dark ink) and are thicker than everything else once their outlines are filled.
 ///
-/// How (wall_extraction.h lists the steps): one pass over the drawing composites alpha onto white,
-/// tests the colour distance and ORs the result into the reduced mask. Morphology uses exact
+/// How (wall_extraction.h lists the steps): one pass over the drawing (decoded by io::readImage,
+/// alpha already composited onto white) tests the colour distance and ORs the result into the
+/// reduced mask. Morphology uses exact
 /// Euclidean distance transforms (OpenCV's DIST_MASK_PRECISE, Felzenszwalb-Huttenlocher): with
 /// rho = (D - 1) / 2 for a disc of diameter D pixels, erosion keeps pixels farther than rho from the
 /// background and dilation adds pixels within rho of the set, so opening = erode then dilate and
@@ -18,7 +19,8 @@
 ///
 /// Cost: O(drawing pixels) for the ink pass; O(output pixels) per transform and for the labelling.
 /// Memory: the reduced mask (1 byte), a label image and a distance image (4 bytes each) per output
-/// pixel, checked against the budget first; the drawing itself is held by OpenCV while it is read.
+/// pixel, checked against the budget first, besides the drawing (3 bytes per input pixel) the
+/// caller holds.
 ///
 /// Reference: distance-transform morphology, e.g. Fabbri et al., "2D Euclidean distance transform
 /// algorithms: a comparative survey", ACM Computing Surveys 40 (2008); the MLStructFP dataset
@@ -30,14 +32,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <voxnav/core/errors.h>
@@ -48,48 +48,6 @@ namespace {
 
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-inline unsigned over(unsigned c, unsigned a) { return (c * a + 255u * (255u - a) + 127u) / 255u; }
-
-cv::Mat readUnchanged(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open the image: no such file");
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot read the image: ") + e.what());
-  }
-  if (m.empty() || m.dims != 2) throw InputError(path, "cannot read the image (not an image format OpenCV reads, or damaged)");
-  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257.0);
-  if (m.depth() != CV_8U) throw InputError(path, "unsupported pixel type (expected 8 or 16 bits per channel)");
-  return m;
-}
-
-/// Calls f(row, col, r, g, b) for every pixel of an 8-bit OpenCV image, alpha composited onto white.
-template <typename F>
-void forEachRgb(const cv::Mat& m, F&& f) {
-  const int ch = m.channels();
-  for (int r = 0; r < m.rows; ++r) {
-    const std::uint8_t* p = m.ptr<std::uint8_t>(r);
-    for (int c = 0; c < m.cols; ++c, p += ch) {
-      switch (ch) {
-        case 1: f(r, c, p[0], p[0], p[0]); break;
-        case 2: {
-          const auto v = static_cast<std::uint8_t>(over(p[0], p[1]));
-          f(r, c, v, v, v);
-          break;
-        }
-        case 3: f(r, c, p[2], p[1], p[0]); break;
-        default: {
-          const unsigned a = p[3];
-          f(r, c, static_cast<std::uint8_t>(over(p[2], a)), static_cast<std::uint8_t>(over(p[1], a)),
-            static_cast<std::uint8_t>(over(p[0], a)));
-        }
-      }
-    }
-  }
 }
 
 /// Ink test for one composited pixel. A pixel of ink colour c covering a fraction a of the pixel
@@ -103,7 +61,7 @@ class InkTest {
     tol2_ = o.colourTolerance * o.colourTolerance;
     for (const Rgb& c : o.colours) {
       Ink k;
-      k.d = {c[0] - 255.0, c[1] - 255.0, c[2] - 255.0};
+      k.d = {c.r - 255.0, c.g - 255.0, c.b - 255.0};
       k.norm2 = k.d[0] * k.d[0] + k.d[1] * k.d[1] + k.d[2] * k.d[2];
       inks_.push_back(k);
     }
@@ -140,7 +98,7 @@ void checkOptions(double pixelsPerMetre, const WallExtractionOptions& o) {
   if (!(o.colourTolerance >= 0.0)) bad("colour tolerance must be >= 0");
   if (!(o.minCoverage > 0.0) || o.minCoverage > 1.0) bad("minimum coverage must be in (0, 1]");
   for (const Rgb& c : o.colours) {
-    if (c[0] == 255 && c[1] == 255 && c[2] == 255) bad("white cannot be a wall colour (it is the paper)");
+    if (c.r == 255 && c.g == 255 && c.b == 255) bad("white cannot be a wall colour (it is the paper)");
   }
   if (o.darkThreshold < 0 || o.darkThreshold > 256) bad("dark threshold must be in 0..256");
   if (!(o.closeGap >= 0.0) || !(o.maxWallThickness >= 0.0) || !(o.minWallThickness >= 0.0) || !(o.minArea >= 0.0)) {
@@ -281,50 +239,20 @@ Rgb parseColour(const std::string& text) {
   throw std::invalid_argument("not a colour: '" + text + "' (expected #RRGGBB or black, red, green, blue, cyan, magenta, yellow)");
 }
 
-ColourImage readColourImage(const std::string& path) {
-  const cv::Mat m = readUnchanged(path);
-  requireMemory(checkedBytes(m.total(), 3, "colour image"), "the colour copy of " + path);
-  ColourImage out;
-  out.width = m.cols;
-  out.height = m.rows;
-  out.rgb.resize(m.total() * 3);
-  forEachRgb(m, [&](int r, int c, std::uint8_t R, std::uint8_t G, std::uint8_t B) {
-    std::uint8_t* q = out.rgb.data() + (static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) + static_cast<std::size_t>(c)) * 3;
-    q[0] = R, q[1] = G, q[2] = B;
-  });
-  return out;
-}
-
-GreyImage extractWalls(const ColourImage& image, double pixelsPerMetre, const WallExtractionOptions& options,
+GreyImage extractWalls(const Image& image, double pixelsPerMetre, const WallExtractionOptions& options,
                        WallExtractionReport* report) {
   checkOptions(pixelsPerMetre, options);
   if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
+      image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
     throw std::invalid_argument("extractWalls: empty or inconsistent image");
   }
   WallExtractionReport rep;
   const auto t = std::chrono::steady_clock::now();
   cv::Mat mask = inkMask(image.width, image.height, options, [&](auto&& f) {
-    const std::uint8_t* p = image.rgb.data();
+    const Rgb* p = image.pixels.data();
     for (int r = 0; r < image.height; ++r)
-      for (int c = 0; c < image.width; ++c, p += 3) f(r, c, p[0], p[1], p[2]);
+      for (int c = 0; c < image.width; ++c, ++p) f(r, c, p->r, p->g, p->b);
   });
-  rep.secondsInk = since(t);
-  GreyImage out = finish(std::move(mask), pixelsPerMetre / options.reduce, options, rep);
-  if (report) *report = rep;
-  return out;
-}
-
-GreyImage extractWallsFromFile(const std::string& path, double pixelsPerMetre, const WallExtractionOptions& options,
-                               WallExtractionReport* report) {
-  checkOptions(pixelsPerMetre, options);
-  WallExtractionReport rep;
-  const auto t = std::chrono::steady_clock::now();
-  cv::Mat mask;
-  {
-    const cv::Mat m = readUnchanged(path);
-    mask = inkMask(m.cols, m.rows, options, [&](auto&& f) { forEachRgb(m, f); });
-  }
   rep.secondsInk = since(t);
   GreyImage out = finish(std::move(mask), pixelsPerMetre / options.reduce, options, rep);
   if (report) *report = rep;
@@ -388,29 +316,27 @@ WallScore scoreWalls(const GreyImage& extracted, const GreyImage& truth) {
   return s;
 }
 
-void writeWallOverlay(const std::string& path, const GreyImage& extracted, const GreyImage& truth) {
-  if (extracted.width != truth.width || extracted.height != truth.height) throw std::invalid_argument("writeWallOverlay: sizes differ");
-  cv::Mat m(truth.height, truth.width, CV_8UC3, cv::Scalar(255, 255, 255));
+Image wallOverlay(const GreyImage& extracted, const GreyImage& truth) {
+  if (extracted.width != truth.width || extracted.height != truth.height) throw std::invalid_argument("wallOverlay: sizes differ");
+  Image out(truth.width, truth.height, Rgb{255, 255, 255});
   for (int r = 0; r < truth.height; ++r) {
-    auto* q = m.ptr<cv::Vec3b>(r);
     for (int c = 0; c < truth.width; ++c) {
       const bool e = extracted.at(c, r) < 128, t = truth.at(c, r) < 128;
-      if (e && t) q[c] = {0, 0, 0};
-      else if (e) q[c] = {0, 0, 230};   // BGR: red
-      else if (t) q[c] = {230, 90, 0};  // blue
+      if (e && t) out.at(c, r) = Rgb{0, 0, 0};
+      else if (e) out.at(c, r) = Rgb{230, 0, 0};   // red
+      else if (t) out.at(c, r) = Rgb{0, 90, 230};  // blue
     }
   }
-  if (!cv::imwrite(path, m)) throw std::runtime_error("cannot write " + path);
+  return out;
 }
 
-MlstructPlan readMlstructPlan(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the MLStructFP plan");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+MlstructPlan readMlstructPlan(const std::string& path, const TextReader& reader) {
+  if (!reader) throw std::invalid_argument("readMlstructPlan: no reader for " + path + " (io::tryReadTextFile reads files)");
+  const std::optional<std::string> text = reader(path);
+  if (!text) throw InputError(path, "cannot open the MLStructFP plan");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
+    j = nlohmann::json::parse(*text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, std::string("invalid JSON: ") + e.what());
   }

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include <voxnav/render/colouring.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 
 namespace voxnav::detail {
 

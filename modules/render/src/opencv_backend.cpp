@@ -1,62 +1,23 @@
-// The render module's only OpenCV translation unit: PNG output, text, anti-aliased 2D primitives
-// and the colour-map tables. Keeping OpenCV here (a TU that includes it costs seconds to compile)
-// leaves the voxel rasterizers plain C++ and keeps OpenCV types out of every header.
+// The render module's only OpenCV translation unit: text, anti-aliased 2D primitives and the
+// colour-map tables (PNG files are io's, io/image_file.h). Keeping OpenCV here (a TU that includes
+// it costs seconds to compile) leaves the voxel rasterizers plain C++ and keeps OpenCV types out
+// of every header.
 //
 // Drawing is done on cv::Mat headers that wrap an Image's pixels without copying; the Image is
-// RGB, so colours are passed to OpenCV in (r, g, b) order and only writePng converts to OpenCV's
-// BGR. Lines and discs are first drawn as anti-aliased coverage into a small single-channel mask
+// RGB, so colours are passed to OpenCV in (r, g, b) order (io's PNG writer converts to OpenCV's
+// BGR). Lines and discs are first drawn as anti-aliased coverage into a small single-channel mask
 // covering their bounding box, then blended, which gives one code path for opaque and faint lines.
 
 #include "canvas.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
-#include <system_error>
-
-#include <unistd.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace voxnav {
-
-void writePng(const std::string& path, const Image& image) {
-  if (image.empty() ||
-      image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
-    throw std::invalid_argument("writePng: empty or inconsistent image for '" + path + "'");
-  }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  // A unique temporary name next to the target; ".png" stays last so OpenCV picks the encoder.
-  static std::atomic<unsigned> counter{0};
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" +
-                                               std::to_string(::getpid()) + "-" +
-                                               std::to_string(counter.fetch_add(1)) + ".png");
-  std::error_code ec;
-  try {
-    const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bytes()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    if (!cv::imwrite(tmp.string(), bgr)) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error("writePng: cannot write '" + path + "'");
-    }
-  } catch (const cv::Exception& e) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("writePng: cannot write '" + path + "': " + e.what());
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error("writePng: cannot write '" + path + "': " + ec.message());
-  }
-}
-
 namespace detail {
 namespace {
 

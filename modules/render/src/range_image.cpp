@@ -1,4 +1,5 @@
-// Range images: a false-colour picture with axes and a colour bar, and 16-bit PNG data files.
+// Range images: a false-colour picture with axes and a colour bar. The data files (16-bit PNG,
+// float32 TIFF) are io's (io/image_file.h).
 //
 // The picture samples the range image with nearest-neighbour lookup: output pixel (i, j) of the
 // w x h image area shows beam (row floor((j + 0.5) * rows / h), column floor((i + 0.5) * columns
@@ -7,29 +8,15 @@
 // ticks are placed at the pixel centres of the beams whose angles they name, so they agree with
 // the data to the pixel. The furniture (title, colour bar) is the render module's (layout.h).
 //
-// The 16-bit PNG goes through OpenCV's imwrite (CV_16UC1), to a temporary name in the target's
-// directory that is then renamed, like writePng. OpenCV is used only for those two codecs here.
-//
-// Cost: O(picture pixels) plus O(beams) for the range maximum; the PNG: O(beams) and zlib.
+// Cost: O(picture pixels) plus O(beams) for the range maximum.
 
 #include <voxnav/render/range_image.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cstdint>
-#include <filesystem>
-#include <limits>
 #include <stdexcept>
-#include <system_error>
 #include <vector>
-
-#include <unistd.h>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
-#include <voxnav/core/errors.h>
 
 #include "canvas.h"
 #include "layout.h"
@@ -186,109 +173,6 @@ Image renderRangeImage(const RangeImage& image, const RangeImageView& view) {
   }
   detail::drawTitle(out, view.title, st);
   detail::drawLegend(out, legend, legendTop, st);
-  return out;
-}
-
-/// Writes `m` through OpenCV to a temporary name beside `path` (keeping its extension, which picks
-/// the format) and renames it into place; throws std::runtime_error naming `who` and the path.
-/// Reads an image file unchanged (depth and channels as stored); InputError naming the file when it
-/// is missing or OpenCV cannot decode it as a `format`.
-static cv::Mat readImageFile(const std::string& path, const char* format) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot read the image: ") + e.what());
-  }
-  if (m.empty()) throw InputError(path, std::string("cannot read the image (not a ") + format + " OpenCV can decode)");
-  return m;
-}
-
-static void writeMatAtomically(const std::string& path, const cv::Mat& m, const char* who) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  static std::atomic<unsigned> counter{0};
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                                               "-" + std::to_string(counter.fetch_add(1)) + target.extension().string());
-  std::error_code ec;
-  try {
-    if (!cv::imwrite(tmp.string(), m)) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error(std::string(who) + ": cannot write '" + path + "'");
-    }
-  } catch (const cv::Exception& e) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + e.what());
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + ec.message());
-  }
-}
-
-void writeRangePng16(const std::string& path, const RangeImage& image) {
-  checkImage(image, "writeRangePng16");
-  cv::Mat mm(image.rows, image.columns, CV_16UC1);
-  for (int r = 0; r < image.rows; ++r) {
-    auto* row = mm.ptr<std::uint16_t>(r);
-    for (int c = 0; c < image.columns; ++c) {
-      const float v = image.at(r, c);
-      std::uint16_t q = 0;
-      if (std::isfinite(v) && v > 0.0f) {
-        const double m = std::round(static_cast<double>(v) * 1000.0);
-        q = static_cast<std::uint16_t>(std::clamp(m, 1.0, 65535.0));  // a return never reads as "none"
-      }
-      row[c] = q;
-    }
-  }
-  writeMatAtomically(path, mm, "writeRangePng16");
-}
-
-void writeRangeTiff(const std::string& path, const RangeImage& image) {
-  checkImage(image, "writeRangeTiff");
-  cv::Mat m(image.rows, image.columns, CV_32FC1);
-  for (int r = 0; r < image.rows; ++r) {
-    auto* row = m.ptr<float>(r);
-    for (int c = 0; c < image.columns; ++c) row[c] = image.at(r, c);
-  }
-  writeMatAtomically(path, m, "writeRangeTiff");
-}
-
-RangeImage readRangeTiff(const std::string& path) {
-  const cv::Mat m = readImageFile(path, "TIFF");
-  if (m.type() != CV_32FC1) throw InputError(path, "not a single-channel float32 range image");
-  RangeImage out;
-  out.rows = m.rows;
-  out.columns = m.cols;
-  out.range.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
-  for (int r = 0; r < m.rows; ++r) {
-    const auto* row = m.ptr<float>(r);
-    std::copy(row, row + m.cols, out.range.begin() + static_cast<std::ptrdiff_t>(r) * m.cols);
-  }
-  return out;
-}
-
-RangeImage readRangePng16(const std::string& path) {
-  const cv::Mat m = readImageFile(path, "PNG");
-  if (m.type() != CV_16UC1) {
-    throw InputError(path, "not a 16-bit single-channel range image (" + std::to_string(m.channels()) + " channels, " +
-                               std::to_string(m.elemSize1() * 8) + " bits)");
-  }
-  RangeImage out;
-  out.rows = m.rows;
-  out.columns = m.cols;
-  out.range.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
-  for (int r = 0; r < m.rows; ++r) {
-    const auto* row = m.ptr<std::uint16_t>(r);
-    for (int c = 0; c < m.cols; ++c) {
-      out.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) + static_cast<std::size_t>(c)] =
-          row[c] == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(row[c]) / 1000.0f;
-    }
-  }
   return out;
 }
 

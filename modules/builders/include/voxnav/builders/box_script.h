@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 
+#include <voxnav/builders/readers.h>
 #include <voxnav/core/grid_geometry.h>
 #include <voxnav/core/voxel_class.h>
 
@@ -60,19 +61,22 @@ struct BoxProgram {
   std::vector<std::string> files;  ///< the script and every file it included, in order of first use
 };
 
-/// Reads an included file: its text, or nullopt when it cannot be read. The default reads from
-/// disk; the demo passes one that serves the scripts embedded in the program.
-using BoxScriptReader = std::function<std::optional<std::string>(const std::string& path)>;
+/// Reads a script file: its text, or nullopt when it cannot be read (readers.h). io::tryReadTextFile
+/// reads from disk; the demo passes one that serves the scripts embedded in the program.
+using BoxScriptReader = TextReader;
 
 /// Parses and evaluates a box script. Throws InputError("file:line:column: message") for any
 /// lexical, syntax or evaluation error (the first one found).
 /// \param[in] text   the script
 /// \param[in] name   the file name used in messages and to resolve `include` (relative to its directory)
-/// \param[in] reader how `include`d files are read (default: from disk)
+/// \param[in] reader how `include`d files are read (none: every include fails as unreadable)
 [[nodiscard]] BoxProgram evaluateBoxScript(const std::string& text, const std::string& name,
                                            const BoxScriptReader& reader = {});
-/// Reads `path` and evaluates it; InputError naming the file when it cannot be read.
-[[nodiscard]] BoxProgram evaluateBoxScriptFile(const std::string& path);
+/// Reads `path` through `reader` and evaluates it (its includes through the same reader);
+/// InputError("PATH: cannot open box script") when it cannot be read.
+/// \param[in] path   the script file
+/// \param[in] reader e.g. io::tryReadTextFile; std::invalid_argument when empty
+[[nodiscard]] BoxProgram evaluateBoxScriptFile(const std::string& path, const BoxScriptReader& reader);
 
 /// Rasterizes the operations into a model (0 air, 1 hard), in order. Boxes partly outside the
 /// grid are clipped. Cost: O(voxels covered by the boxes), rows filled with memset-like runs.
@@ -82,15 +86,20 @@ using BoxScriptReader = std::function<std::optional<std::string>(const std::stri
 /// The operator form (style.md): set the script, compute the model.
 class BoxScriptBuilder {
  public:
-  void setInputFile(const std::string& path) {
+  /// The script file `path`, read at compute() time through `reader` (e.g. io::tryReadTextFile),
+  /// as are its includes.
+  void setInputFile(const std::string& path, BoxScriptReader reader) {
     path_ = path;
     text_.clear();
     haveText_ = false;
+    reader_ = std::move(reader);
   }
-  void setScript(const std::string& text, const std::string& name = "<script>") {
+  /// A script given as text; `reader` serves its includes (none: includes fail as unreadable).
+  void setScript(const std::string& text, const std::string& name = "<script>", BoxScriptReader reader = {}) {
     text_ = text;
     path_ = name;
     haveText_ = true;
+    reader_ = std::move(reader);
   }
   /// Evaluates and rasterizes. Throws std::logic_error("BoxScriptBuilder: ...") when no script was
   /// set, InputError for errors in the script, MemoryLimitError when the grid would not fit.
@@ -102,6 +111,7 @@ class BoxScriptBuilder {
  private:
   std::string path_, text_;
   bool haveText_ = false;
+  BoxScriptReader reader_;
   BoxProgram program_;
   std::size_t clipped_ = 0;
 };

@@ -27,37 +27,12 @@
 
 #include <Eigen/Core>
 
+#include <voxnav/builders/readers.h>
 #include <voxnav/core/grid_geometry.h>
+#include <voxnav/core/image.h>
 #include <voxnav/core/voxel_class.h>
 
 namespace voxnav {
-
-/// An 8-bit grey image, row-major, row 0 at the top (as image files store it).
-struct GreyImage {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> pixels;  ///< width * height values
-
-  GreyImage() = default;
-  GreyImage(int w, int h, std::uint8_t fill = 255);
-  [[nodiscard]] std::uint8_t at(int col, int row) const {
-    return pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)];
-  }
-  [[nodiscard]] std::uint8_t& at(int col, int row) {
-    return pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)];
-  }
-  [[nodiscard]] bool empty() const { return pixels.empty(); }
-};
-
-/// Reads any image OpenCV reads (PNG, TIFF, JPEG, BMP, ...; 8 or 16 bits; grey, RGB or RGBA) as
-/// grey: alpha is composited onto white, colour becomes luminance (0.299 R + 0.587 G + 0.114 B),
-/// 16-bit values are scaled to 8 bits. Throws InputError naming the file when it is missing or
-/// unreadable, MemoryLimitError when the pixels would not fit the budget.
-/// \param[in] path the image file.
-[[nodiscard]] GreyImage readGreyImage(const std::string& path);
-/// Writes `image` to `path` (format by extension, e.g. .png); std::runtime_error on failure.
-/// Not atomic: the command line wraps it in io::writeAtomically.
-void writeGreyImage(const std::string& path, const GreyImage& image);
 
 /// One slab: a concrete floor, with the stair steps that stand on it.
 struct FloorplanSlab {
@@ -99,12 +74,14 @@ struct FloorplanConfig {
 /// positive number", for syntax errors, missing or mistyped keys and out-of-range values.
 /// \param[in] text the JSON text; \param[in] file its name (messages; base of relative paths).
 [[nodiscard]] FloorplanConfig parseFloorplanConfig(const std::string& text, const std::string& file);
-/// Reads and parses the config file `path` (InputError naming it when it cannot be read).
-[[nodiscard]] FloorplanConfig readFloorplanConfig(const std::string& path);
+/// Reads the config file `path` through `reader` (e.g. io::tryReadTextFile) and parses it;
+/// InputError("PATH: cannot open the floor plan config") when it cannot be read,
+/// std::invalid_argument when `reader` is empty.
+[[nodiscard]] FloorplanConfig readFloorplanConfig(const std::string& path, const TextReader& reader);
 
-/// Supplies the image of a path named by the config. The default reads files (readGreyImage);
+/// Supplies the image of a path named by the config (readers.h). io::readGreyImage reads files;
 /// tests and generators can serve images from memory.
-using FloorplanImageReader = std::function<GreyImage(const std::string& path)>;
+using FloorplanImageReader = GreyImageReader;
 
 /// What a build found and how long it took.
 struct FloorplanBuildReport {
@@ -124,24 +101,26 @@ struct FloorplanBuildReport {
 /// both files and sizes) and slab pixels of a grey level the config does not map (naming the
 /// level, the file and one pixel as column,row); MemoryLimitError when the grid would not fit.
 /// \param[in]  config  a validated config.
-/// \param[in]  reader  how images are read (default: from disk).
+/// \param[in]  reader  how images are read (io::readGreyImage: from disk); std::invalid_argument
+///                     when empty.
 /// \param[out] report  when not null, counts and timings.
-[[nodiscard]] VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanImageReader& reader = {},
+[[nodiscard]] VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanImageReader& reader,
                                              FloorplanBuildReport* report = nullptr);
 
-/// The operator form (style.md): set the config (or its file), optionally override the downscale,
-/// compute the model.
+/// The operator form (style.md): set the config (or its file and a text reader) and the image
+/// reader, optionally override the downscale, compute the model.
 class FloorplanBuilder {
  public:
-  /// Reads the config at compute() time.
-  void setInputFile(const std::string& path);
+  /// Reads the config at compute() time through `reader` (e.g. io::tryReadTextFile).
+  void setInputFile(const std::string& path, TextReader reader);
   /// Uses a config given in code (validated at compute()).
   void setConfig(const FloorplanConfig& config);
   /// Overrides the config's downscale (>= 1; std::invalid_argument naming the class otherwise).
   void setDownscale(int downscale);
-  /// Serves images from somewhere other than the files (default: readGreyImage).
+  /// How the config's images are read (io::readGreyImage: from the files). Required.
   void setImageReader(FloorplanImageReader reader) { reader_ = std::move(reader); }
-  /// Builds the model. std::logic_error("FloorplanBuilder: ...") when no config was set;
+  /// Builds the model. std::logic_error("FloorplanBuilder: ...") when no config or no image
+  /// reader was set;
   /// InputError for bad configs or images; MemoryLimitError when the grid would not fit.
   void compute(VoxelModel& model);
   /// The config of the last compute() (with the overridden downscale).
@@ -150,6 +129,7 @@ class FloorplanBuilder {
 
  private:
   std::string path_;
+  TextReader textReader_;
   bool haveConfig_ = false;
   FloorplanConfig config_;
   std::optional<int> downscale_;

@@ -26,7 +26,6 @@
 /// so a straight stroke of width >= D pixels survives the opening and one of width < D - 1 does not.
 /// The result is a walls image in the floor plan convention: 0 (black) wall, 255 (white) not.
 
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,21 +33,11 @@
 #include <Eigen/Core>
 
 #include <voxnav/builders/floorplan.h>
+#include <voxnav/builders/readers.h>
+#include <voxnav/core/image.h>
 
 namespace voxnav {
 
-/// An 8-bit RGB image (alpha already composited onto white), row-major, row 0 at the top.
-struct ColourImage {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgb;  ///< width * height * 3 values, R G B
-};
-
-/// Reads any image OpenCV reads as RGB, alpha composited onto white. InputError naming the file
-/// when it is missing or unreadable; MemoryLimitError when it would not fit the budget.
-[[nodiscard]] ColourImage readColourImage(const std::string& path);
-
-using Rgb = std::array<std::uint8_t, 3>;
 /// "#00ff00", "00FF00" or a name (black, red, green, blue, cyan, magenta, yellow) -> RGB;
 /// std::invalid_argument otherwise.
 [[nodiscard]] Rgb parseColour(const std::string& text);
@@ -75,18 +64,16 @@ struct WallExtractionReport {
 };
 
 /// Extracts the walls of a plan drawing (steps in the file comment).
-/// \param[in]  image          the drawing.
+/// \param[in]  image          the drawing, RGB with alpha already composited onto white (as
+///                            io::readImage decodes it).
 /// \param[in]  pixelsPerMetre its scale (> 0).
 /// \param[in]  options        colours, thicknesses (m), reduction.
 /// \param[out] report         when not null: sizes, counts, timings.
 /// \return the walls image (0 wall, 255 not), ceil(width / reduce) x ceil(height / reduce).
 /// Throws std::invalid_argument naming extractWalls for bad options, MemoryLimitError when the
 /// working images (about 9 bytes per output pixel) would not fit.
-[[nodiscard]] GreyImage extractWalls(const ColourImage& image, double pixelsPerMetre, const WallExtractionOptions& options,
+[[nodiscard]] GreyImage extractWalls(const Image& image, double pixelsPerMetre, const WallExtractionOptions& options,
                                      WallExtractionReport* report = nullptr);
-/// The same from a file, without keeping a colour copy of the drawing (large CAD exports).
-[[nodiscard]] GreyImage extractWallsFromFile(const std::string& path, double pixelsPerMetre,
-                                             const WallExtractionOptions& options, WallExtractionReport* report = nullptr);
 
 /// Polygons (world metres) filled into an image: 0 inside, 255 outside. Pixel centres: column c
 /// and row r sample world (left + (c + 0.5) / S, top - (r + 0.5) / S), so image rows run south.
@@ -108,8 +95,9 @@ struct WallScore {
 };
 /// Throws std::invalid_argument when the sizes differ.
 [[nodiscard]] WallScore scoreWalls(const GreyImage& extracted, const GreyImage& truth);
-/// Writes a picture of the agreement (PNG by extension): TP black, FP red, FN blue, rest white.
-void writeWallOverlay(const std::string& path, const GreyImage& extracted, const GreyImage& truth);
+/// A picture of the agreement: TP black (0, 0, 0), FP red (230, 0, 0), FN blue (0, 90, 230), rest
+/// white. Throws std::invalid_argument when the sizes differ.
+[[nodiscard]] Image wallOverlay(const GreyImage& extracted, const GreyImage& truth);
 
 /// One floor of an MLStructFP plan (fp.json): the drawing, its scale and the ground truth, in the
 /// dataset's frame (x east, y north, metres; the drawing's pixel (c, r) is world (c / S, -r / S)).
@@ -119,8 +107,9 @@ struct MlstructPlan {
   std::vector<std::vector<Eigen::Vector2d>> walls;   ///< wall rectangles (4 corners each)
   std::vector<std::vector<Eigen::Vector2d>> slabs;   ///< slab outlines
 };
-/// Reads the first floor of an MLStructFP JSON file (its rects and slabs of that floor).
-/// InputError naming the file and the key for missing or mistyped values.
-[[nodiscard]] MlstructPlan readMlstructPlan(const std::string& path);
+/// Reads the first floor of an MLStructFP JSON file (its rects and slabs of that floor) through
+/// `reader` (e.g. io::tryReadTextFile). InputError naming the file when it cannot be read, and the
+/// key for missing or mistyped values; std::invalid_argument when `reader` is empty.
+[[nodiscard]] MlstructPlan readMlstructPlan(const std::string& path, const TextReader& reader);
 
 }  // namespace voxnav

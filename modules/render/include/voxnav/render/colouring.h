@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 
 #include <voxnav/core/dense_grid.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 
 namespace voxnav {
 

@@ -10,7 +10,7 @@
 ///   voxnav::PointColouring byStation;
 ///   byStation.labels = &stationOfPoint;      // 1 + station index per point
 ///   byStation.labelNames = {{1, "ground_hall"}, {2, "ground_hobby"}};
-///   voxnav::writePng("scans_all.png", voxnav::renderPoints(points, view, byStation));
+///   voxnav::io::writePng("scans_all.png", voxnav::renderPoints(points, view, byStation));
 /// \endcode
 
 #include <cmath>
@@ -23,7 +23,7 @@
 
 #include <voxnav/core/point_set.h>
 #include <voxnav/render/colouring.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 
 namespace voxnav {
 

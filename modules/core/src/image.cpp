@@ -1,9 +1,10 @@
-// Image storage. PNG writing is in opencv_backend.cpp with the module's other OpenCV code.
+// Image storage: the two picture types of core/image.h. File formats are io's (io/image_file.h).
 
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include <voxnav/core/memory.h>
 
@@ -21,6 +22,11 @@ Image::Image(int w, int h, Rgb fill) : width(w), height(h) {
 
 std::size_t Image::count(Rgb c) const {
   return static_cast<std::size_t>(std::count(pixels.begin(), pixels.end(), c));
+}
+
+GreyImage::GreyImage(int w, int h, std::uint8_t fill) : width(w), height(h) {
+  if (w < 0 || h < 0) throw std::invalid_argument("GreyImage: negative size");
+  pixels.assign(checkedBytes(static_cast<std::size_t>(w), static_cast<std::size_t>(h), "GreyImage"), fill);
 }
 
 }  // namespace voxnav

@@ -1,0 +1,223 @@
+// Image files through OpenCV's codecs: the only translation unit of voxnav that includes
+// opencv2/imgcodecs.hpp.
+//
+// Reading: decodeImage() is the single reader (existence, directory, decoding, each an InputError
+// naming the file); the typed readers convert its cv::Mat (any depth and channel count as stored)
+// to our value types. Alpha is composited onto white with over(c, a) = (c a + 255 (255 - a) + 127)
+// / 255, luminance uses integer weights 299/587/114 per mille, which sum to 1000 so a neutral grey
+// keeps exactly its level (the floor plans' step levels must survive this). OpenCV stores BGR.
+//
+// Writing: encodeImage() hands a cv::Mat to imwrite under the temporary name of writeAtomically,
+// which keeps the real extension last (OpenCV picks the encoder from it) and removes the
+// temporary when imwrite fails. Cost: linear in pixels, plus zlib for PNG.
+
+#include <voxnav/io/image_file.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
+#include <voxnav/io/atomic_file.h>
+
+namespace voxnav::io {
+namespace {
+
+inline unsigned over(unsigned c, unsigned a) { return (c * a + 255u * (255u - a) + 127u) / 255u; }
+inline std::uint8_t luminance(unsigned r, unsigned g, unsigned b) {
+  return static_cast<std::uint8_t>((299u * r + 587u * g + 114u * b + 500u) / 1000u);
+}
+
+/// The one image reader: the file decoded unchanged (depth and channels as stored).
+cv::Mat decodeImage(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open the image: no such file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "cannot read the image: it is a directory");
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, std::string("cannot read the image: ") + e.what());
+  }
+  if (m.empty() || m.dims != 2) throw InputError(path, "cannot read the image (not an image format OpenCV reads, or damaged)");
+  return m;
+}
+
+/// The one image writer: `m` encoded by the extension of `path`, atomically.
+void encodeImage(const std::string& path, const cv::Mat& m, const char* who) {
+  writeAtomically(path, [&](const std::string& tmp) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(tmp, m);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + e.what());
+    }
+    if (!ok) throw std::runtime_error(std::string(who) + ": cannot write '" + path + "'");
+  });
+}
+
+void checkRange(const RangeImage& image, const char* who) {
+  if (image.rows <= 0 || image.columns <= 0) {
+    throw std::invalid_argument(std::string(who) + ": empty range image (" + std::to_string(image.rows) + " x " +
+                                std::to_string(image.columns) + ")");
+  }
+  if (image.range.size() != static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns)) {
+    throw std::invalid_argument(std::string(who) + ": " + std::to_string(image.range.size()) + " ranges for " +
+                                std::to_string(image.rows) + " x " + std::to_string(image.columns) + " beams");
+  }
+}
+
+}  // namespace
+
+Image readImage(const std::string& path) {
+  cv::Mat m = decodeImage(path);
+  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257.0);
+  if (m.depth() != CV_8U) throw InputError(path, "unsupported pixel type (expected 8 or 16 bits per channel)");
+  Image out(m.cols, m.rows, Rgb{});
+  const int ch = m.channels();
+  for (int r = 0; r < m.rows; ++r) {
+    const std::uint8_t* p = m.ptr<std::uint8_t>(r);
+    for (int c = 0; c < m.cols; ++c, p += ch) {
+      Rgb& q = out.at(c, r);
+      switch (ch) {
+        case 1: q = {p[0], p[0], p[0]}; break;
+        case 2: {
+          const auto v = static_cast<std::uint8_t>(over(p[0], p[1]));
+          q = {v, v, v};
+          break;
+        }
+        case 3: q = {p[2], p[1], p[0]}; break;
+        default: {
+          const unsigned a = p[3];
+          q = {static_cast<std::uint8_t>(over(p[2], a)), static_cast<std::uint8_t>(over(p[1], a)),
+               static_cast<std::uint8_t>(over(p[0], a))};
+        }
+      }
+    }
+  }
+  return out;
+}
+
+GreyImage readGreyImage(const std::string& path) {
+  cv::Mat m = decodeImage(path);
+  if (m.depth() == CV_16U) {
+    m.convertTo(m, CV_8U, 1.0 / 257.0);
+  } else if (m.depth() != CV_8U) {
+    cv::Mat n;
+    cv::normalize(m, n, 0, 255, cv::NORM_MINMAX, CV_8U);  // float TIFFs and the like: stretch
+    m = n;
+  }
+  requireMemory(checkedBytes(static_cast<std::size_t>(m.cols), static_cast<std::size_t>(m.rows), "image"),
+                "the grey copy of " + path);
+  GreyImage out(m.cols, m.rows);
+  const int ch = m.channels();
+  for (int r = 0; r < m.rows; ++r) {
+    const std::uint8_t* p = m.ptr<std::uint8_t>(r);
+    std::uint8_t* q = out.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols);
+    for (int c = 0; c < m.cols; ++c, p += ch) {
+      switch (ch) {
+        case 1: q[c] = p[0]; break;
+        case 2: q[c] = static_cast<std::uint8_t>(over(p[0], p[1])); break;
+        case 3: q[c] = luminance(p[2], p[1], p[0]); break;
+        default: {
+          const unsigned a = p[3];
+          q[c] = luminance(over(p[2], a), over(p[1], a), over(p[0], a));
+        }
+      }
+    }
+  }
+  return out;
+}
+
+void writePng(const std::string& path, const Image& image) {
+  if (image.empty() ||
+      image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
+    throw std::invalid_argument("writePng: empty or inconsistent image for '" + path + "'");
+  }
+  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bytes()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  encodeImage(path, bgr, "writePng");
+}
+
+void writePng(const std::string& path, const GreyImage& image) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
+    throw std::invalid_argument("writePng: empty or inconsistent image for '" + path + "'");
+  }
+  const cv::Mat m(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
+  encodeImage(path, m, "writePng");
+}
+
+void writeRangePng16(const std::string& path, const RangeImage& image) {
+  checkRange(image, "writeRangePng16");
+  cv::Mat mm(image.rows, image.columns, CV_16UC1);
+  for (int r = 0; r < image.rows; ++r) {
+    auto* row = mm.ptr<std::uint16_t>(r);
+    for (int c = 0; c < image.columns; ++c) {
+      const float v = image.at(r, c);
+      std::uint16_t q = 0;
+      if (std::isfinite(v) && v > 0.0f) {
+        const double m = std::round(static_cast<double>(v) * 1000.0);
+        q = static_cast<std::uint16_t>(std::clamp(m, 1.0, 65535.0));  // a return never reads as "none"
+      }
+      row[c] = q;
+    }
+  }
+  encodeImage(path, mm, "writeRangePng16");
+}
+
+RangeImage readRangePng16(const std::string& path) {
+  const cv::Mat m = decodeImage(path);
+  if (m.type() != CV_16UC1) {
+    throw InputError(path, "not a 16-bit single-channel range image (" + std::to_string(m.channels()) + " channels, " +
+                               std::to_string(m.elemSize1() * 8) + " bits)");
+  }
+  RangeImage out;
+  out.rows = m.rows;
+  out.columns = m.cols;
+  out.range.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
+  for (int r = 0; r < m.rows; ++r) {
+    const auto* row = m.ptr<std::uint16_t>(r);
+    for (int c = 0; c < m.cols; ++c) {
+      out.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.cols) + static_cast<std::size_t>(c)] =
+          row[c] == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(row[c]) / 1000.0f;
+    }
+  }
+  return out;
+}
+
+void writeRangeTiff(const std::string& path, const RangeImage& image) {
+  checkRange(image, "writeRangeTiff");
+  cv::Mat m(image.rows, image.columns, CV_32FC1);
+  for (int r = 0; r < image.rows; ++r) {
+    auto* row = m.ptr<float>(r);
+    for (int c = 0; c < image.columns; ++c) row[c] = image.at(r, c);
+  }
+  encodeImage(path, m, "writeRangeTiff");
+}
+
+RangeImage readRangeTiff(const std::string& path) {
+  const cv::Mat m = decodeImage(path);
+  if (m.type() != CV_32FC1) throw InputError(path, "not a single-channel float32 range image");
+  RangeImage out;
+  out.rows = m.rows;
+  out.columns = m.cols;
+  out.range.resize(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols));
+  for (int r = 0; r < m.rows; ++r) {
+    const auto* row = m.ptr<float>(r);
+    std::copy(row, row + m.cols, out.range.begin() + static_cast<std::ptrdiff_t>(r) * m.cols);
+  }
+  return out;
+}
+
+}  // namespace voxnav::io

@@ -1,0 +1,44 @@
+// Whole text files: read in one go into a string, written through the atomic writer. A stream in
+// binary mode keeps the bytes; a failure of any write (short write, disk full, a file size limit)
+// shows in the stream's state after close(), which throws before the rename.
+
+#include <voxnav/io/text_file.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include <voxnav/core/errors.h>
+#include <voxnav/io/atomic_file.h>
+
+namespace voxnav::io {
+
+std::optional<std::string> tryReadTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return text.str();
+}
+
+std::string readTextFile(const std::string& path, const std::string& what) {
+  std::optional<std::string> text = tryReadTextFile(path);
+  if (!text) throw InputError(path, "cannot open " + what);
+  return std::move(*text);
+}
+
+void writeTextFile(const std::string& path, const std::string& text) {
+  writeAtomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + path);
+  });
+}
+
+}  // namespace voxnav::io
