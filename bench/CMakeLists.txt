@@ -14,11 +14,11 @@ function(voxnav_add_bench NAME)
 endfunction()
 
 voxnav_add_bench(bench_nrrd SOURCES bench_nrrd.cpp DEPS voxnav::io)
-voxnav_add_bench(bench_build SOURCES bench_build.cpp DEPS voxnav::builders)
+voxnav_add_bench(bench_build SOURCES bench_build.cpp DEPS voxnav::builders voxnav::io)
 target_compile_definitions(bench_build PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-voxnav_add_bench(bench_floorplan SOURCES bench_floorplan.cpp DEPS voxnav::builders)
+voxnav_add_bench(bench_floorplan SOURCES bench_floorplan.cpp DEPS voxnav::builders voxnav::io)
 target_compile_definitions(bench_floorplan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-voxnav_add_bench(bench_render SOURCES bench_render.cpp DEPS voxnav::builders voxnav::render)
+voxnav_add_bench(bench_render SOURCES bench_render.cpp DEPS voxnav::builders voxnav::io voxnav::render)
 target_compile_definitions(bench_render PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Navigation: NavigableSpace against the direct convolution and against Recast (Debian's
@@ -28,18 +28,18 @@ find_library(RECAST_LIBRARY Recast)
 if(RECAST_INCLUDE_DIR AND RECAST_LIBRARY)
   voxnav_add_bench(bench_navigation NO_MAIN
     SOURCES bench_navigation.cpp recast_walkable.cpp
-    DEPS voxnav::navigation voxnav::builders)
+    DEPS voxnav::navigation voxnav::builders voxnav::io)
   target_include_directories(bench_navigation SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
   target_link_libraries(bench_navigation PRIVATE ${RECAST_LIBRARY})
   target_compile_definitions(bench_navigation PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()
   message(STATUS "Recast (librecast-dev) not found: bench_navigation is not built")
 endif()
-voxnav_add_bench(bench_distance SOURCES bench_distance.cpp DEPS voxnav::builders voxnav::navigation)
+voxnav_add_bench(bench_distance SOURCES bench_distance.cpp DEPS voxnav::builders voxnav::io voxnav::navigation)
 target_compile_definitions(bench_distance PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Scan simulation: MeshScene and VoxelScene against a bare Embree loop (bench_scan.cpp has its own
 # main for the --no-report flag, and includes Embree for the baseline).
-voxnav_add_bench(bench_scan NO_MAIN SOURCES bench_scan.cpp DEPS voxnav::simulation voxnav::builders)
+voxnav_add_bench(bench_scan NO_MAIN SOURCES bench_scan.cpp DEPS voxnav::simulation voxnav::builders voxnav::io)
 target_link_libraries(bench_scan PRIVATE embree)
 target_compile_definitions(bench_scan PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Carving: ThreeClassCarver against OctoMap (Debian's liboctomap-dev, a benchmark-only peer) on the
@@ -56,5 +56,5 @@ else()
 endif()
 # The office navigation (datasets/office/ plans, 68.6 M voxels), both variants, step by step, with
 # peak memory (bench_office.cpp has its own main for --report-only / --no-report).
-voxnav_add_bench(bench_office NO_MAIN SOURCES bench_office.cpp DEPS voxnav::builders voxnav::navigation voxnav_office_dataset)
+voxnav_add_bench(bench_office NO_MAIN SOURCES bench_office.cpp DEPS voxnav::builders voxnav::io voxnav::navigation voxnav_office_dataset)
 target_compile_definitions(bench_office PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 
 namespace {
 
@@ -13,14 +14,14 @@ const std::string kScript = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartmen
 
 void BM_ApartmentEvaluate(benchmark::State& state) {
   for (auto _ : state) {
-    voxnav::BoxProgram p = voxnav::evaluateBoxScriptFile(kScript);
+    voxnav::BoxProgram p = voxnav::evaluateBoxScriptFile(kScript, voxnav::io::tryReadTextFile);
     benchmark::DoNotOptimize(p.operations.data());
   }
 }
 BENCHMARK(BM_ApartmentEvaluate)->Unit(benchmark::kMillisecond);
 
 void BM_ApartmentRasterize(benchmark::State& state) {
-  const voxnav::BoxProgram p = voxnav::evaluateBoxScriptFile(kScript);
+  const voxnav::BoxProgram p = voxnav::evaluateBoxScriptFile(kScript, voxnav::io::tryReadTextFile);
   for (auto _ : state) {
     voxnav::VoxelModel m = voxnav::rasterizeBoxes(p);
     benchmark::DoNotOptimize(m.data());
@@ -32,7 +33,7 @@ BENCHMARK(BM_ApartmentRasterize)->Unit(benchmark::kMillisecond);
 void BM_ApartmentBuild(benchmark::State& state) {
   for (auto _ : state) {
     voxnav::BoxScriptBuilder b;
-    b.setInputFile(kScript);
+    b.setInputFile(kScript, voxnav::io::tryReadTextFile);
     voxnav::VoxelModel m;
     b.compute(m);
     benchmark::DoNotOptimize(m.data());

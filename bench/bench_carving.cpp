@@ -33,6 +33,7 @@
 #include <vector>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/io/stations.h>
@@ -58,7 +59,7 @@ const Input& input() {
     Input r;
     const std::string dir = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/";
     r.model = std::make_shared<const voxnav::VoxelModel>(
-        voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(dir + "apartment.boxes")));
+        voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(dir + "apartment.boxes", voxnav::io::tryReadTextFile)));
     voxnav::ScanSimulator sim;
     sim.setScene(std::make_shared<voxnav::VoxelScene>(r.model, voxnav::ClassScheme::Model));
     sim.setScanner(voxnav::ScannerModel::demo());

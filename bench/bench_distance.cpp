@@ -10,6 +10,7 @@
 #include <string>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
 
@@ -29,7 +30,7 @@ const Apartment& apartment() {
   static const Apartment a = [] {
     Apartment r;
     auto model = std::make_shared<VoxelModel>(
-        rasterizeBoxes(evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes")));
+        rasterizeBoxes(evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes", voxnav::io::tryReadTextFile)));
     NavigableSpace nav;
     nav.setInputGrid(model);
     r.space = std::make_shared<NavigableSpaceResult>();

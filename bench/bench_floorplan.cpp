@@ -10,6 +10,8 @@
 #include <string>
 
 #include <voxnav/builders/floorplan.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 
 namespace {
 
@@ -23,7 +25,8 @@ void BM_OfficeBuildFromFiles(benchmark::State& state) {
   }
   for (auto _ : state) {
     voxnav::FloorplanBuilder b;
-    b.setInputFile(kOffice);
+    b.setInputFile(kOffice, voxnav::io::tryReadTextFile);
+    b.setImageReader(voxnav::io::readGreyImage);
     voxnav::VoxelModel m;
     b.compute(m);
     benchmark::DoNotOptimize(m.data());
@@ -38,9 +41,9 @@ void BM_OfficeBuildFromMemory(benchmark::State& state) {
     state.SkipWithError("datasets/office/office.json is not there");
     return;
   }
-  const voxnav::FloorplanConfig c = voxnav::readFloorplanConfig(kOffice);
+  const voxnav::FloorplanConfig c = voxnav::readFloorplanConfig(kOffice, voxnav::io::tryReadTextFile);
   std::map<std::string, voxnav::GreyImage> images;
-  for (const auto& f : c.imageFiles()) images[f] = voxnav::readGreyImage(f);
+  for (const auto& f : c.imageFiles()) images[f] = voxnav::io::readGreyImage(f);
   for (auto _ : state) {
     voxnav::VoxelModel m = voxnav::buildFloorplanModel(c, [&](const std::string& p) { return images.at(p); });
     benchmark::DoNotOptimize(m.data());

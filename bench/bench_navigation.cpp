@@ -41,6 +41,7 @@
 #include <vector>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/core/triangle_mesh.h>
 #include <voxnav/navigation/distance_field.h>
@@ -62,7 +63,7 @@ const std::string kScript = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartmen
 // ---------------------------------------------------------------------------------------------
 // Inputs
 
-VoxelModel buildApartment() { return voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(kScript)); }
+VoxelModel buildApartment() { return voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(kScript, voxnav::io::tryReadTextFile)); }
 
 /// Sets voxels [x0, x1) x [y0, y1) x [z0, z1) (voxel indices, clipped to the grid) to v.
 void fill(VoxelModel& m, int x0, int x1, int y0, int y1, int z0, int z1, std::uint8_t v) {

@@ -33,6 +33,8 @@
 
 #include <voxnav/builders/floorplan.h>
 #include <voxnav/core/memory.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>
@@ -59,7 +61,8 @@ const char* nameOf(Variant v) { return v == Variant::Paper ? "paper" : "pedestri
 
 VoxelModel buildOffice(voxnav::FloorplanBuildReport* report = nullptr) {
   voxnav::FloorplanBuilder b;
-  b.setInputFile(kConfig);
+  b.setInputFile(kConfig, voxnav::io::tryReadTextFile);
+  b.setImageReader(voxnav::io::readGreyImage);
   VoxelModel m;
   b.compute(m);
   if (report) *report = b.report();

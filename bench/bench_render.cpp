@@ -6,13 +6,14 @@
 #include <string>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/render/render.h>
 
 namespace {
 
 const voxnav::VoxelModel& apartment() {
   static const voxnav::VoxelModel m =
-      voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes"));
+      voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes", voxnav::io::tryReadTextFile));
   return m;
 }
 

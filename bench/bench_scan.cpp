@@ -33,6 +33,7 @@
 #include <vector>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/simulation/mesh_scene.h>
 #include <voxnav/simulation/scan_simulator.h>
 #include <voxnav/simulation/voxel_scene.h>
@@ -49,7 +50,7 @@ constexpr int kThreads = 2;
 
 std::shared_ptr<const voxnav::VoxelModel> apartment() {
   static const std::shared_ptr<const voxnav::VoxelModel> m = std::make_shared<voxnav::VoxelModel>(voxnav::rasterizeBoxes(
-      voxnav::evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes")));
+      voxnav::evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes", voxnav::io::tryReadTextFile)));
   return m;
 }
 const voxnav::TriangleMesh& apartmentMesh() {

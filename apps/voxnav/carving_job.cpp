@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <voxnav/io/image_file.h>
 #include <voxnav/render/render.h>
 
 #include "cli.h"
@@ -54,7 +55,7 @@ std::vector<std::string> writeCarvedPictures(const VoxelModel& carved, const std
     view.title = p.title;
     if (std::isfinite(cutZ)) view.maxZ = cutZ;
     const std::string name = prefix + p.name;
-    writePng(out(name), renderOblique(shown, ClassScheme::Model, view, colours));
+    io::writePng(out(name), renderOblique(shown, ClassScheme::Model, view, colours));
     written.push_back(name);
   }
   return written;

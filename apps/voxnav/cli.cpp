@@ -1,10 +1,9 @@
 #include "cli.h"
 
-#include <voxnav/io/atomic_file.h>
+#include <voxnav/io/text_file.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -47,14 +46,7 @@ void MarkdownReport::line(const std::string& s) {
   text_ += '\n';
 }
 
-void MarkdownReport::write(const std::string& path) const {
-  io::writeAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << text_;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + path);
-  });
-}
+void MarkdownReport::write(const std::string& path) const { io::writeTextFile(path, text_); }
 
 void ensureDirectory(const std::string& dir) {
   std::error_code ec;

@@ -7,8 +7,10 @@
 #include <voxnav/core/triangle_mesh.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_export.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/text_file.h>
 
 #include "cli.h"
 
@@ -36,7 +38,7 @@ void runBuildBoxes(Context& ctx, const BuildBoxesOptions& o) {
   io::refuseToOverwriteInput(o.output, {o.script});
   Stopwatch sw;
   BoxScriptBuilder builder;
-  builder.setInputFile(o.script);
+  builder.setInputFile(o.script, io::tryReadTextFile);
   VoxelModel model;
   builder.compute(model);
   const double buildSeconds = sw.seconds();
@@ -67,7 +69,7 @@ struct BuildFloorplanOptions {
 void runBuildFloorplan(Context& ctx, const BuildFloorplanOptions& o) {
   Stopwatch sw;
   FloorplanBuilder builder;
-  FloorplanConfig config = readFloorplanConfig(o.config);
+  FloorplanConfig config = readFloorplanConfig(o.config, io::tryReadTextFile);
   std::vector<std::string> inputs = config.imageFiles();
   inputs.push_back(o.config);
   for (const std::string* out : {&o.output, &o.surface, &o.cloud}) {
@@ -76,6 +78,7 @@ void runBuildFloorplan(Context& ctx, const BuildFloorplanOptions& o) {
   if (!o.surface.empty()) (void)io::AtomicFile(o.surface);  // a missing directory fails now, not after the build
   if (!o.cloud.empty()) (void)io::cloudFormatFromPath(o.cloud);
   builder.setConfig(config);
+  builder.setImageReader(io::readGreyImage);
   if (o.downscale != 0) builder.setDownscale(o.downscale);
   VoxelModel model;
   builder.compute(model);

@@ -13,6 +13,7 @@
 #include <voxnav/core/triangle_mesh.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_export.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/stations.h>
@@ -89,7 +90,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   ObliqueView view;
   view.title = "The " + ds.name + " (" + std::to_string(g.dims.x()) + " x " + std::to_string(g.dims.y()) + " x " +
                std::to_string(g.dims.z()) + " voxels of " + formatted("%.0f", g.voxelSize * 100) + " cm)";
-  writePng(out(ds.name + ".png"), renderOblique(model, ClassScheme::Model, view));
+  io::writePng(out(ds.name + ".png"), renderOblique(model, ClassScheme::Model, view));
   std::vector<std::string> pictures = {ds.name + ".png"};
   for (std::size_t s = 0; s < ds.storeys.size(); ++s) {
     const Storey& st = ds.storeys[s];
@@ -97,18 +98,18 @@ void runDemo(Context& ctx, const DemoOptions& o) {
     cut.maxZ = st.floorZ + 1.2;
     cut.title = "The " + ds.name + ", " + st.name + " (cut at " + formatted("%.2f", cut.maxZ) + " m)";
     const std::string name = ds.name + "_storey" + std::to_string(s) + ".png";
-    writePng(out(name), renderOblique(model, ClassScheme::Model, cut));
+    io::writePng(out(name), renderOblique(model, ClassScheme::Model, cut));
     PlanView plan;
     plan.title = st.name + ": horizontal cut at " + formatted("%.2f", st.floorZ + 1.2) + " m";
     const std::string planName = ds.name + "_plan" + std::to_string(s) + ".png";
-    writePng(out(planName), renderPlanCut(model, ClassScheme::Model, st.floorZ + 1.2, plan));
+    io::writePng(out(planName), renderPlanCut(model, ClassScheme::Model, st.floorZ + 1.2, plan));
     pictures.push_back(name);
     pictures.push_back(planName);
   }
   PlanView top;
   top.maxZ = ds.storeys.back().floorZ + 2.1;  // below the roof, so the upper floor shows
   top.title = "Height map below " + formatted("%.2f", top.maxZ) + " m (top-down, highest hard voxel)";
-  writePng(out(ds.name + "_height.png"), renderHeightMap(model, ClassScheme::Model, top));
+  io::writePng(out(ds.name + "_height.png"), renderHeightMap(model, ClassScheme::Model, top));
   pictures.push_back(ds.name + "_height.png");
   steps["render"] = sw.seconds();
 

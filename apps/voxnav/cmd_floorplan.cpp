@@ -5,11 +5,12 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include <voxnav/builders/wall_extraction.h>
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 
 #include "cli.h"
 
@@ -61,13 +62,6 @@ WallExtractionOptions toOptions(const ExtractionArgs& a) {
   return o;
 }
 
-void writeGreyAtomically(const std::string& path, const GreyImage& image) {
-  io::writeAtomically(path, [&](const std::string& tmp) { writeGreyImage(tmp, image); });
-}
-void writeOverlayAtomically(const std::string& path, const GreyImage& extracted, const GreyImage& truth) {
-  io::writeAtomically(path, [&](const std::string& tmp) { writeWallOverlay(tmp, extracted, truth); });
-}
-
 nlohmann::json reportJson(const WallExtractionReport& r) {
   return {{"size", {r.width, r.height}},       {"pixels_per_metre", r.pixelsPerMetre}, {"ink_pixels", r.inkPixels},
           {"filled_pixels", r.filledPixels},   {"wall_pixels", r.wallPixels},          {"seconds_ink", r.secondsInk},
@@ -100,9 +94,20 @@ void runWalls(Context& ctx, const WallsArgs& a) {
   io::refuseToOverwriteInput(a.output, {a.image, a.truth});
   if (!a.overlay.empty()) io::refuseToOverwriteInput(a.overlay, {a.image, a.truth});
   const double ppm = a.ppm > 0 ? a.ppm : a.ppf / 0.3048;
+  const WallExtractionOptions options = toOptions(a.x);
   WallExtractionReport rep;
-  const GreyImage walls = extractWallsFromFile(a.image, ppm, toOptions(a.x), &rep);
-  writeGreyAtomically(a.output, walls);
+  const GreyImage walls = extractWalls(io::readImage(a.image), ppm, options, &rep);
+  // The truth is read and checked before anything is written: a failed run leaves no output.
+  GreyImage truth;
+  if (!a.truth.empty()) {
+    truth = io::readGreyImage(a.truth);
+    if (truth.width != walls.width || truth.height != walls.height) {
+      throw InputError(a.truth, "is " + std::to_string(truth.width) + " x " + std::to_string(truth.height) +
+                                    " pixels but the extracted walls are " + std::to_string(walls.width) + " x " +
+                                    std::to_string(walls.height));
+    }
+  }
+  io::writePng(a.output, walls);
   ctx.summary = reportJson(rep);
   ctx.summary["image"] = a.image;
   ctx.summary["output"] = a.output;
@@ -112,16 +117,10 @@ void runWalls(Context& ctx, const WallsArgs& a) {
                 a.output.c_str());
   ctx.say(line);
   if (!a.truth.empty()) {
-    const GreyImage truth = readGreyImage(a.truth);
-    if (truth.width != walls.width || truth.height != walls.height) {
-      throw InputError(a.truth, "is " + std::to_string(truth.width) + " x " + std::to_string(truth.height) +
-                                    " pixels but the extracted walls are " + std::to_string(walls.width) + " x " +
-                                    std::to_string(walls.height));
-    }
     const WallScore s = scoreWalls(walls, truth);
     ctx.summary["score"] = scoreJson(s);
     ctx.say(scoreLine(s));
-    if (!a.overlay.empty()) writeOverlayAtomically(a.overlay, walls, truth);
+    if (!a.overlay.empty()) io::writePng(a.overlay, wallOverlay(walls, truth));
   }
 }
 
@@ -147,19 +146,19 @@ void runMlstruct(Context& ctx, const MlstructArgs& a) {
     throw std::invalid_argument("floorplan mlstruct: --wall-height, --slab-thickness and --voxel must be > 0, --margin >= 0");
   }
   ensureDirectory(a.outDir);
-  const MlstructPlan plan = readMlstructPlan(a.plan);
+  const MlstructPlan plan = readMlstructPlan(a.plan, io::tryReadTextFile);
   const WallExtractionOptions o = toOptions(a.x);
   WallExtractionReport rep;
-  const GreyImage walls = extractWallsFromFile(plan.image, plan.pixelsPerMetre, o, &rep);
+  const GreyImage walls = extractWalls(io::readImage(plan.image), plan.pixelsPerMetre, o, &rep);
   const double s = rep.pixelsPerMetre;
   Stopwatch ts;
   const GreyImage truth = rasterizePolygons(plan.walls, walls.width, walls.height, s);
   const WallScore score = scoreWalls(walls, truth);
   const double scoreSeconds = ts.seconds();
   const auto out = [&](const std::string& f) { return (std::filesystem::path(a.outDir) / f).string(); };
-  writeGreyAtomically(out("walls_full.png"), walls);
-  writeGreyAtomically(out("truth.png"), truth);
-  writeOverlayAtomically(out("overlay.png"), walls, truth);
+  io::writePng(out("walls_full.png"), walls);
+  io::writePng(out("truth.png"), truth);
+  io::writePng(out("overlay.png"), wallOverlay(walls, truth));
 
   // The model's images: cropped to the slab outline's box plus a margin (the drawing's sheet is
   // mostly empty), with the config's origin keeping the dataset's world frame.
@@ -177,8 +176,8 @@ void runMlstruct(Context& ctx, const MlstructArgs& a) {
   const GreyImage slab = plan.slabs.empty()
                              ? GreyImage(walls.width, walls.height, 0)
                              : rasterizePolygons(plan.slabs, walls.width, walls.height, s);
-  writeGreyAtomically(out("walls.png"), crop(walls, c0, r0, c1 - c0, r1 - r0));
-  writeGreyAtomically(out("slab.png"), crop(slab, c0, r0, c1 - c0, r1 - r0));
+  io::writePng(out("walls.png"), crop(walls, c0, r0, c1 - c0, r1 - r0));
+  io::writePng(out("slab.png"), crop(slab, c0, r0, c1 - c0, r1 - r0));
   const int downscale = std::max(1, static_cast<int>(std::lround(a.voxel * s)));
   nlohmann::json config = {
       {"name", std::filesystem::path(a.plan).stem().string()},
@@ -188,11 +187,7 @@ void runMlstruct(Context& ctx, const MlstructArgs& a) {
       {"origin", {c0 / s, -r1 / s}},
       {"slabs", {{{"image", "slab.png"}, {"elevation", 0.0}, {"thickness", a.slabThickness}}}},
       {"storeys", {{{"walls", "walls.png"}, {"slab", 0}, {"height", a.wallHeight}}}}};
-  io::writeAtomically(out("plan.json"), [&](const std::string& tmp) {
-    std::ofstream f(tmp);
-    f << config.dump(2) << "\n";
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  });
+  io::writeTextFile(out("plan.json"), config.dump(2) + "\n");
 
   ctx.summary = reportJson(rep);
   ctx.summary["plan"] = a.plan;

@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -26,6 +25,7 @@
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/scan_file.h>
 #include <voxnav/io/stations.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/io/threedtk.h>
 #include <voxnav/registration/scan_registration.h>
 
@@ -140,15 +140,6 @@ nlohmann::json transformJson(const Eigen::Isometry3d& t) {
 
 /// NaN (no inliers) as JSON null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-void writeText(const std::string& path, const std::string& text) {
-  io::writeAtomically(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    f.close();
-    if (!f) throw std::runtime_error("cannot write " + path);
-  });
-}
 
 /// The scan moved to its corrected pose, as PCD (see the file comment).
 void writeRegisteredScan(const std::string& path, const InputScan& in, const ScanAlignment& a) {
@@ -280,8 +271,8 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   summary["all_converged"] = result.allConverged();
   summary["scans"] = perScan;
   summary["seconds"] = {{"read", readSeconds}, {"register", result.seconds}};
-  writeText(out("registration.json"), summary.dump(2) + "\n");
-  writeText(out("poses.csv"), io::formatStations(stations));
+  io::writeTextFile(out("registration.json"), summary.dump(2) + "\n");
+  io::writeTextFile(out("poses.csv"), io::formatStations(stations));
   files.insert(files.begin(), {"poses.csv", "registration.json"});
   summary["seconds"]["write"] = ws.seconds();
   summary["output_dir"] = a.outDir;

@@ -2,11 +2,12 @@
 /// \brief `voxnav render MODEL -o IMAGE.png`: pictures of models, labels and fields.
 
 #include <cmath>
-#include <fstream>
 
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/routes_file.h>
 #include <voxnav/render/render.h>
 
 #include "cli.h"
@@ -24,36 +25,11 @@ struct RenderOptions {
 
 /// The LineStrings of kind `kind` and the Points of a voxnav routes.geojson, as an overlay.
 Overlay readRoutesOverlay(const std::string& path, const std::string& kind) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open routes file");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("not JSON: ") + e.what());
-  }
-  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc["features"].is_array()) {
-    throw InputError(path, "not a GeoJSON FeatureCollection");
-  }
+  io::RoutesGeometry geometry = io::readRoutesGeoJson(path, kind);
   Overlay ov;
-  try {
-    for (const auto& f : doc["features"]) {
-      const auto& geom = f.at("geometry");
-      const std::string type = geom.at("type");
-      const auto& props = f.contains("properties") ? f["properties"] : nlohmann::json::object();
-      if (type == "LineString" && props.value("kind", kind) == kind) {
-        std::vector<Eigen::Vector3d> line;
-        for (const auto& p : geom.at("coordinates")) line.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.size() > 2 ? p.at(2).get<double>() : 0.0);
-        ov.polylines.push_back(line);
-      } else if (type == "Point") {
-        const auto& p = geom.at("coordinates");
-        ov.markers.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(), p.size() > 2 ? p.at(2).get<double>() : 0.0);
-        ov.markerLabels.push_back(props.value("name", std::string()));
-      }
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("malformed feature: ") + e.what());
-  }
+  ov.polylines = std::move(geometry.lines);
+  ov.markers = std::move(geometry.points);
+  ov.markerLabels = std::move(geometry.pointNames);
   return ov;
 }
 
@@ -94,7 +70,7 @@ void runRender(Context& ctx, const RenderOptions& o) {
       image = renderHeightMap(model.grid, model.scheme, v, colouring, overlay);
     }
   }
-  writePng(o.output, image);
+  io::writePng(o.output, image);
   ctx.say("rendered " + o.view + " view of " + o.model + " -> " + o.output + " (" + std::to_string(image.width) + " x " +
           std::to_string(image.height) + " px)");
   ctx.summary["output"] = o.output;

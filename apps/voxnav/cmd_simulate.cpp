@@ -19,11 +19,12 @@
 #include <voxnav/core/triangle_mesh.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_import.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/stations.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 #include <voxnav/render/point_view.h>
 #include <voxnav/render/range_image.h>
 #include <voxnav/simulation/mesh_scene.h>
@@ -158,8 +159,8 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       add(st.name + ".ply");
     }
     if (o.rangePng16) {
-      writeRangePng16(path(st.name + "_range.png"), r.image);
-      writeRangeTiff(path(st.name + "_range.tiff"), r.image);
+      io::writeRangePng16(path(st.name + "_range.png"), r.image);
+      io::writeRangeTiff(path(st.name + "_range.tiff"), r.image);
       add(st.name + "_range.png");
     }
     writeSeconds += ws.seconds();
@@ -177,7 +178,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       rv.maxRange = maxRange;
       rv.title = "Range image at " + st.name + " (" + std::to_string(r.image.columns) + " x " +
                  std::to_string(r.image.rows) + " beams, " + withCommas(r.hits) + " returns)";
-      writePng(path(st.name + "_range_colour.png"), renderRangeImage(r.image, rv));
+      io::writePng(path(st.name + "_range_colour.png"), renderRangeImage(r.image, rv));
       add(st.name + "_range_colour.png");
       out.pictures.push_back(o.prefix + st.name + "_range_colour.png");
     }
@@ -193,7 +194,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       }
       const double maxZ = st.pose.position.z() + kCutAboveStation;
       const std::string name = "scan_" + st.name + ".png";
-      writePng(path(name), pointPicture(hits, nullptr, {}, &ranges, maxRange, sceneBounds, maxZ, {st},
+      io::writePng(path(name), pointPicture(hits, nullptr, {}, &ranges, maxRange, sceneBounds, maxZ, {st},
                                         "Point cloud of the scan at " + st.name + " (" + withCommas(r.hits) +
                                             " points; above " + formatted("%.2f", maxZ) + " m cut away)"));
       wrote(name);
@@ -233,7 +234,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
     double top = -INFINITY;
     for (const Station& s : stations) top = std::max(top, s.pose.position.z());
     const double maxZ = top + kCutAboveStation;
-    writePng(path("scans_all.png"),
+    io::writePng(path("scans_all.png"),
              pointPicture(merged, &stationOf, names, nullptr, 0.0, sceneBounds, maxZ, stations,
                           "Point clouds of " + std::to_string(stations.size()) + " scans combined (" +
                               withCommas(merged.size()) + " points; above " + formatted("%.2f", maxZ) + " m cut away)"));

@@ -30,7 +30,9 @@
 #include <voxnav/builders/floorplan.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/render/render.h>
 
 #include "navigation_job.h"
@@ -340,7 +342,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   steps["draw_plans"] = sw.seconds();
   sw = Stopwatch();
   FloorplanBuilder builder;
-  builder.setInputFile(out("plans/" + std::string(office::kConfigFile)));
+  builder.setInputFile(out("plans/" + std::string(office::kConfigFile)), io::tryReadTextFile);
+  builder.setImageReader(io::readGreyImage);
   if (o.downscale > 0) builder.setDownscale(o.downscale);
   VoxelModel model;
   builder.compute(model);
@@ -421,8 +424,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     append(tasks, pics.storeys("The office", {}, {}));
     append(tasks, pics.storeys("Navigable layer", c, onGround(markers)));
     const std::vector<Image> im = renderAll(tasks);
-    writePng(out("office_fig8.png"), compose({{&im[0], &im[1]}, {&im[2], &im[3]}}));
-    writePng(out("office_fig9.png"), compose({pointers(im, 4)}));
+    io::writePng(out("office_fig8.png"), compose({{&im[0], &im[1]}, {&im[2], &im[3]}}));
+    io::writePng(out("office_fig9.png"), compose({pointers(im, 4)}));
   }
   const float fieldMax = paper.one->maxDistance;
   {
@@ -438,7 +441,7 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     std::vector<RenderTask> tasks = pics.storeys("Distance to the main entrance", c1, onGround(entranceMarker));
     append(tasks, pics.storeys("Distance to the nearest exit", c2, onGround(markers)));
     const std::vector<Image> im = renderAll(tasks);
-    writePng(out("office_fig10.png"), compose({pointers(im, 0), pointers(im, 3)}));
+    io::writePng(out("office_fig10.png"), compose({pointers(im, 0), pointers(im, 3)}));
   }
   {
     const DenseGrid<std::uint32_t> labels = nearestExitLabels(*paper.outcome.field);
@@ -463,8 +466,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     std::vector<RenderTask> tasks = pics.plans("Nearest exit", cn, unlabelled);
     append(tasks, pics.storeys("Pedestrian routes", cd, [&](std::size_t st) { return pics.band(routes, st); }));
     const std::vector<Image> im = renderAll(tasks);
-    writePng(out("office_nearest_exit.png"), compose({pointers(im, 0)}));
-    writePng(out("office_routes.png"), compose({pointers(im, 3)}));
+    io::writePng(out("office_nearest_exit.png"), compose({pointers(im, 0)}));
+    io::writePng(out("office_routes.png"), compose({pointers(im, 3)}));
   }
   steps["render"] = sw.seconds();
   ctx.say("rendered the figures (" + formatted("%.1f", steps["render"].get<double>()) + " s)");

@@ -4,28 +4,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/routes_file.h>
 #include <voxnav/render/render.h>
 
 #include "cli.h"
 
 namespace voxnav::cli {
 namespace {
-
-void writeText(const std::string& path, const std::string& text) {
-  io::writeAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + path);
-  });
-}
 
 std::string num(double v, int digits = 4) {
   std::ostringstream s;
@@ -56,57 +48,31 @@ DenseGrid<std::uint32_t> floorLabels(const NavigableSpaceResult& nav) {
 
 }  // namespace
 
-void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field,
-                        const std::vector<RouteReliability>* reliability) {
-  nlohmann::json features = nlohmann::json::array();
+io::RoutesData routesData(const std::vector<Route>& routes, const DistanceFieldResult& field,
+                          const std::vector<RouteReliability>* reliability) {
+  io::RoutesData data;
   for (std::size_t k = 0; k < routes.size(); ++k) {
     const Route& r = routes[k];
     if (!r.reached) continue;
-    for (int smoothed = 0; smoothed < 2; ++smoothed) {
-      nlohmann::json coords = nlohmann::json::array();
-      for (const auto& p : smoothed ? r.smoothed : r.points) coords.push_back(point(p));
-      features.push_back({{"type", "Feature"},
-                          {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
-                          {"properties",
-                           {{"route", k},
-                            {"kind", smoothed ? "smoothed" : "descent"},
-                            {"exit", r.exit},
-                            {"exit_name", field.exits[static_cast<std::size_t>(r.exit)].name},
-                            {"length_m", smoothed ? r.smoothedLength : r.length},
-                            {"field_distance_m", r.fieldDistance},
-                            {"from", point(r.from)}}}});
-      if (reliability != nullptr && k < reliability->size()) {
-        features.back()["properties"]["border_unknown_voxels"] = (*reliability)[k].borderUnknown;
-        features.back()["properties"]["border_unknown_fraction"] = (*reliability)[k].fraction();
-      }
+    io::RouteRecord rec;
+    rec.index = k;
+    rec.exit = r.exit;
+    rec.exitName = field.exits[static_cast<std::size_t>(r.exit)].name;
+    rec.descent = r.points;
+    rec.smoothed = r.smoothed;
+    rec.descentLength = r.length;
+    rec.smoothedLength = r.smoothedLength;
+    rec.fieldDistance = r.fieldDistance;
+    rec.from = r.from;
+    if (reliability != nullptr && k < reliability->size()) {
+      rec.borderUnknown = io::RouteBorderUnknown{(*reliability)[k].borderUnknown, (*reliability)[k].fraction()};
     }
+    data.routes.push_back(std::move(rec));
   }
   for (std::size_t e = 0; e < field.exits.size(); ++e) {
-    features.push_back({{"type", "Feature"},
-                        {"geometry", {{"type", "Point"}, {"coordinates", point(standingPoint(field, field.exitVoxels[e]))}}},
-                        {"properties", {{"exit", e}, {"name", field.exits[e].name}, {"requested", point(field.exits[e].position)}}}});
+    data.exits.push_back({field.exits[e].name, standingPoint(field, field.exitVoxels[e]), field.exits[e].position});
   }
-  nlohmann::json doc = {{"type", "FeatureCollection"},
-                        {"name", "voxnav routes (metres, z up, local frame)"},
-                        {"features", features}};
-  writeText(path, doc.dump(1) + "\n");
-}
-
-void writeRoutesCsv(const std::string& path, const std::vector<Route>& routes) {
-  std::ostringstream s;
-  s << "route,kind,exit,point,x,y,z\n";
-  for (std::size_t k = 0; k < routes.size(); ++k) {
-    const Route& r = routes[k];
-    if (!r.reached) continue;
-    for (int smoothed = 0; smoothed < 2; ++smoothed) {
-      const auto& pts = smoothed ? r.smoothed : r.points;
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        s << k << ',' << (smoothed ? "smoothed" : "descent") << ',' << r.exit << ',' << i << ',' << num(pts[i].x()) << ','
-          << num(pts[i].y()) << ',' << num(pts[i].z()) << '\n';
-      }
-    }
-  }
-  writeText(path, s.str());
+  return data;
 }
 
 NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o, const std::string& outDir) {
@@ -167,8 +133,9 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   io::writeNrrd(out("distance.nrrd"), field.denseDistance(),
                 {{"voxnav_field", std::string("distance to the nearest exit (m), ") + distanceMetricName(o.metric)}});
   io::writeNrrd(out("nearest_exit.nrrd"), field.denseNearestExit(), {{"voxnav_labels", "0 none, k + 1 exit k"}});
-  writeRoutesGeoJson(out("routes.geojson"), res.routes, field, res.reliability.empty() ? nullptr : &res.reliability);
-  writeRoutesCsv(out("routes.csv"), res.routes);
+  const io::RoutesData routeFiles = routesData(res.routes, field, res.reliability.empty() ? nullptr : &res.reliability);
+  io::writeRoutesGeoJson(out("routes.geojson"), routeFiles);
+  io::writeRoutesCsv(out("routes.csv"), routeFiles);
   res.files = {o.prefix + "navigable.nrrd", o.prefix + "navigable_floor.pcd", o.prefix + "distance.nrrd",
                o.prefix + "nearest_exit.nrrd", o.prefix + "routes.geojson", o.prefix + "routes.csv"};
   seconds["write"] = sw.seconds();
@@ -221,7 +188,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
         v.frameUncut = true;
         v.title = std::string(p.title) + (std::isfinite(cuts[s]) ? " (cut at " + num(cuts[s], 2) + " m)" : "");
         const std::string name = o.prefix + p.name + (cuts.size() > 1 ? "_storey" + std::to_string(s) : "") + ".png";
-        writePng((fs::path(outDir) / name).string(), renderOblique(model, scheme, v, *p.colours, storeyOverlay(*p.overlay, s)));
+        io::writePng((fs::path(outDir) / name).string(), renderOblique(model, scheme, v, *p.colours, storeyOverlay(*p.overlay, s)));
         res.pictures.push_back(name);
       }
     }
@@ -230,7 +197,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
       plan.title = "Distance to the nearest exit, plan cut at " + num(cuts[s], 2) + " m";
       const std::string name = o.prefix + "distance_plan" + std::to_string(s) + ".png";
       // Colour the floor voxels under the cut: the plan shows what lies below it faintly.
-      writePng((fs::path(outDir) / name).string(),
+      io::writePng((fs::path(outDir) / name).string(),
                renderPlanCut(model, scheme, cuts[s], plan, distColours, storeyOverlay(routesOverlay, s)));
       res.pictures.push_back(name);
     }

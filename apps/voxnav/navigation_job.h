@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <voxnav/io/routes_file.h>
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>
@@ -47,10 +48,10 @@ struct NavigationOutcome {
 [[nodiscard]] NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o,
                                               const std::string& outDir);
 
-/// Routes as GeoJSON (3D LineStrings, descent and smoothed, plus the exits as Points) and CSV.
-/// With `reliability` (one per route), each route also carries border_unknown_voxels / _fraction.
-void writeRoutesGeoJson(const std::string& path, const std::vector<Route>& routes, const DistanceFieldResult& field,
-                        const std::vector<RouteReliability>* reliability = nullptr);
-void writeRoutesCsv(const std::string& path, const std::vector<Route>& routes);
+/// The reached routes and the exits as the plain data io writes as GeoJSON and CSV
+/// (io/routes_file.h). With `reliability` (one per route), each route also carries how much of it
+/// borders unknown space.
+[[nodiscard]] io::RoutesData routesData(const std::vector<Route>& routes, const DistanceFieldResult& field,
+                                        const std::vector<RouteReliability>* reliability = nullptr);
 
 }  // namespace voxnav::cli
