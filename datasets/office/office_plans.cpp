@@ -31,13 +31,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <functional>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+
+#include <voxnav/core/image.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 
 namespace voxnav::office {
 namespace {
@@ -276,18 +277,6 @@ std::string configText() {
   return s.str();
 }
 
-void writeFileAtomically(const std::filesystem::path& path, const std::function<void(const std::string&)>& write) {
-  const std::filesystem::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp" + path.extension().string());
-  try {
-    write(tmp.string());
-    std::filesystem::rename(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
-}
-
 }  // namespace
 
 OfficePlans drawOfficePlans() {
@@ -304,31 +293,23 @@ std::vector<std::string> writeOfficePlans(const std::string& dir) {
   const OfficePlans plans = drawOfficePlans();
   std::vector<std::string> written;
   for (const PlanImage& im : plans.images) {
-    writeFileAtomically(fs::path(dir) / im.file, [&](const std::string& tmp) {
-      const cv::Mat m(im.height, im.width, CV_8UC1, const_cast<std::uint8_t*>(im.pixels.data()));
-      if (!cv::imwrite(tmp, m, {cv::IMWRITE_PNG_COMPRESSION, 9})) throw std::runtime_error("cannot write " + tmp);
-    });
+    GreyImage g(im.width, im.height);
+    g.pixels = im.pixels;
+    io::writePng((fs::path(dir) / im.file).string(), g, 9);  // level 9: the committed files' bytes
     written.push_back(im.file);
   }
-  writeFileAtomically(fs::path(dir) / kConfigFile, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << plans.config;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  });
+  io::writeTextFile((fs::path(dir) / kConfigFile).string(), plans.config);
   written.emplace_back(kConfigFile);
   return written;
 }
 
 PlanImage readPlanImage(const std::string& path) {
-  const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw std::runtime_error("cannot read the image " + path);
+  GreyImage g = io::readGreyImage(path);
   PlanImage im;
   im.file = std::filesystem::path(path).filename().string();
-  im.width = m.cols;
-  im.height = m.rows;
-  im.pixels.resize(m.total());
-  for (int r = 0; r < m.rows; ++r) std::copy(m.ptr<std::uint8_t>(r), m.ptr<std::uint8_t>(r) + m.cols, im.pixels.begin() + static_cast<std::ptrdiff_t>(r) * m.cols);
+  im.width = g.width;
+  im.height = g.height;
+  im.pixels = std::move(g.pixels);
   return im;
 }
 

@@ -51,14 +51,14 @@ struct OfficePlans {
 /// Draws the images and writes the config text. Deterministic: the same bytes every call.
 [[nodiscard]] OfficePlans drawOfficePlans();
 
-/// Writes the images (8-bit grey PNG) and office.json into `dir` (created when missing), each
-/// through a temporary name renamed into place. Returns the file names written, config last.
+/// Writes the images (8-bit grey PNG, zlib level 9) and office.json into `dir` (created when
+/// missing), through io's atomic writers (io/image_file.h, io/text_file.h). Returns the file names written, config last.
 /// Throws std::runtime_error naming the file when one cannot be written.
 /// \param[in] dir the output directory.
 std::vector<std::string> writeOfficePlans(const std::string& dir);
 
-/// Reads an 8-bit grey PNG written by writeOfficePlans() (any image OpenCV reads, as grey).
-/// Throws std::runtime_error naming the file when it cannot be read.
+/// Reads an 8-bit grey PNG written by writeOfficePlans() (io::readGreyImage: any image, as grey).
+/// Throws InputError naming the file when it cannot be read.
 [[nodiscard]] PlanImage readPlanImage(const std::string& path);
 
 /// An axis-aligned rectangle in world metres (x east, y north), [x0, x1) x [y0, y1).

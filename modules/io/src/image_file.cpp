@@ -20,6 +20,7 @@
 #include <limits>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -52,12 +53,12 @@ cv::Mat decodeImage(const std::string& path) {
   return m;
 }
 
-/// The one image writer: `m` encoded by the extension of `path`, atomically.
-void encodeImage(const std::string& path, const cv::Mat& m, const char* who) {
+/// The one image writer: `m` encoded by the extension of `path` with OpenCV's `params`, atomically.
+void encodeImage(const std::string& path, const cv::Mat& m, const char* who, const std::vector<int>& params = {}) {
   writeAtomically(path, [&](const std::string& tmp) {
     bool ok = false;
     try {
-      ok = cv::imwrite(tmp, m);
+      ok = cv::imwrite(tmp, m, params);
     } catch (const cv::Exception& e) {
       throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + e.what());
     }
@@ -138,7 +139,15 @@ GreyImage readGreyImage(const std::string& path) {
   return out;
 }
 
-void writePng(const std::string& path, const Image& image) {
+static std::vector<int> pngParams(const std::string& path, int compression) {
+  if (compression < -1 || compression > 9) {
+    throw std::invalid_argument("writePng: compression must lie in -1..9, got " + std::to_string(compression) + " for '" + path + "'");
+  }
+  if (compression < 0) return {};
+  return {cv::IMWRITE_PNG_COMPRESSION, compression};
+}
+
+void writePng(const std::string& path, const Image& image, int compression) {
   if (image.empty() ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
     throw std::invalid_argument("writePng: empty or inconsistent image for '" + path + "'");
@@ -146,16 +155,16 @@ void writePng(const std::string& path, const Image& image) {
   const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bytes()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  encodeImage(path, bgr, "writePng");
+  encodeImage(path, bgr, "writePng", pngParams(path, compression));
 }
 
-void writePng(const std::string& path, const GreyImage& image) {
+void writePng(const std::string& path, const GreyImage& image, int compression) {
   if (image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
     throw std::invalid_argument("writePng: empty or inconsistent image for '" + path + "'");
   }
   const cv::Mat m(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
-  encodeImage(path, m, "writePng");
+  encodeImage(path, m, "writePng", pngParams(path, compression));
 }
 
 void writeRangePng16(const std::string& path, const RangeImage& image) {

@@ -38,11 +38,13 @@ namespace voxnav::io {
 [[nodiscard]] GreyImage readGreyImage(const std::string& path);
 
 /// Writes `image` as an 8-bit RGB PNG, atomically. Throws std::invalid_argument for an empty or
-/// inconsistent image, std::runtime_error naming `path` when it cannot be written (missing
-/// directory, no permission, disk full).
-void writePng(const std::string& path, const Image& image);
+/// inconsistent image or a compression outside -1..9, std::runtime_error naming `path` when it
+/// cannot be written (missing directory, no permission, disk full).
+/// \param[in] compression zlib level 0 (none, fastest) .. 9 (smallest); -1: OpenCV's default (1).
+///                        The pixels are the same whatever the level; only size and time differ.
+void writePng(const std::string& path, const Image& image, int compression = -1);
 /// Writes `image` as an 8-bit single-channel PNG, atomically; errors as for the RGB form.
-void writePng(const std::string& path, const GreyImage& image);
+void writePng(const std::string& path, const GreyImage& image, int compression = -1);
 
 /// Writes `image` as a 16-bit PNG of millimetres (see the file comment), atomically. Throws
 /// std::invalid_argument for an inconsistent or empty image, std::runtime_error naming `path`
