@@ -3,13 +3,14 @@
 #include <string>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 
 using namespace voxnav;
 
 namespace {
 VoxelModel apartment(BoxProgram* program = nullptr) {
   BoxScriptBuilder b;
-  b.setInputFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes");
+  b.setInputFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes", io::tryReadTextFile);
   VoxelModel m;
   b.compute(m);
   if (program) *program = b.program();

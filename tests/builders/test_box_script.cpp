@@ -5,6 +5,7 @@
 #include <string>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/core/errors.h>
 
 using namespace voxnav;
@@ -138,7 +139,7 @@ TEST(BoxScript, IncludeIsRelativeToTheIncludingFileAndCyclesAreRejected) {
   std::ofstream(dir / "main.boxes") << "grid(dims = (4, 4, 4), voxel = 1)\ninclude \"parts/slab.boxes\"\nuse slab(0)\n";
   std::ofstream(dir / "parts" / "slab.boxes") << "part slab(z)\n  add box((0, 0, z), (4, 4, z + 1))\nend\n";
   BoxScriptBuilder b;
-  b.setInputFile((dir / "main.boxes").string());
+  b.setInputFile((dir / "main.boxes").string(), io::tryReadTextFile);
   VoxelModel m;
   b.compute(m);
   EXPECT_EQ(m.count(kHard), 16u);
@@ -147,7 +148,7 @@ TEST(BoxScript, IncludeIsRelativeToTheIncludingFileAndCyclesAreRejected) {
   std::ofstream(dir / "a.boxes") << "grid(dims = (4, 4, 4), voxel = 1)\ninclude \"b.boxes\"\n";
   std::ofstream(dir / "b.boxes") << "\ninclude \"a.boxes\"\n";
   try {
-    (void)evaluateBoxScriptFile((dir / "a.boxes").string());
+    (void)evaluateBoxScriptFile((dir / "a.boxes").string(), io::tryReadTextFile);
     FAIL() << "expected an include cycle error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("include cycle"), std::string::npos) << e.what();
@@ -229,7 +230,7 @@ TEST(BoxScriptBuilder, ComputeWithoutAScriptNamesTheClass) {
 
 TEST(BoxScriptBuilder, MissingFileIsAnInputErrorNamingIt) {
   try {
-    (void)evaluateBoxScriptFile("/nonexistent/x.boxes");
+    (void)evaluateBoxScriptFile("/nonexistent/x.boxes", io::tryReadTextFile);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/x.boxes: cannot open box script");

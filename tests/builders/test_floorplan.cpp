@@ -10,6 +10,8 @@
 #include <voxnav/builders/floorplan.h>
 #include <voxnav/core/errors.h>
 #include <voxnav/core/memory.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/navigation/navigable_space.h>
 
 #include "../common/temp_dir.h"
@@ -69,10 +71,10 @@ struct ToyPlan {
   }
   /// Writes the images and the config into dir; returns the config's path.
   std::string write(const TempDir& dir, int downscale = 1) const {
-    writeGreyImage(dir.file("slab0.png"), slab0);
-    writeGreyImage(dir.file("slab1.png"), slab1);
-    writeGreyImage(dir.file("walls0.png"), walls0);
-    writeGreyImage(dir.file("walls1.png"), walls1);
+    io::writePng(dir.file("slab0.png"), slab0);
+    io::writePng(dir.file("slab1.png"), slab1);
+    io::writePng(dir.file("walls0.png"), walls0);
+    io::writePng(dir.file("walls1.png"), walls1);
     std::ofstream(dir.file("toy.json")) << json(downscale);
     return dir.file("toy.json");
   }
@@ -80,7 +82,8 @@ struct ToyPlan {
 
 VoxelModel buildToy(const TempDir& dir, const ToyPlan& plan = ToyPlan(), int downscale = 1) {
   FloorplanBuilder b;
-  b.setInputFile(plan.write(dir, downscale));
+  b.setInputFile(plan.write(dir, downscale), io::tryReadTextFile);
+  b.setImageReader(io::readGreyImage);
   VoxelModel m;
   b.compute(m);
   return m;
@@ -157,7 +160,8 @@ TEST(FloorplanBuilder, StairStepsTakeTheirHeightsFromTheGreyLevels) {
   }
   // 14 steps of 6 x 24 voxels.
   FloorplanBuilder b;
-  b.setInputFile(dir.file("toy.json"));
+  b.setInputFile(dir.file("toy.json"), io::tryReadTextFile);
+  b.setImageReader(io::readGreyImage);
   VoxelModel again;
   b.compute(again);
   EXPECT_EQ(b.report().stepColumns, 14u * 6u * 24u);
@@ -232,13 +236,13 @@ TEST(FloorplanBuilder, ASlabVoxelNeedsMoreThanHalfOfItsPixels) {
 
 TEST(FloorplanConfig, ThePapersTwentyPixelsPerFootReducedByThreeGive4point55CentimetreVoxels) {
   TempDir dir;
-  writeGreyImage(dir.file("s.png"), GreyImage(300, 150, 0));
+  io::writePng(dir.file("s.png"), GreyImage(300, 150, 0));
   std::ofstream(dir.file("p.json")) << R"({"scale": {"pixels_per_foot": 20}, "downscale": 3,
     "slabs": [{"image": "s.png", "elevation": 0, "thickness": 0.3}]})";
-  const FloorplanConfig c = readFloorplanConfig(dir.file("p.json"));
+  const FloorplanConfig c = readFloorplanConfig(dir.file("p.json"), io::tryReadTextFile);
   EXPECT_NEAR(c.pixelsPerMetre, 20 / 0.3048, 1e-9);
   EXPECT_NEAR(c.voxelSize(), 0.04572, 1e-12);  // 0.3048 / 20 * 3
-  const VoxelModel m = buildFloorplanModel(c);
+  const VoxelModel m = buildFloorplanModel(c, io::readGreyImage);
   EXPECT_EQ(m.dims(), Eigen::Vector3i(100, 50, 7));  // 0.30 m / 4.572 cm = 6.56 -> 7 voxels
   EXPECT_NEAR(m.geometry().origin.z(), -0.3, 1e-12);
 }
@@ -246,7 +250,7 @@ TEST(FloorplanConfig, ThePapersTwentyPixelsPerFootReducedByThreeGive4point55Cent
 TEST(FloorplanConfig, ResolvesPathsAndReadsEveryKey) {
   TempDir dir;
   const ToyPlan plan;
-  const FloorplanConfig c = readFloorplanConfig(plan.write(dir, 2));
+  const FloorplanConfig c = readFloorplanConfig(plan.write(dir, 2), io::tryReadTextFile);
   EXPECT_EQ(c.name, "toy");
   EXPECT_EQ(c.downscale, 2);
   ASSERT_EQ(c.slabs.size(), 2u);
@@ -264,7 +268,7 @@ std::string configError(const std::string& json) {
   TempDir dir;
   std::ofstream(dir.file("office.json")) << json;
   try {
-    (void)readFloorplanConfig(dir.file("office.json"));
+    (void)readFloorplanConfig(dir.file("office.json"), io::tryReadTextFile);
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), dir.file("office.json"));
     return e.message();
@@ -305,8 +309,8 @@ TEST(FloorplanBuilder, ImagesOfDifferentSizesAreRefusedNamingBothFiles) {
   TempDir dir;
   ToyPlan plan;
   const std::string config = plan.write(dir);
-  writeGreyImage(dir.file("walls1.png"), GreyImage(201, 120, 255));
-  const std::string m = messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config)); });
+  io::writePng(dir.file("walls1.png"), GreyImage(201, 120, 255));
+  const std::string m = messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config, io::tryReadTextFile), io::readGreyImage); });
   EXPECT_EQ(m, dir.file("walls1.png") + ": is 201 x 120 pixels but " + dir.file("slab0.png") +
                    " is 200 x 120 pixels; all images of a plan must have the same size");
 }
@@ -316,13 +320,13 @@ TEST(FloorplanBuilder, MissingAndUnreadableImagesAreInputErrorsNamingTheFile) {
   ToyPlan plan;
   const std::string config = plan.write(dir);
   std::filesystem::remove(dir.file("walls0.png"));
-  EXPECT_EQ(messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config)); }),
+  EXPECT_EQ(messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config, io::tryReadTextFile), io::readGreyImage); }),
             dir.file("walls0.png") + ": cannot open the image: no such file");
   std::ofstream(dir.file("walls0.png")) << "not a png";
-  EXPECT_EQ(messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config)); }),
+  EXPECT_EQ(messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config, io::tryReadTextFile), io::readGreyImage); }),
             dir.file("walls0.png") + ": cannot read the image (not an image format OpenCV reads, or damaged)");
-  EXPECT_THROW((void)buildFloorplanModel(readFloorplanConfig(config)), InputError);
-  EXPECT_EQ(messageOf([&] { (void)readFloorplanConfig(dir.file("nothing.json")); }),
+  EXPECT_THROW((void)buildFloorplanModel(readFloorplanConfig(config, io::tryReadTextFile), io::readGreyImage), InputError);
+  EXPECT_EQ(messageOf([&] { (void)readFloorplanConfig(dir.file("nothing.json"), io::tryReadTextFile); }),
             dir.file("nothing.json") + ": cannot open the floor plan config");
 }
 
@@ -332,7 +336,7 @@ TEST(FloorplanBuilder, AnUnmappedGreyLevelNamesTheLevelTheFileAndAPixel) {
   plan.slab1.at(5, 7) = 100;
   plan.slab1.at(6, 7) = 100;
   const std::string config = plan.write(dir);
-  EXPECT_EQ(messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config)); }),
+  EXPECT_EQ(messageOf([&] { (void)buildFloorplanModel(readFloorplanConfig(config, io::tryReadTextFile), io::readGreyImage); }),
             dir.file("slab1.png") + ": grey level 100 at pixel (column 5, row 7) is not mapped by slabs[1].steps in " + config +
                 " (2 pixels have it; mapped levels: none; 0 is the slab, 255 is nothing)");
 }
@@ -346,14 +350,15 @@ TEST(FloorplanBuilder, MisuseNamesTheClassAndTheBudgetIsCheckedFirst) {
   TempDir dir;
   const std::string config = ToyPlan().write(dir);
   setMemoryLimit(1 << 20);
-  EXPECT_THROW((void)buildFloorplanModel(readFloorplanConfig(config)), MemoryLimitError);
+  EXPECT_THROW((void)buildFloorplanModel(readFloorplanConfig(config, io::tryReadTextFile), io::readGreyImage), MemoryLimitError);
   setMemoryLimit(0);
 }
 
 TEST(FloorplanBuilder, DownscaleOverrideChangesTheVoxelSize) {
   TempDir dir;
   FloorplanBuilder b;
-  b.setInputFile(ToyPlan().write(dir));
+  b.setInputFile(ToyPlan().write(dir), io::tryReadTextFile);
+  b.setImageReader(io::readGreyImage);
   b.setDownscale(4);
   VoxelModel m;
   b.compute(m);

@@ -4,6 +4,8 @@
 #include <string>
 
 #include <voxnav/builders/wall_extraction.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 
 using namespace voxnav;
 
@@ -20,7 +22,7 @@ TEST(Mlstruct, ExtractedWallsMatchTheWallRectangles) {
   if (!std::filesystem::exists(kDir + "/fp.json")) {
     GTEST_SKIP() << "the MLStructFP plan is not here (" << kDir << "): /work/shared is not mounted";
   }
-  const MlstructPlan plan = readMlstructPlan(kDir + "/fp.json");
+  const MlstructPlan plan = readMlstructPlan(kDir + "/fp.json", io::tryReadTextFile);
   ASSERT_EQ(plan.walls.size(), 80u);
   ASSERT_EQ(plan.slabs.size(), 1u);
   EXPECT_DOUBLE_EQ(plan.pixelsPerMetre, 188.445);
@@ -32,7 +34,7 @@ TEST(Mlstruct, ExtractedWallsMatchTheWallRectangles) {
   o.minWallThickness = 0.12;
   o.minArea = 0.05;
   WallExtractionReport rep;
-  const GreyImage walls = extractWallsFromFile(plan.image, plan.pixelsPerMetre, o, &rep);
+  const GreyImage walls = extractWalls(io::readImage(plan.image), plan.pixelsPerMetre, o, &rep);
   EXPECT_EQ(walls.width, 3167);
   EXPECT_EQ(walls.height, 2238);
   const GreyImage truth = rasterizePolygons(plan.walls, walls.width, walls.height, rep.pixelsPerMetre);

@@ -10,6 +10,8 @@
 #include <string>
 
 #include <voxnav/builders/floorplan.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/text_file.h>
 
 #include "../common/temp_dir.h"
 #include "office_plans.h"
@@ -40,7 +42,8 @@ std::size_t differingPixels(const office::PlanImage& a, const office::PlanImage&
 const VoxelModel& officeModel() {
   static const VoxelModel model = [] {
     FloorplanBuilder b;
-    b.setInputFile(kDir + office::kConfigFile);
+    b.setInputFile(kDir + office::kConfigFile, io::tryReadTextFile);
+    b.setImageReader(io::readGreyImage);
     VoxelModel m;
     b.compute(m);
     return m;

@@ -11,17 +11,13 @@ namespace {
 
 /// A white drawing at 100 px/m (1 cm pixels).
 struct Drawing {
-  ColourImage im;
-  Drawing(int w, int h) {
-    im.width = w;
-    im.height = h;
-    im.rgb.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 255);
-  }
+  Image im;
+  Drawing(int w, int h) : im(w, h, Rgb{255, 255, 255}) {}
   /// Paints pixels [c0, c1) x [r0, r1) with colour c.
   Drawing& paint(int c0, int r0, int c1, int r1, Rgb c) {
     for (int r = r0; r < r1; ++r)
       for (int col = c0; col < c1; ++col)
-        for (int k = 0; k < 3; ++k) im.rgb[(static_cast<std::size_t>(r) * static_cast<std::size_t>(im.width) + col) * 3 + k] = c[k];
+        im.at(col, r) = c;
     return *this;
   }
   /// The outline (1 px lines) of the rectangle [c0, c1) x [r0, r1).

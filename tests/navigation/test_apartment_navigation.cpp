@@ -4,6 +4,7 @@
 #include <string>
 
 #include <voxnav/builders/box_script.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/navigation/routes.h>
 
 using namespace voxnav;
@@ -11,7 +12,7 @@ using namespace voxnav;
 namespace {
 std::shared_ptr<const VoxelModel> apartment() {
   static const auto m = std::make_shared<const VoxelModel>(
-      rasterizeBoxes(evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes")));
+      rasterizeBoxes(evaluateBoxScriptFile(std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes", io::tryReadTextFile)));
   return m;
 }
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <voxnav/io/image_file.h>
 #include <voxnav/render/render.h>
 
 #include "test_worlds.h"
@@ -77,14 +78,14 @@ TEST(RenderGallery, WritesPicturesOfTheTestHouse) {
 
   ObliqueView v;
   v.title = "Test house: voxel model (5 cm voxels)";
-  writePng(dir + "/oblique.png", renderOblique(house, ClassScheme::Model, v));
+  io::writePng(dir + "/oblique.png", renderOblique(house, ClassScheme::Model, v));
 
   VoxelColouring nav;
   nav.labels = &floor;
   nav.labelColours[1] = Rgb{90, 180, 70};
   nav.labelNames[1] = "navigable floor";
   v.title = "Navigable floor";
-  writePng(dir + "/oblique_labels.png", renderOblique(house, ClassScheme::Model, v, nav));
+  io::writePng(dir + "/oblique_labels.png", renderOblique(house, ClassScheme::Model, v, nav));
 
   VoxelColouring field;
   field.field = &dist;
@@ -96,17 +97,17 @@ TEST(RenderGallery, WritesPicturesOfTheTestHouse) {
   routes.markers.push_back(exit);
   routes.markerLabels.push_back("exit");
   v.title = "Distance to the exit, with routes";
-  writePng(dir + "/oblique_field.png", renderOblique(house, ClassScheme::Model, v, field, routes));
+  io::writePng(dir + "/oblique_field.png", renderOblique(house, ClassScheme::Model, v, field, routes));
 
   v.title = "Cut away above 2.0 m";
   v.maxZ = 2.0;
   const Image cut = renderOblique(house, ClassScheme::Model, v, nav);
-  writePng(dir + "/oblique_cut.png", cut);
-  writePng(dir + "/oblique_cut_zoom.png", crop(cut, 1000, 380, 300, 250, 3));
-  writePng(dir + "/oblique_cut_zoom2.png", crop(cut, 550, 820, 300, 250, 3));
+  io::writePng(dir + "/oblique_cut.png", cut);
+  io::writePng(dir + "/oblique_cut_zoom.png", crop(cut, 1000, 380, 300, 250, 3));
+  io::writePng(dir + "/oblique_cut_zoom2.png", crop(cut, 550, 820, 300, 250, 3));
   v.title = "Distance to the exit, cut away above 2.0 m";
   const Image cutField = renderOblique(house, ClassScheme::Model, v, field, routes);
-  writePng(dir + "/oblique_cut_field.png", cutField);
+  io::writePng(dir + "/oblique_cut_field.png", cutField);
   v.maxZ = INFINITY;
 
   ObliqueView other;
@@ -114,7 +115,7 @@ TEST(RenderGallery, WritesPicturesOfTheTestHouse) {
   other.elevationDeg = 30;
   other.width = 1200;
   other.title = "From the other side (azimuth 35, elevation 30)";
-  writePng(dir + "/oblique_other.png", renderOblique(house, ClassScheme::Model, other, nav));
+  io::writePng(dir + "/oblique_other.png", renderOblique(house, ClassScheme::Model, other, nav));
 
   // A carved version: the house as scanned from inside room A: hard surfaces seen, the room air
   // transparent, everything else unknown.
@@ -132,21 +133,21 @@ TEST(RenderGallery, WritesPicturesOfTheTestHouse) {
   ObliqueView cv;
   cv.title = "Carved model, cut at 2.0 m";
   cv.maxZ = 2.0;
-  writePng(dir + "/oblique_carved.png", renderOblique(carved, ClassScheme::Carved, cv));
+  io::writePng(dir + "/oblique_carved.png", renderOblique(carved, ClassScheme::Carved, cv));
   cv.showUnknown = false;
   cv.title = "Carved model, hard voxels only";
-  writePng(dir + "/oblique_carved_hard.png", renderOblique(carved, ClassScheme::Carved, cv));
+  io::writePng(dir + "/oblique_carved_hard.png", renderOblique(carved, ClassScheme::Carved, cv));
 
   PlanView p;
   p.title = "Plan cut at 1.0 m";
-  writePng(dir + "/plan_cut.png", renderPlanCut(house, ClassScheme::Model, 1.0, p, field, routes));
+  io::writePng(dir + "/plan_cut.png", renderPlanCut(house, ClassScheme::Model, 1.0, p, field, routes));
   p.title = "Plan cut at 3.6 m (upper storey)";
-  writePng(dir + "/plan_cut_upper.png", renderPlanCut(house, ClassScheme::Model, 3.6, p, nav));
+  io::writePng(dir + "/plan_cut_upper.png", renderPlanCut(house, ClassScheme::Model, 3.6, p, nav));
   p.title = "Height map";
-  writePng(dir + "/height_map.png", renderHeightMap(house, ClassScheme::Model, p));
+  io::writePng(dir + "/height_map.png", renderHeightMap(house, ClassScheme::Model, p));
   p.title = "Height map below 2.0 m";
   p.maxZ = 2.0;
-  writePng(dir + "/height_map_cut.png", renderHeightMap(house, ClassScheme::Model, p, nav));
+  io::writePng(dir + "/height_map_cut.png", renderHeightMap(house, ClassScheme::Model, p, nav));
 
   const VoxelModel apt = test::apartmentSizedBuilding();
   const auto aptFloor = floorLabels(apt, 36);
@@ -160,7 +161,7 @@ TEST(RenderGallery, WritesPicturesOfTheTestHouse) {
   const Image a = renderOblique(apt, ClassScheme::Model, av, aptNav);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("renderOblique 208x240x98 at %d px: %.3f s\n", a.width, s);
-  writePng(dir + "/apartment.png", a);
+  io::writePng(dir + "/apartment.png", a);
 }
 
 }  // namespace
