@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include <voxnav/io/image_file.h>
 #include <voxnav/render/render.h>
 
 #include "cli.h"
@@ -12,7 +13,7 @@ std::vector<std::string> writeCarvedPictures(const VoxelModel& carved, const std
                                              const std::string& prefix, double cutZ) {
   std::vector<std::string> written;
   for (const pipeline::NamedImage& p : pipeline::carvedPictures(carved, cutZ)) {
-    writePng((std::filesystem::path(outDir) / (prefix + p.name)).string(), p.image);
+    io::writePng((std::filesystem::path(outDir) / (prefix + p.name)).string(), p.image);
     written.push_back(prefix + p.name);
   }
   return written;

@@ -19,11 +19,12 @@
 #include <voxnav/core/voxel_surface.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_import.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/stations.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 #include <voxnav/pipeline/scan_pictures.h>
 #include <voxnav/render/range_image.h>
 #include <voxnav/simulation/mesh_scene.h>
@@ -100,8 +101,8 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       add(st.name + ".ply");
     }
     if (o.rangePng16) {
-      writeRangePng16(path(st.name + "_range.png"), r.image);
-      writeRangeTiff(path(st.name + "_range.tiff"), r.image);
+      io::writeRangePng16(path(st.name + "_range.png"), r.image);
+      io::writeRangeTiff(path(st.name + "_range.tiff"), r.image);
       add(st.name + "_range.png");
     }
     writeSeconds += ws.seconds();
@@ -110,13 +111,13 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
     // One colour scale for the range image and the point view: [0, the longest range rounded up].
     const double maxRange = pipeline::rangeScale(r.image);
     if (o.rangeColour) {
-      writePng(path(st.name + "_range_colour.png"), pipeline::rangePicture(r, maxRange));
+      io::writePng(path(st.name + "_range_colour.png"), pipeline::rangePicture(r, maxRange));
       add(st.name + "_range_colour.png");
       out.pictures.push_back(o.prefix + st.name + "_range_colour.png");
     }
     if (o.pointViews && k == 0) {
       const std::string name = "scan_" + st.name + ".png";
-      writePng(path(name), pipeline::scanPointView(r, maxRange, sceneBounds));
+      io::writePng(path(name), pipeline::scanPointView(r, maxRange, sceneBounds));
       wrote(name);
       out.pictures.push_back(o.prefix + name);
     }
@@ -143,7 +144,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   writeSeconds += ws.seconds();
   Stopwatch rs;
   if (o.pointViews && !stations.empty()) {
-    writePng(path("scans_all.png"), pipeline::mergedPointView(merged, stations, sceneBounds));
+    io::writePng(path("scans_all.png"), pipeline::mergedPointView(merged, stations, sceneBounds));
     wrote("scans_all.png");
     out.pictures.push_back(o.prefix + "scans_all.png");
   }

@@ -24,7 +24,10 @@
 #include <voxnav/builders/floorplan.h>
 #include <voxnav/core/format.h>
 #include <voxnav/core/memory.h>
+#include <voxnav/io/atomic_file.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/navigation/label_grids.h>
 #include <voxnav/pipeline/floor_census.h>
 #include <voxnav/pipeline/panels.h>
@@ -249,8 +252,8 @@ std::vector<std::string> writeFigures(const VoxelModel& model, const std::vector
     append(panels, pics.storeys("The office", {}, {}));
     append(panels, pics.storeys("Navigable layer", c, onGround(markers)));
     const std::vector<Image> im = pics.render(panels);
-    writePng(out("office_fig8.png"), composeRows({{&im[0], &im[1]}, {&im[2], &im[3]}}));
-    writePng(out("office_fig9.png"), composeRows({pointers(im, 4)}));
+    io::writePng(out("office_fig8.png"), composeRows({{&im[0], &im[1]}, {&im[2], &im[3]}}));
+    io::writePng(out("office_fig9.png"), composeRows({pointers(im, 4)}));
   }
   const float fieldMax = fieldMaxOf(variants);
   {
@@ -266,7 +269,7 @@ std::vector<std::string> writeFigures(const VoxelModel& model, const std::vector
     std::vector<Panel> panels = pics.storeys("Distance to the main entrance", c1, onGround(entranceMarker));
     append(panels, pics.storeys("Distance to the nearest exit", c2, onGround(markers)));
     const std::vector<Image> im = pics.render(panels);
-    writePng(out("office_fig10.png"), composeRows({pointers(im, 0), pointers(im, 3)}));
+    io::writePng(out("office_fig10.png"), composeRows({pointers(im, 0), pointers(im, 3)}));
   }
   {
     const DenseGrid<std::uint32_t> labels = nearestExitLabels(*paper.outcome.field);
@@ -291,8 +294,8 @@ std::vector<std::string> writeFigures(const VoxelModel& model, const std::vector
     std::vector<Panel> panels = pics.plans("Nearest exit", cn, unlabelled);
     append(panels, pics.storeys("Pedestrian routes", cd, [&](std::size_t st) { return pics.band(routes, st); }));
     const std::vector<Image> im = pics.render(panels);
-    writePng(out("office_nearest_exit.png"), composeRows({pointers(im, 0)}));
-    writePng(out("office_routes.png"), composeRows({pointers(im, 3)}));
+    io::writePng(out("office_nearest_exit.png"), composeRows({pointers(im, 0)}));
+    io::writePng(out("office_routes.png"), composeRows({pointers(im, 3)}));
   }
   return {"office_fig8.png", "office_fig9.png", "office_fig10.png", "office_nearest_exit.png", "office_routes.png"};
 }
@@ -451,7 +454,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   steps["draw_plans"] = sw.seconds();
   sw = Stopwatch();
   FloorplanBuilder builder;
-  builder.setInputFile(out("plans/" + std::string(office::kConfigFile)));
+  builder.setInputFile(out("plans/" + std::string(office::kConfigFile)), io::tryReadTextFile);
+  builder.setImageReader(io::readGreyImage);
   if (o.downscale > 0) builder.setDownscale(o.downscale);
   VoxelModel model;
   builder.compute(model);

@@ -4,6 +4,7 @@ voxnav_add_module(core
     src/errors.cpp
     src/format.cpp
     src/grid_geometry.cpp
+    src/image.cpp
     src/memory.cpp
     src/point_set.cpp
     src/progress.cpp
