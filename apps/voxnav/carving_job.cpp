@@ -81,9 +81,8 @@ TruthComparison compareWithTruth(const VoxelModel& carved, const VoxelModel& tru
   TruthComparison c;
   c.classes = evaluateCarving(carved, truth);
   auto navigate = [&keepAt](const VoxelModel& m, ClassScheme scheme) {
-    auto grid = std::shared_ptr<const VoxelModel>(&m, [](const VoxelModel*) {});  // borrowed for compute()
     NavigableSpace nav;
-    nav.setInputGrid(grid, scheme);
+    nav.setInputGrid(m, scheme);  // borrowed for compute()
     if (keepAt) nav.keepContaining(*keepAt);
     auto result = std::make_shared<NavigableSpaceResult>();
     nav.compute(*result);

@@ -117,9 +117,8 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   const GridGeometry& g = model.geometry();
 
   // 1. Navigable space.
-  auto grid = std::shared_ptr<const VoxelModel>(&model, [](const VoxelModel*) {});  // borrowed for the call
   NavigableSpace nav;
-  nav.setInputGrid(grid, scheme);
+  nav.setInputGrid(model, scheme);  // borrowed for the call
   nav.setActor(o.actor);
   nav.setMode(o.mode);
   nav.setConnectivity(o.connectivity);

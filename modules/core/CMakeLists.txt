@@ -3,6 +3,7 @@ voxnav_add_module(core
     src/column_runs.cpp
     src/errors.cpp
     src/grid_geometry.cpp
+    src/grid_operator.cpp
     src/memory.cpp
     src/point_set.cpp
     src/progress.cpp

@@ -306,3 +306,32 @@ TEST(ReferenceSamePartition, DetectsMergedSplitAndMovedComponents) {
   moved[3] = 2;
   EXPECT_FALSE(samePartition(a, moved));
 }
+
+TEST(ConnectedComponents, BadParameterNamesClassAndParameter) {
+  ConnectedComponents cc;
+  const Mask mask = emptyMask(4, 4, 4);
+  cc.setInputGrid(mask);  // borrowed
+  cc.setConnectivity(static_cast<Connectivity>(7));
+  Labels labels;
+  try {
+    cc.compute(labels);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ConnectedComponents: parameter 'connectivity' must be 6, 18 or 26, got 7");
+  }
+}
+
+TEST(ConnectedComponents, ComputeOverwritesItsOutput) {
+  auto m = std::make_shared<Mask>(emptyMask(4, 4, 4));
+  m->at(0, 0, 0) = 1;
+  m->at(2, 2, 2) = 1;
+  ConnectedComponents cc;
+  cc.setInputGrid(m);
+  Labels once, twice;
+  cc.compute(once);
+  cc.compute(twice);
+  cc.compute(twice);
+  ASSERT_EQ(once.size(), twice.size());
+  EXPECT_TRUE(std::equal(once.data(), once.data() + once.size(), twice.data()));
+  EXPECT_EQ(cc.sizes().size(), 2u);
+}

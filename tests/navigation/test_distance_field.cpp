@@ -293,3 +293,52 @@ TEST(DistanceField, SliceStreamingMatchesTheDenseField) {
   });
   EXPECT_EQ(slices, m.dims().z());
 }
+
+TEST(DistanceField, BadParameterNamesClassAndParameter) {
+  VoxelModel m(GridGeometry({20, 20, 6}, {0, 0, 0}, kS), kAir);
+  box(m, {0, 0, 0}, {20, 20, 1});
+  const auto space = airLayerSpace(m, 1);
+  DistanceField df;
+  df.setInputSpace(*space);  // borrowed
+  df.addExit({0.5, 0.5, 0.1}, "door");
+  df.setSnapTolerance(-0.5);
+  DistanceFieldResult r;
+  try {
+    df.compute(r);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "DistanceField: parameter 'snapTolerance' must be >= 0 m, got -0.5");
+  }
+  df.setSnapTolerance(1.0);
+  df.addExit({std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0});
+  try {
+    df.compute(r);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "DistanceField: parameter 'exits' exit 1 is not a finite point");
+  }
+}
+
+TEST(DistanceField, TheFreeFunctionGivesWhatTheOperatorGives) {
+  std::mt19937 rng(11);
+  const VoxelModel m = randomWorld(rng);
+  const auto space = airLayerSpace(m, 2);
+  const std::vector<ExitPoint> exits{{floorTop(m.geometry(), space->floor().front()), "a"},
+                                     {floorTop(m.geometry(), space->floor().back()), "b"}};
+  for (const DistanceMetric metric : {DistanceMetric::Chamfer345, DistanceMetric::Accurate}) {
+    DistanceField df;
+    df.setInputSpace(space);
+    for (const auto& e : exits) df.addExit(e.position, e.name);
+    df.setMetric(metric);
+    DistanceFieldResult byClass, byFunction;
+    df.compute(byClass);
+    df.compute(byClass);  // compute overwrites: twice gives what once gives
+    computeDistanceField(*space, exits, metric, 1.0, byFunction);
+    EXPECT_EQ(byClass.distance, byFunction.distance);
+    EXPECT_EQ(byClass.nearestExit, byFunction.nearestExit);
+    EXPECT_EQ(byClass.chamfer, byFunction.chamfer);
+    EXPECT_EQ(byClass.reachable, byFunction.reachable);
+  }
+  DistanceFieldResult r;
+  EXPECT_THROW(computeDistanceField(*space, {}, DistanceMetric::Chamfer345, 1.0, r), std::invalid_argument);
+}

@@ -679,3 +679,55 @@ TEST(ReferenceChamfer345, ObstaclesForceADetourAndEnclosedVoxelsStayUnreached) {
   EXPECT_EQ(d.at(4, 0, 0), reference::kChamferInf);
   EXPECT_EQ(d.at(1, 4, 0), 4 + 3 + 3 + 3);
 }
+
+TEST(NavigableSpace, BadParameterNamesClassAndParameter) {
+  World w(10, 10, 10);
+  w.slab(0);
+  auto message = [&](NavigableSpace& nav) {
+    NavigableSpaceResult r;
+    try {
+      nav.compute(r);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  NavigableSpace nav;
+  nav.setInputGrid(*w.model);  // borrowed
+  nav.keepAllAbove(-1.0);
+  EXPECT_EQ(message(nav), "NavigableSpace: parameter 'minArea' must be >= 0 m^2, got -1");
+  nav.keepContaining({0.1, 0.1, 0.1}, -0.5);
+  EXPECT_EQ(message(nav), "NavigableSpace: parameter 'seedTolerance' must be >= 0 m, got -0.5");
+  nav.keepLargest();
+  nav.setActor({0.0, 0.2, 0.25, 0.3, "flat"});
+  const std::string actor = message(nav);
+  EXPECT_EQ(actor.rfind("NavigableSpace: parameter 'actor' 'flat' is not usable at 0.05 m voxels: ", 0), 0u) << actor;
+  nav.setActor(Actor::pedestrian());
+  const PointSet points{Eigen::Vector3f(0.1f, 0.1f, 0.1f)};
+  nav.setInputCloud(points, -0.05);
+  EXPECT_EQ(message(nav), "NavigableSpace: parameter 'voxelSize' (of setInputCloud) must be > 0 m, got -0.05");
+}
+
+TEST(NavigableSpace, ComputeOverwritesItsOutputAndTakesACloud) {
+  World w(20, 20, 30);
+  w.slab(0);
+  NavigableSpace nav;
+  nav.setInputGrid(w.model);
+  NavigableSpaceResult once, twice;
+  nav.compute(once);
+  nav.compute(twice);
+  nav.compute(twice);
+  EXPECT_EQ(twice.floorVoxels, once.floorVoxels);
+  EXPECT_EQ(twice.layerVoxels, once.layerVoxels);
+  EXPECT_EQ(twice.components.size(), once.components.size());
+  EXPECT_EQ(twice.floor(), once.floor());
+  // The same slab as points (voxel centres), voxelized at compute() time.
+  PointSet points;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x) points.push_back(w.model->geometry().center({x, y, 0}).cast<float>());
+  nav.setInputCloud(points, kVoxel);
+  NavigableSpaceResult fromCloud;
+  nav.compute(fromCloud);
+  EXPECT_GT(fromCloud.floorVoxels, 0u);
+  EXPECT_LE(fromCloud.floorVoxels, 400u);
+}

@@ -129,3 +129,29 @@ TEST(RoutePlanner, AStartFarFromTheSpaceIsNotReached) {
   RoutePlanner none;
   EXPECT_THROW((void)none.route({0, 0, 0}), std::logic_error);
 }
+
+TEST(RoutePlanner, BadParameterNamesClassAndParameter) {
+  const auto f = field(DistanceMetric::Chamfer345, rooms());
+  RoutePlanner rp;
+  rp.setInputField(*f);  // borrowed
+  rp.setSnapTolerance(-1.0);
+  try {
+    (void)rp.route({2.0, 1.5, 0.3});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "RoutePlanner: parameter 'snapTolerance' must be >= 0 m, got -1");
+  }
+}
+
+TEST(RoutePlanner, TheFreeFunctionsGiveWhatTheOperatorGives) {
+  const auto f = field(DistanceMetric::Chamfer345, rooms());
+  RoutePlanner rp;
+  rp.setInputField(f);
+  EXPECT_EQ(rp.randomSources(5, 3), randomRouteSources(*f, 5, 3));
+  for (const Eigen::Vector3d& from : rp.randomSources(5, 3)) {
+    const Route a = rp.route(from), b = planRoute(*f, from, 1.0);
+    EXPECT_EQ(a.reached, b.reached);
+    EXPECT_EQ(a.voxels, b.voxels);
+    EXPECT_EQ(a.smoothed, b.smoothed);
+  }
+}

@@ -173,9 +173,16 @@ std::vector<std::size_t> labelRunComponents(const ColumnRuns& set, Connectivity 
       [&](std::size_t r) { return runFirst[r]; }, runLabel);
 }
 
+void ConnectedComponents::validate() const {
+  validateInput();
+  if (conn_ != Connectivity::Face6 && conn_ != Connectivity::Edge18 && conn_ != Connectivity::Vertex26) {
+    badParameter("connectivity", "must be 6, 18 or 26, got " + std::to_string(static_cast<int>(conn_)));
+  }
+}
+
 void ConnectedComponents::compute(DenseGrid<std::uint32_t>& labels) {
-  requireInput();
-  sizes_ = labelComponents(*inputGrid(), conn_, labels);
+  validate();
+  sizes_ = labelComponents(resolveInput(), conn_, labels);
 }
 
 }  // namespace voxnav

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <queue>
 #include <set>
@@ -123,31 +124,19 @@ const MoveSet& MoveSet::of(DistanceMetric metric) {
   return metric == DistanceMetric::Chamfer345 ? chamfer : accurate;
 }
 
-void DistanceField::compute(DistanceFieldResult& result) {
-  if (!space_) throw std::logic_error("DistanceField: no input space; call setInputSpace() first");
-  if (exits_.empty()) throw std::logic_error("DistanceField: no exits; call addExit() first");
-  if (exits_.size() >= kNoExit) throw std::invalid_argument("DistanceField: too many exits");
-  if (!(tolerance_ >= 0.0)) throw std::invalid_argument("DistanceField: snap tolerance must be >= 0");
-  const auto start = std::chrono::steady_clock::now();
-  const NavigableSpaceResult& nav = *space_;
-  const ColumnRuns& space = nav.space;
+namespace {
+
+/// Snaps every exit to the nearest navigable floor voxel (centre distance) within `tolerance` (m):
+/// their compact indices, and their voxels into `exitVoxels`. Throws std::invalid_argument naming
+/// the exit when it is farther than the tolerance. O(exits * navigable voxels).
+std::vector<std::uint32_t> snapExits(const NavigableSpaceResult& nav, const std::vector<Coord>& coord,
+                                     const std::vector<ExitPoint>& exits, double tolerance, const std::string& who,
+                                     std::vector<Eigen::Vector3i>& exitVoxels) {
   const GridGeometry& g = nav.geometry;
-  if (g.dims.maxCoeff() > 65535) throw std::invalid_argument("DistanceField: grids above 65535 voxels per axis are not supported");
-
-  DistanceFieldResult r;
-  r.geometry = g;
-  r.metric = metric_;
-  r.space = space;
-  r.kind = nav.kind;
-  r.exits = exits_;
-  const std::size_t n = space.voxelCount();
-  const std::vector<Coord> coord = coordinates(space);
-
-  // Snap every exit to the nearest navigable floor voxel (centre distance), within the tolerance.
+  const std::size_t n = coord.size();
   std::vector<std::uint32_t> exitIndex;
-  for (std::size_t e = 0; e < exits_.size(); ++e) {
-    const Eigen::Vector3d& p = exits_[e].position;
-    if (!p.allFinite()) throw std::invalid_argument("DistanceField: exit " + std::to_string(e) + " is not a finite point");
+  for (std::size_t e = 0; e < exits.size(); ++e) {
+    const Eigen::Vector3d& p = exits[e].position;
     double best = std::numeric_limits<double>::infinity();
     std::uint32_t bestI = ColumnRuns::npos;
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -158,11 +147,11 @@ void DistanceField::compute(DistanceFieldResult& result) {
         bestI = i;
       }
     }
-    if (bestI == ColumnRuns::npos || best > tolerance_) {
+    if (bestI == ColumnRuns::npos || best > tolerance) {
       char buf[256];
       std::snprintf(buf, sizeof buf,
-                    "DistanceField: exit %zu%s at (%.3f, %.3f, %.3f) is not within %.2f m of the navigable floor%s", e,
-                    exits_[e].name.empty() ? "" : (" '" + exits_[e].name + "'").c_str(), p.x(), p.y(), p.z(), tolerance_,
+                    "%s: exit %zu%s at (%.3f, %.3f, %.3f) is not within %.2f m of the navigable floor%s", who.c_str(), e,
+                    exits[e].name.empty() ? "" : (" '" + exits[e].name + "'").c_str(), p.x(), p.y(), p.z(), tolerance,
                     bestI == ColumnRuns::npos ? " (there is no navigable floor)" : "");
       std::string msg = buf;
       if (bestI != ColumnRuns::npos) {
@@ -172,112 +161,143 @@ void DistanceField::compute(DistanceFieldResult& result) {
       throw std::invalid_argument(msg);
     }
     exitIndex.push_back(bestI);
-    r.exitVoxels.emplace_back(coord[bestI].x, coord[bestI].y, coord[bestI].z);
+    exitVoxels.emplace_back(coord[bestI].x, coord[bestI].y, coord[bestI].z);
   }
+  return exitIndex;
+}
 
-  r.distance.assign(n, std::numeric_limits<float>::infinity());
-  r.nearestExit.assign(n, kNoExit);
-  const MoveSet& moves = MoveSet::of(metric_);
-
-  if (metric_ == DistanceMetric::Chamfer345) {
-    constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
-    std::vector<std::uint32_t>& dist = r.chamfer;
-    dist.assign(n, kInf);
-    std::vector<std::uint16_t>& label = r.nearestExit;
-    const int nx = g.dims.x(), ny = g.dims.y();
-    const std::vector<ColumnRuns::Run>& runs = space.runs();
-    // Dial's buckets: keys in the queue lie within [current, current + 5]. Entries carry their
-    // voxel's coordinates, which saves a random access per pop.
-    struct Entry {
-      std::uint32_t i;
-      Coord c;
-    };
-    std::vector<Entry> bucket[6];
-    for (std::size_t e = 0; e < exitIndex.size(); ++e) {
-      const std::uint32_t i = exitIndex[e];
-      if (dist[i] == 0 && label[i] <= e) continue;  // two exits on one voxel: the lower index
-      dist[i] = 0;
-      label[i] = static_cast<std::uint16_t>(e);
-      bucket[0].push_back({i, coord[i]});
-    }
-    std::size_t pending = bucket[0].size();
-    for (std::uint32_t key = 0; pending > 0; ++key) {
-      std::vector<Entry>& b = bucket[key % 6];
-      for (std::size_t k = 0; k < b.size(); ++k) {
-        const std::uint32_t i = b[k].i;
-        --pending;
-        if (dist[i] != key) continue;  // stale entry
-        const Coord c = b[k].c;
-        const std::uint16_t li = label[i];
-        // The 26 neighbours, column by column: 9 column lookups instead of 26 finds.
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int y = c.y + dy;
-          if (y < 0 || y >= ny) continue;
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = c.x + dx;
-            if (x < 0 || x >= nx) continue;
-            const std::uint32_t horizontal = static_cast<std::uint32_t>((dx != 0) + (dy != 0));
-            const int zlo = c.z - 1, zhi = c.z + 1;
-            for (std::uint32_t q = space.columnBegin(x, y), qe = space.columnEnd(x, y); q < qe; ++q) {
-              const ColumnRuns::Run& run = runs[q];
-              if (run.z1 <= zlo) continue;
-              if (run.z0 > zhi) break;
-              for (int z = std::max(zlo, run.z0), zEnd = std::min(zhi, run.z1 - 1); z <= zEnd; ++z) {
-                const std::uint32_t steps = horizontal + (z != c.z ? 1u : 0u);
-                if (steps == 0) continue;  // the voxel itself
-                const std::uint32_t j = run.first + static_cast<std::uint32_t>(z - run.z0);
-                const std::uint32_t nd = key + 2 + steps;  // 3 face, 4 edge, 5 corner
-                if (nd < dist[j] || (nd == dist[j] && li < label[j])) {
-                  dist[j] = nd;
-                  label[j] = li;
-                  bucket[nd % 6].push_back({j, Coord{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
-                                                     static_cast<std::uint16_t>(z)}});
-                  ++pending;
-                }
+/// Chamfer345 by Dial's algorithm: the exact integer distances into r.chamfer (units of
+/// voxelSize / 3), metres into r.distance, the nearest exit into r.nearestExit (both sized n).
+void chamferDistances(const ColumnRuns& space, const GridGeometry& g, const std::vector<Coord>& coord,
+                      const std::vector<std::uint32_t>& exitIndex, DistanceFieldResult& r) {
+  const std::size_t n = coord.size();
+  constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t>& dist = r.chamfer;
+  dist.assign(n, kInf);
+  std::vector<std::uint16_t>& label = r.nearestExit;
+  const int nx = g.dims.x(), ny = g.dims.y();
+  const std::vector<ColumnRuns::Run>& runs = space.runs();
+  // Dial's buckets: keys in the queue lie within [current, current + 5]. Entries carry their
+  // voxel's coordinates, which saves a random access per pop.
+  struct Entry {
+    std::uint32_t i;
+    Coord c;
+  };
+  std::vector<Entry> bucket[6];
+  for (std::size_t e = 0; e < exitIndex.size(); ++e) {
+    const std::uint32_t i = exitIndex[e];
+    if (dist[i] == 0 && label[i] <= e) continue;  // two exits on one voxel: the lower index
+    dist[i] = 0;
+    label[i] = static_cast<std::uint16_t>(e);
+    bucket[0].push_back({i, coord[i]});
+  }
+  std::size_t pending = bucket[0].size();
+  for (std::uint32_t key = 0; pending > 0; ++key) {
+    std::vector<Entry>& b = bucket[key % 6];
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      const std::uint32_t i = b[k].i;
+      --pending;
+      if (dist[i] != key) continue;  // stale entry
+      const Coord c = b[k].c;
+      const std::uint16_t li = label[i];
+      // The 26 neighbours, column by column: 9 column lookups instead of 26 finds.
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = c.y + dy;
+        if (y < 0 || y >= ny) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = c.x + dx;
+          if (x < 0 || x >= nx) continue;
+          const std::uint32_t horizontal = static_cast<std::uint32_t>((dx != 0) + (dy != 0));
+          const int zlo = c.z - 1, zhi = c.z + 1;
+          for (std::uint32_t q = space.columnBegin(x, y), qe = space.columnEnd(x, y); q < qe; ++q) {
+            const ColumnRuns::Run& run = runs[q];
+            if (run.z1 <= zlo) continue;
+            if (run.z0 > zhi) break;
+            for (int z = std::max(zlo, run.z0), zEnd = std::min(zhi, run.z1 - 1); z <= zEnd; ++z) {
+              const std::uint32_t steps = horizontal + (z != c.z ? 1u : 0u);
+              if (steps == 0) continue;  // the voxel itself
+              const std::uint32_t j = run.first + static_cast<std::uint32_t>(z - run.z0);
+              const std::uint32_t nd = key + 2 + steps;  // 3 face, 4 edge, 5 corner
+              if (nd < dist[j] || (nd == dist[j] && li < label[j])) {
+                dist[j] = nd;
+                label[j] = li;
+                bucket[nd % 6].push_back({j, Coord{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                                                   static_cast<std::uint16_t>(z)}});
+                ++pending;
               }
             }
           }
         }
       }
-      b.clear();
     }
-    const float unit = static_cast<float>(g.voxelSize / 3.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (dist[i] != kInf) r.distance[i] = static_cast<float>(dist[i]) * unit;
-    }
-  } else {
-    using Entry = std::pair<std::pair<double, std::uint16_t>, std::uint32_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-    std::vector<std::uint16_t>& label = r.nearestExit;
-    for (std::size_t e = 0; e < exitIndex.size(); ++e) {
-      const std::uint32_t i = exitIndex[e];
-      if (dist[i] == 0.0 && label[i] <= e) continue;
-      dist[i] = 0.0;
-      label[i] = static_cast<std::uint16_t>(e);
-      heap.push({{0.0, static_cast<std::uint16_t>(e)}, i});
-    }
-    while (!heap.empty()) {
-      const auto [key, i] = heap.top();
-      heap.pop();
-      if (key.first != dist[i] || key.second != label[i]) continue;
-      const Coord c = coord[i];
-      for (const auto& m : moves.moves) {
-        const std::uint32_t j = space.find(c.x + m.d.x(), c.y + m.d.y(), c.z + m.d.z());
-        if (j == ColumnRuns::npos) continue;
-        const double nd = key.first + m.weight;
-        if (nd < dist[j] || (nd == dist[j] && key.second < label[j])) {
-          if (!moveAllowed(space, c, m)) continue;
-          dist[j] = nd;
-          label[j] = key.second;
-          heap.push({{nd, key.second}, j});
-        }
+    b.clear();
+  }
+  const float unit = static_cast<float>(g.voxelSize / 3.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (dist[i] != kInf) r.distance[i] = static_cast<float>(dist[i]) * unit;
+  }
+}
+
+/// The accurate metric by Dijkstra with a binary heap: metres into r.distance, the nearest exit
+/// into r.nearestExit (both sized n).
+void accurateDistances(const ColumnRuns& space, const GridGeometry& g, const std::vector<Coord>& coord,
+                       const std::vector<std::uint32_t>& exitIndex, DistanceFieldResult& r) {
+  const std::size_t n = coord.size();
+  const MoveSet& moves = MoveSet::of(DistanceMetric::Accurate);
+  using Entry = std::pair<std::pair<double, std::uint16_t>, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<std::uint16_t>& label = r.nearestExit;
+  for (std::size_t e = 0; e < exitIndex.size(); ++e) {
+    const std::uint32_t i = exitIndex[e];
+    if (dist[i] == 0.0 && label[i] <= e) continue;
+    dist[i] = 0.0;
+    label[i] = static_cast<std::uint16_t>(e);
+    heap.push({{0.0, static_cast<std::uint16_t>(e)}, i});
+  }
+  while (!heap.empty()) {
+    const auto [key, i] = heap.top();
+    heap.pop();
+    if (key.first != dist[i] || key.second != label[i]) continue;
+    const Coord c = coord[i];
+    for (const auto& m : moves.moves) {
+      const std::uint32_t j = space.find(c.x + m.d.x(), c.y + m.d.y(), c.z + m.d.z());
+      if (j == ColumnRuns::npos) continue;
+      const double nd = key.first + m.weight;
+      if (nd < dist[j] || (nd == dist[j] && key.second < label[j])) {
+        if (!moveAllowed(space, c, m)) continue;
+        dist[j] = nd;
+        label[j] = key.second;
+        heap.push({{nd, key.second}, j});
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (std::isfinite(dist[i])) r.distance[i] = static_cast<float>(dist[i] * g.voxelSize);
-    }
   }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::isfinite(dist[i])) r.distance[i] = static_cast<float>(dist[i] * g.voxelSize);
+  }
+}
+
+/// The algorithm (see the file comment). Arguments checked by the callers; messages start with `who`.
+void distanceField(const NavigableSpaceResult& nav, const std::vector<ExitPoint>& exits, DistanceMetric metric,
+                   double tolerance, const std::string& who, DistanceFieldResult& result) {
+  const auto start = std::chrono::steady_clock::now();
+  const ColumnRuns& space = nav.space;
+  const GridGeometry& g = nav.geometry;
+
+  DistanceFieldResult r;
+  r.geometry = g;
+  r.metric = metric;
+  r.space = space;
+  r.kind = nav.kind;
+  r.exits = exits;
+  const std::size_t n = space.voxelCount();
+  const std::vector<Coord> coord = coordinates(space);
+  const std::vector<std::uint32_t> exitIndex = snapExits(nav, coord, exits, tolerance, who, r.exitVoxels);
+
+  r.distance.assign(n, std::numeric_limits<float>::infinity());
+  r.nearestExit.assign(n, kNoExit);
+  if (metric == DistanceMetric::Chamfer345) chamferDistances(space, g, coord, exitIndex, r);
+  else accurateDistances(space, g, coord, exitIndex, r);
   for (std::size_t i = 0; i < n; ++i) {
     if (std::isfinite(r.distance[i])) {
       ++r.reachable;
@@ -288,6 +308,52 @@ void DistanceField::compute(DistanceFieldResult& result) {
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result = std::move(r);
+}
+
+/// The checks both entry points make; messages start with `who`.
+void checkArguments(const std::vector<ExitPoint>& exits, DistanceMetric metric, double tolerance, const GridGeometry& g,
+                    const std::string& who) {
+  auto bad = [&who](const std::string& name, const std::string& why) {
+    throw std::invalid_argument(who + ": parameter '" + name + "' " + why);
+  };
+  if (exits.size() >= kNoExit) {
+    bad("exits", "holds " + std::to_string(exits.size()) + " exits, at most " + std::to_string(kNoExit - 1) + " are supported");
+  }
+  for (std::size_t e = 0; e < exits.size(); ++e) {
+    if (!exits[e].position.allFinite()) bad("exits", "exit " + std::to_string(e) + " is not a finite point");
+  }
+  if (!(tolerance >= 0.0)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", tolerance);
+    bad("snapTolerance", std::string("must be >= 0 m, got ") + buf);
+  }
+  if (metric != DistanceMetric::Chamfer345 && metric != DistanceMetric::Accurate) {
+    bad("metric", "is not Chamfer345 or Accurate");
+  }
+  if (g.dims.maxCoeff() > 65535) {
+    throw std::invalid_argument(who + ": grids above 65535 voxels per axis are not supported, got " + g.describe());
+  }
+}
+
+}  // namespace
+
+void computeDistanceField(const NavigableSpaceResult& space, const std::vector<ExitPoint>& exits, DistanceMetric metric,
+                          double snapTolerance, DistanceFieldResult& result) {
+  const std::string who = "computeDistanceField";
+  if (exits.empty()) throw std::invalid_argument(who + ": no exits");
+  checkArguments(exits, metric, snapTolerance, space.geometry, who);
+  distanceField(space, exits, metric, snapTolerance, who, result);
+}
+
+void DistanceField::validate() const {
+  if (!space_) fail("no input space; call setInputSpace() first");
+  if (exits_.empty()) fail("no exits; call addExit() first");
+  checkArguments(exits_, metric_, tolerance_, space_->geometry, className());
+}
+
+void DistanceField::compute(DistanceFieldResult& result) {
+  validate();
+  distanceField(*space_, exits_, metric_, tolerance_, className(), result);
 }
 
 DenseGrid<float> DistanceFieldResult::denseDistance() const {

@@ -136,19 +136,33 @@ std::vector<Eigen::Vector3i> findFloorCandidates(const VoxelModel& model, ClassS
   return c;
 }
 
-void NavigableSpace::compute(NavigableSpaceResult& result) {
-  requireInput();
-  const auto start = std::chrono::steady_clock::now();
-  const VoxelModel& model = *inputGrid();
-  const GridGeometry& g = model.geometry();
-  ActorKernel kernel;
-  try {
-    kernel = ActorKernel::of(actor_, g.voxelSize);
-  } catch (const std::invalid_argument& e) {
-    badParameter(e.what());
+void NavigableSpace::validate() const {
+  validateInput();
+  if (mode_ != Mode::Actor && mode_ != Mode::AirLayer) badParameter("mode", "is not Actor or AirLayer");
+  if (conn_ != Connectivity::Face6 && conn_ != Connectivity::Edge18 && conn_ != Connectivity::Vertex26) {
+    badParameter("connectivity", "must be 6, 18 or 26, got " + std::to_string(static_cast<int>(conn_)));
   }
-  if (keep_ == Keep::ContainingSeed && (!seed_.allFinite() || !(seedTolerance_ >= 0.0))) badParameter("invalid seed point or tolerance");
-  if (keep_ == Keep::AllAboveSize && !(minArea_ >= 0.0)) badParameter("minimum area must be >= 0");
+  try {
+    (void)ActorKernel::of(actor_, inputVoxelSize());
+  } catch (const std::invalid_argument& e) {
+    badParameter("actor", "'" + actor_.name + "' is not usable at " + number(inputVoxelSize()) + " m voxels: " + e.what());
+  }
+  if (keep_ == Keep::ContainingSeed) {
+    if (!seed_.allFinite()) {
+      badParameter("seed", "must be a finite point, got (" + number(seed_.x()) + ", " + number(seed_.y()) + ", " +
+                               number(seed_.z()) + ")");
+    }
+    if (!(seedTolerance_ >= 0.0)) badParameter("seedTolerance", "must be >= 0 m, got " + number(seedTolerance_));
+  }
+  if (keep_ == Keep::AllAboveSize && !(minArea_ >= 0.0)) badParameter("minArea", "must be >= 0 m^2, got " + number(minArea_));
+}
+
+void NavigableSpace::compute(NavigableSpaceResult& result) {
+  validate();
+  const auto start = std::chrono::steady_clock::now();
+  const VoxelModel& model = resolveInput();
+  const GridGeometry& g = model.geometry();
+  const ActorKernel kernel = ActorKernel::of(actor_, g.voxelSize);
   const Classes cls{classScheme(), classScheme() == ClassScheme::Carved};
   const int nz = g.dims.z();
 

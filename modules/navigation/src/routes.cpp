@@ -12,8 +12,9 @@
 
 namespace voxnav {
 
-void RoutePlanner::requireField() const {
-  if (!field_) throw std::logic_error("RoutePlanner: no distance field; call setInputField() first");
+void RoutePlanner::validate() const {
+  if (!field_) fail("no distance field; call setInputField() first");
+  if (!(tolerance_ >= 0.0) || !std::isfinite(tolerance_)) badParameter("snapTolerance", "must be >= 0 m, got " + number(tolerance_));
 }
 
 Eigen::Vector3d standingPoint(const DistanceFieldResult& field, const Eigen::Vector3i& v) {
@@ -52,15 +53,16 @@ double polylineLength(const std::vector<Eigen::Vector3d>& p) {
 
 }  // namespace
 
-Route RoutePlanner::route(const Eigen::Vector3d& from) const {
-  requireField();
-  const DistanceFieldResult& f = *field_;
+Route planRoute(const DistanceFieldResult& f, const Eigen::Vector3d& from, double tolerance) {
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {
+    throw std::invalid_argument("planRoute: the snap tolerance must be >= 0 m, got " + std::to_string(tolerance));
+  }
   const GridGeometry& g = f.geometry;
   Route r;
   r.from = from;
   // Start: the reachable space voxel nearest to `from` (floor voxels first when equally near).
   const Eigen::Vector3i c = g.voxelOf(from);
-  const int reach = static_cast<int>(std::ceil(tolerance_ / g.voxelSize)) + 1;
+  const int reach = static_cast<int>(std::ceil(tolerance / g.voxelSize)) + 1;
   double best = std::numeric_limits<double>::infinity();
   std::uint32_t start = ColumnRuns::npos;
   for (int y = c.y() - reach; y <= c.y() + reach; ++y) {
@@ -81,7 +83,7 @@ Route RoutePlanner::route(const Eigen::Vector3d& from) const {
       }
     }
   }
-  if (start == ColumnRuns::npos || best > tolerance_ + 0.5 * std::sqrt(3.0) * g.voxelSize) return r;
+  if (start == ColumnRuns::npos || best > tolerance + 0.5 * std::sqrt(3.0) * g.voxelSize) return r;
 
   const MoveSet& moves = MoveSet::of(f.metric);
   const bool exact = !f.chamfer.empty();
@@ -109,7 +111,7 @@ Route RoutePlanner::route(const Eigen::Vector3d& from) const {
       }
     }
     if (next == ColumnRuns::npos) {
-      throw std::logic_error("RoutePlanner: internal: no descending neighbour at a voxel of distance " +
+      throw std::logic_error("planRoute: internal: no descending neighbour at a voxel of distance " +
                              std::to_string(f.distance[i]));
     }
     i = next;
@@ -138,16 +140,20 @@ Route RoutePlanner::route(const Eigen::Vector3d& from) const {
   return r;
 }
 
+Route RoutePlanner::route(const Eigen::Vector3d& from) const {
+  validate();
+  return planRoute(*field_, from, tolerance_);
+}
+
 std::vector<Route> RoutePlanner::routes(const std::vector<Eigen::Vector3d>& from) const {
+  validate();
   std::vector<Route> out;
   out.reserve(from.size());
-  for (const auto& p : from) out.push_back(route(p));
+  for (const auto& p : from) out.push_back(planRoute(*field_, p, tolerance_));
   return out;
 }
 
-std::vector<Eigen::Vector3d> RoutePlanner::randomSources(std::size_t count, std::uint64_t seed) const {
-  requireField();
-  const DistanceFieldResult& f = *field_;
+std::vector<Eigen::Vector3d> randomRouteSources(const DistanceFieldResult& f, std::size_t count, std::uint64_t seed) {
   std::vector<std::uint32_t> floors;
   for (std::uint32_t i = 0; i < f.distance.size(); ++i) {
     if (f.kind[i] == static_cast<std::uint8_t>(NavLabel::Floor) && std::isfinite(f.distance[i])) floors.push_back(i);
@@ -160,6 +166,11 @@ std::vector<Eigen::Vector3d> RoutePlanner::randomSources(std::size_t count, std:
     out.push_back(standingPoint(f, f.space.voxel(i)));
   }
   return out;
+}
+
+std::vector<Eigen::Vector3d> RoutePlanner::randomSources(std::size_t count, std::uint64_t seed) const {
+  validate();
+  return randomRouteSources(*field_, count, seed);
 }
 
 RouteReliability routeReliability(const Route& route, const VoxelModel& carved) {

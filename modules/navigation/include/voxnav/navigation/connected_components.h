@@ -36,11 +36,17 @@ std::vector<std::size_t> labelComponents(const DenseGrid<std::uint8_t>& mask, Co
 /// Cost: O(runs) time and memory, independent of the grid's volume.
 std::vector<std::size_t> labelRunComponents(const ColumnRuns& set, Connectivity conn, std::vector<std::uint32_t>& runLabel);
 
-/// The operator form (style.md): a mask grid in (voxels != 0), labels out.
+/// The operator form (core/operator.h): a mask grid in (voxels != 0), labels out.
 class ConnectedComponents : public GridOperator {
  public:
+  using Ptr = std::shared_ptr<ConnectedComponents>;
+  using ConstPtr = std::shared_ptr<const ConnectedComponents>;
+
   void setConnectivity(Connectivity c) { conn_ = c; }
-  /// \param[out] labels the labels; sizes() has the component sizes afterwards.
+  /// Checks the input and the parameter 'connectivity' (6, 18 or 26); compute() calls it.
+  void validate() const;
+  /// Validates, then labels (labelComponents()).
+  /// \param[out] labels the labels (overwritten); sizes() has the component sizes afterwards.
   void compute(DenseGrid<std::uint32_t>& labels);
   [[nodiscard]] const std::vector<std::size_t>& sizes() const { return sizes_; }
   [[nodiscard]] const char* className() const override { return "ConnectedComponents"; }

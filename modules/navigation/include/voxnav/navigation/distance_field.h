@@ -33,6 +33,7 @@
 
 #include <voxnav/core/column_runs.h>
 #include <voxnav/core/dense_grid.h>
+#include <voxnav/core/operator.h>
 #include <voxnav/navigation/navigable_space.h>
 
 namespace voxnav {
@@ -78,23 +79,48 @@ struct DistanceFieldResult {
   void forEachDistanceSlice(const std::function<void(int z, const std::vector<float>& slice)>& f) const;
 };
 
-class DistanceField {
+/// The algorithm behind DistanceField: the distances from every voxel of `space.space` to the
+/// nearest of `exits`, through the navigable space (see the file comment).
+/// \param[in]  space         the navigable space (its geometry, space and kind are used).
+/// \param[in]  exits         world points (m), at least one and fewer than kNoExit; each snaps to the
+///                           nearest navigable floor voxel (centre distance).
+/// \param[in]  metric        Chamfer345 or Accurate.
+/// \param[in]  snapTolerance how far (m, >= 0) an exit may lie from the floor voxel it snaps to.
+/// \param[out] result        overwritten.
+/// Throws std::invalid_argument("computeDistanceField: ...") for bad arguments and for an exit
+/// farther than the tolerance from the navigable floor (naming the exit).
+/// Cost: Chamfer345 O(navigable voxels * 26), Accurate O(n log n * 98); memory O(navigable voxels).
+void computeDistanceField(const NavigableSpaceResult& space, const std::vector<ExitPoint>& exits, DistanceMetric metric,
+                          double snapTolerance, DistanceFieldResult& result);
+
+/// The operator (core/operator.h): a navigable space and exits in, the field out.
+class DistanceField : public Operator {
  public:
-  void setInputSpace(std::shared_ptr<const NavigableSpaceResult> space) { space_ = std::move(space); }
+  using Ptr = std::shared_ptr<DistanceField>;
+  using ConstPtr = std::shared_ptr<const DistanceField>;
+
+  /// The navigable space (shared).
+  void setInputSpace(std::shared_ptr<const NavigableSpaceResult> space) { space_.share(std::move(space)); }
+  /// The navigable space, borrowed: the caller keeps it alive until compute() returns.
+  void setInputSpace(const NavigableSpaceResult& space) { space_.borrow(space); }
+  void setInputSpace(const NavigableSpaceResult&& space) = delete;
   void addExit(const Eigen::Vector3d& position, const std::string& name = "") { exits_.push_back({position, name}); }
-  void clearExits() { exits_.clear(); }
   /// How far (m) an exit point may lie from the navigable floor voxel it snaps to (default 1.0).
   void setSnapTolerance(double metres) { tolerance_ = metres; }
   void setMetric(DistanceMetric m) { metric_ = m; }
 
-  /// Validates, snaps the exits, computes. Throws std::logic_error without input or exits, and
+  /// Checks the input and the parameters: std::logic_error without input or exits,
+  /// std::invalid_argument naming the parameter ('exits' not finite or too many, 'snapTolerance'
+  /// < 0, 'metric'). compute() calls it.
+  void validate() const;
+  /// Validates, then computes (computeDistanceField()); `result` is overwritten. Throws
   /// std::invalid_argument naming the exit when an exit is farther than the tolerance from the
   /// navigable floor.
   void compute(DistanceFieldResult& result);
-  [[nodiscard]] const char* className() const { return "DistanceField"; }
+  [[nodiscard]] const char* className() const override { return "DistanceField"; }
 
  private:
-  std::shared_ptr<const NavigableSpaceResult> space_;
+  InputPtr<NavigableSpaceResult> space_;
   std::vector<ExitPoint> exits_;
   double tolerance_ = 1.0;
   DistanceMetric metric_ = DistanceMetric::Chamfer345;

@@ -114,9 +114,11 @@ struct FloorAgreement {
 /// grids differ.
 [[nodiscard]] FloorAgreement compareFloors(const NavigableSpaceResult& found, const NavigableSpaceResult& truth);
 
+/// The operator (core/operator.h): a grid (or points) in, the navigable space out.
 class NavigableSpace : public GridOperator {
  public:
   using Ptr = std::shared_ptr<NavigableSpace>;
+  using ConstPtr = std::shared_ptr<const NavigableSpace>;
   enum class Mode { Actor, AirLayer };
   enum class Keep { Largest, ContainingSeed, AllAboveSize };
 
@@ -139,8 +141,11 @@ class NavigableSpace : public GridOperator {
 
   [[nodiscard]] const Actor& actor() const { return actor_; }
 
-  /// Validates (input set, actor, seed), then computes. Throws std::logic_error /
-  /// std::invalid_argument naming the class on misuse, and std::invalid_argument when the seed
+  /// Checks the input and the parameters ('actor': valid and with a kernel at the voxel size,
+  /// 'mode', 'connectivity', 'seed' finite, 'seedTolerance' >= 0 m, 'minArea' >= 0 m^2); throws
+  /// std::logic_error / std::invalid_argument naming the class and the parameter. compute() calls it.
+  void validate() const;
+  /// Validates, then computes; `result` is overwritten. Throws std::invalid_argument when the seed
   /// point is not within the tolerance of any layer component.
   void compute(NavigableSpaceResult& result);
   [[nodiscard]] const char* className() const override { return "NavigableSpace"; }

@@ -35,24 +35,52 @@ struct Route {
   double smoothedLength = 0.0;          ///< of smoothed (m), <= length
 };
 
-class RoutePlanner {
+/// The algorithm behind RoutePlanner::route: the descent from `from` (m) through `field` to its
+/// exit, its standing-height polyline and the smoothed polyline (see the file comment).
+/// \param[in] field         the distance field.
+/// \param[in] from          the start (m, world).
+/// \param[in] snapTolerance how far (m, >= 0) the start may be from the nearest reachable
+///                          navigable voxel; farther gives a route with reached == false.
+/// Throws std::invalid_argument("planRoute: ...") for a negative or non-finite tolerance.
+/// Cost: O(route voxels * moves) for the descent, O(points * segment length / 0.25 voxel) for smoothing.
+[[nodiscard]] Route planRoute(const DistanceFieldResult& field, const Eigen::Vector3d& from, double snapTolerance);
+
+/// `count` starts drawn uniformly from the reachable navigable floor voxels of `field` with a
+/// std::mt19937_64 seeded with `seed` (the same seed gives the same starts everywhere), at
+/// standing height (m). Empty when no floor voxel is reachable.
+[[nodiscard]] std::vector<Eigen::Vector3d> randomRouteSources(const DistanceFieldResult& field, std::size_t count,
+                                                              std::uint64_t seed);
+
+/// The operator (core/operator.h) over a distance field. It answers queries rather than making one
+/// result: route(), routes() and randomSources() each validate first.
+class RoutePlanner : public Operator {
  public:
-  void setInputField(std::shared_ptr<const DistanceFieldResult> field) { field_ = std::move(field); }
+  using Ptr = std::shared_ptr<RoutePlanner>;
+  using ConstPtr = std::shared_ptr<const RoutePlanner>;
+
+  /// The distance field (shared).
+  void setInputField(std::shared_ptr<const DistanceFieldResult> field) { field_.share(std::move(field)); }
+  /// The distance field, borrowed: the caller keeps it alive while routes are asked for.
+  void setInputField(const DistanceFieldResult& field) { field_.borrow(field); }
+  void setInputField(const DistanceFieldResult&& field) = delete;
   /// How far (m) a start may be from the nearest reachable navigable voxel (default 1.0).
   void setSnapTolerance(double metres) { tolerance_ = metres; }
 
-  /// The route from `from` (m). A start farther than the tolerance from reachable space gives a
-  /// route with reached == false (not an exception: a batch of sources may hold a few of those).
+  /// Checks the input (std::logic_error without a field) and the parameter 'snapTolerance'
+  /// (>= 0 m; std::invalid_argument naming the class and the parameter).
+  void validate() const;
+  /// The route from `from` (m) (planRoute()). A start farther than the tolerance from reachable
+  /// space gives a route with reached == false (not an exception: a batch of sources may hold a
+  /// few of those).
   [[nodiscard]] Route route(const Eigen::Vector3d& from) const;
+  /// One route per start, in order (overwrites nothing: returns a new vector).
   [[nodiscard]] std::vector<Route> routes(const std::vector<Eigen::Vector3d>& from) const;
-  /// `count` starts drawn uniformly from the reachable navigable floor voxels with a
-  /// std::mt19937_64 seeded with `seed` (the same seed gives the same starts everywhere), at standing height.
+  /// randomRouteSources() on the input field.
   [[nodiscard]] std::vector<Eigen::Vector3d> randomSources(std::size_t count, std::uint64_t seed) const;
-  [[nodiscard]] const char* className() const { return "RoutePlanner"; }
+  [[nodiscard]] const char* className() const override { return "RoutePlanner"; }
 
  private:
-  void requireField() const;
-  std::shared_ptr<const DistanceFieldResult> field_;
+  InputPtr<DistanceFieldResult> field_;
   double tolerance_ = 1.0;
 };
 
