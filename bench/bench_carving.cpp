@@ -79,7 +79,7 @@ CarvedModel carveAll(const Input& in, int threads, std::size_t count) {
   voxnav::ThreeClassCarver carver;
   carver.setGeometry(in.model->geometry());
   carver.setThreads(threads);
-  carver.setInputClouds(std::vector<ScanCloudConstPtr>(in.scans.begin(), in.scans.begin() + static_cast<long>(count)));
+  carver.setInputScans(std::vector<ScanCloudConstPtr>(in.scans.begin(), in.scans.begin() + static_cast<long>(count)));
   CarvedModel out;
   carver.compute(out);
   return out;
@@ -126,7 +126,7 @@ void agreementReport(const Input& in, std::size_t index) {
   {
     voxnav::ThreeClassCarver carver;
     carver.setGeometry(in.model->geometry());
-    carver.setInputCloud(in.scans[index]);
+    carver.setInputScan(in.scans[index]);
     carver.compute(ours);
   }
   Input one;

@@ -66,7 +66,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   }
   if (scans.empty()) throw std::invalid_argument("the scan files hold no scans");
   const double readSeconds = sw.seconds();
-  carver.setInputClouds(scans);
+  carver.setInputScans(scans);
   CarvedModel carved;
   carver.compute(carved);
   if (truth && !(carved.model.geometry() == truth->grid.geometry())) {

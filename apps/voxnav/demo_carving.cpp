@@ -40,8 +40,7 @@ StudyRow studyRow(const CarvedModel& c, std::size_t count, const VoxelModel& tru
   row.classes = countClasses(c.model);
   row.surfaceObserved = evaluateCarving(c.model, truth).surfaceObservedFraction();
   NavigableSpace ns;
-  auto grid = std::shared_ptr<const VoxelModel>(&c.model, [](const VoxelModel*) {});  // borrowed for compute()
-  ns.setInputGrid(grid, ClassScheme::Carved);
+  ns.setInputGrid(c.model, ClassScheme::Carved);  // borrowed for compute()
   ns.setActor(nav.actor);
   {
     ns.keepAllAbove(1.0);
@@ -109,8 +108,8 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   std::vector<StudyRow> study;
   double studySeconds = 0.0;
   for (std::size_t k = 0; k < clouds.size(); ++k) {
-    carver.setInputCloud(clouds[k]);
-    carver.compute(carved);
+    carver.setInputScan(clouds[k]);
+    carver.addScans(carved);  // accumulates: after k + 1 scans, the model of the first k + 1
     Stopwatch sw;
     study.push_back(studyRow(carved, k + 1, truth, *in.truthNavigation->space, nav, nav.from));
     studySeconds += sw.seconds();

@@ -10,6 +10,8 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <voxnav/simulation/scan_simulator.h>
@@ -38,7 +40,7 @@ CarvedModel carve(const GridGeometry& g, const std::vector<ScanCloudConstPtr>& s
   carver.setGeometry(g);
   carver.setThreads(threads);
   carver.setMissPolicy(policy, range);
-  carver.setInputClouds(scans);
+  carver.setInputScans(scans);
   CarvedModel out;
   carver.compute(out);
   return out;
@@ -124,7 +126,7 @@ TEST(ThreeClassCarver, MissesCarveToTheMaximumRangeOnlyWhenAsked) {
   ThreeClassCarver carver;
   carver.setGeometry(smallGrid());
   carver.setMissPolicy(MissPolicy::CarveToMaxRange);
-  carver.setInputCloud(scanFrom({0.5, 0.5, 0.5}, {}, miss, 0.0));
+  carver.setInputScan(scanFrom({0.5, 0.5, 0.5}, {}, miss, 0.0));
   CarvedModel out;
   try {
     carver.compute(out);
@@ -138,21 +140,88 @@ TEST(ThreeClassCarver, MisuseIsReportedWithTheClassName) {
   ThreeClassCarver carver;
   CarvedModel out;
   EXPECT_THROW(carver.compute(out), std::logic_error);
-  carver.setInputCloud(scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(1.5f, 0.5f, 0.5f)}));
+  carver.setInputScan(scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(1.5f, 0.5f, 0.5f)}));
   try {
     carver.compute(out);
     FAIL() << "expected std::logic_error";
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("ThreeClassCarver: no geometry"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(carver.setVoxelSize(-1.0), std::invalid_argument);
-  EXPECT_THROW(carver.setInputCloud(nullptr), std::invalid_argument);
+  // Setters only store: a bad voxel size and a null scan are refused when compute starts.
+  carver.setVoxelSize(-1.0);
+  EXPECT_THROW(carver.compute(out), std::invalid_argument);
+  carver.setVoxelSize(0.5);
+  carver.setInputScan(ScanCloudConstPtr());
+  EXPECT_THROW(carver.compute(out), std::invalid_argument);
+}
+
+/// The message of the std::invalid_argument that f throws ("" when it throws none).
+template <class F>
+std::string invalidArgument(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ThreeClassCarver, BadParameterNamesClassAndParameter) {
+  const auto scan = scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(1.5f, 0.5f, 0.5f)});
+  CarvedModel out;
+  {
+    ThreeClassCarver carver;
+    carver.setInputScan(scan);
+    carver.setVoxelSize(-0.05);
+    const std::string what = invalidArgument([&] { carver.compute(out); });
+    EXPECT_NE(what.find("ThreeClassCarver: parameter 'voxelSize' must be > 0 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("-0.05"), std::string::npos) << what;
+  }
+  {
+    ThreeClassCarver carver;
+    carver.setInputScan(scan);
+    carver.setGeometry(smallGrid());
+    carver.setMissPolicy(MissPolicy::CarveToMaxRange, -1.0);
+    const std::string what = invalidArgument([&] { carver.addScans(out); });
+    EXPECT_NE(what.find("ThreeClassCarver: parameter 'maxRange'"), std::string::npos) << what;
+  }
+  {
+    ThreeClassCarver carver;
+    carver.setInputScan(scan);
+    carver.setGeometry(smallGrid());
+    carver.setThreads(-2);
+    const std::string what = invalidArgument([&] { carver.compute(out); });
+    EXPECT_NE(what.find("ThreeClassCarver: parameter 'threads'"), std::string::npos) << what;
+  }
+}
+
+TEST(ThreeClassCarver, ComputeOverwritesItsOutput) {
+  const auto a = scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(9.5f, 3.5f, 3.5f)});
+  const auto b = scanFrom({9.5, 0.5, 3.5}, {Eigen::Vector3f(0.5f, 3.5f, 0.5f), Eigen::Vector3f(4.5f, 0.5f, 0.5f)});
+  ThreeClassCarver carver;
+  carver.setGeometry(smallGrid());
+  carver.setInputScan(a);
+  CarvedModel once, twice;
+  carver.compute(once);
+  carver.compute(twice);
+  carver.compute(twice);
+  EXPECT_EQ(twice.stats.scans, 1u);
+  EXPECT_EQ(twice.stats.returns, once.stats.returns);
+  EXPECT_EQ(twice.stats.voxelSteps, once.stats.voxelSteps);
+  ASSERT_EQ(twice.model.size(), once.model.size());
+  EXPECT_TRUE(std::equal(once.model.data(), once.model.data() + once.model.size(), twice.model.data()));
+  // A compute on another scan leaves nothing of the first one.
+  carver.setInputScan(*b);  // borrowed
+  carver.compute(twice);
+  const CarvedModel onlyB = carve(smallGrid(), {b});
+  EXPECT_EQ(twice.stats.scans, 1u);
+  EXPECT_TRUE(std::equal(onlyB.model.data(), onlyB.model.data() + onlyB.model.size(), twice.model.data()));
 }
 
 TEST(ThreeClassCarver, GeometryFromTheScansBoundsHoldsEveryReturnAndTheScanner) {
   ThreeClassCarver carver;
   carver.setVoxelSize(0.5, 1);
-  carver.setInputCloud(scanFrom({1.0, 1.0, 1.0}, {Eigen::Vector3f(3.2f, 1.1f, 1.0f), Eigen::Vector3f(1.0f, -2.1f, 0.2f)}));
+  carver.setInputScan(scanFrom({1.0, 1.0, 1.0}, {Eigen::Vector3f(3.2f, 1.1f, 1.0f), Eigen::Vector3f(1.0f, -2.1f, 0.2f)}));
   CarvedModel out;
   carver.compute(out);
   const GridGeometry& g = out.model.geometry();
@@ -164,21 +233,26 @@ TEST(ThreeClassCarver, GeometryFromTheScansBoundsHoldsEveryReturnAndTheScanner) 
   EXPECT_EQ(out.stats.returnsOutside, 0u);
 }
 
-TEST(ThreeClassCarver, ComputeCalledOncePerScanEqualsOneCallWithAllScans) {
+TEST(ThreeClassCarver, AddScansOncePerScanEqualsOneComputeWithAllScans) {
   const auto a = scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(9.5f, 3.5f, 3.5f)});
   const auto b = scanFrom({9.5, 0.5, 3.5}, {Eigen::Vector3f(0.5f, 3.5f, 0.5f), Eigen::Vector3f(4.5f, 0.5f, 0.5f)});
   ThreeClassCarver carver;
   carver.setGeometry(smallGrid());
   CarvedModel incremental;
-  carver.setInputCloud(a);
-  carver.compute(incremental);
-  carver.setInputCloud(b);
-  carver.compute(incremental);
+  carver.setInputScan(a);
+  carver.addScans(incremental);
+  carver.setInputScan(b);
+  carver.addScans(incremental);
   const CarvedModel once = carve(smallGrid(), {a, b});
   EXPECT_EQ(incremental.stats.scans, 2u);
   EXPECT_EQ(incremental.stats.returns, 3u);
   ASSERT_EQ(incremental.model.size(), once.model.size());
   EXPECT_TRUE(std::equal(once.model.data(), once.model.data() + once.model.size(), incremental.model.data()));
+  // Adding to a model of another grid is refused, naming the parameter.
+  CarvedModel other;
+  other.model = VoxelModel(GridGeometry(Eigen::Vector3i(2, 2, 2), Eigen::Vector3d::Zero(), 1.0), kUnknown);
+  const std::string what = invalidArgument([&] { carver.addScans(other); });
+  EXPECT_NE(what.find("ThreeClassCarver: parameter 'geometry'"), std::string::npos) << what;
 }
 
 // ---- the brute-force reference -------------------------------------------------------------

@@ -292,44 +292,53 @@ std::vector<Eigen::Vector3i> segmentVoxels(const GridGeometry& geometry, const E
   return out;
 }
 
-void ThreeClassCarver::fail(const std::string& message) const {
-  throw std::logic_error(std::string(className()) + ": " + message);
+void ThreeClassCarver::setInputScan(ScanCloudConstPtr scan) {
+  scans_.assign(1, InputPtr<ScanCloud>());
+  scans_[0].share(std::move(scan));
 }
 
-void ThreeClassCarver::badParameter(const std::string& message) const {
-  throw std::invalid_argument(std::string(className()) + ": " + message);
+void ThreeClassCarver::setInputScan(const ScanCloud& scan) {
+  scans_.assign(1, InputPtr<ScanCloud>());
+  scans_[0].borrow(scan);
 }
 
-void ThreeClassCarver::setGeometry(const GridGeometry& geometry) {
-  geometry.validate(className());
-  if (geometry.empty()) badParameter("setGeometry: the grid has no voxels");
-  geometry_ = geometry;
-  haveGeometry_ = true;
+void ThreeClassCarver::setInputScans(const std::vector<ScanCloudConstPtr>& scans) {
+  scans_.assign(scans.size(), InputPtr<ScanCloud>());
+  for (std::size_t i = 0; i < scans.size(); ++i) scans_[i].share(scans[i]);
 }
 
-void ThreeClassCarver::setVoxelSize(double voxelSize, int padding) {
-  if (!(voxelSize > 0.0) || !std::isfinite(voxelSize)) badParameter("setVoxelSize: the voxel size must be > 0 m");
-  if (padding < 0) badParameter("setVoxelSize: the padding must be >= 0 voxels");
-  voxelSize_ = voxelSize;
-  padding_ = padding;
+void ThreeClassCarver::setInputScans(const std::vector<ScanCloud>& scans) {
+  scans_.assign(scans.size(), InputPtr<ScanCloud>());
+  for (std::size_t i = 0; i < scans.size(); ++i) scans_[i].borrow(scans[i]);
 }
 
-void ThreeClassCarver::setInputCloud(ScanCloudConstPtr scan) {
-  if (!scan) badParameter("setInputCloud: null scan");
-  scans_.assign(1, std::move(scan));
-}
-
-void ThreeClassCarver::setInputClouds(std::vector<ScanCloudConstPtr> scans) {
-  for (const auto& s : scans) {
-    if (!s) badParameter("setInputClouds: null scan");
+void ThreeClassCarver::validate() const {
+  if (scans_.empty()) fail("no input; call setInputScan() or setInputScans() first");
+  for (std::size_t i = 0; i < scans_.size(); ++i) {
+    if (!scans_[i]) badInput("input scan " + std::to_string(i) + " is null");
   }
-  scans_ = std::move(scans);
-}
-
-void ThreeClassCarver::setMissPolicy(MissPolicy policy, double maxRange) {
-  if (maxRange < 0.0 || !std::isfinite(maxRange)) badParameter("setMissPolicy: the maximum range must be >= 0 m");
-  missPolicy_ = policy;
-  maxRange_ = maxRange;
+  if (haveGeometry_) {
+    if (!geometry_.valid()) badParameter("geometry", "is not a valid grid: " + geometry_.describe());
+    if (geometry_.empty()) badParameter("geometry", "has no voxels: " + geometry_.describe());
+  } else {
+    if (voxelSize_ == 0.0) fail("no geometry; call setGeometry() or setVoxelSize() first");
+    if (!(voxelSize_ > 0.0) || !std::isfinite(voxelSize_)) {
+      badParameter("voxelSize", "must be > 0 m and finite, got " + number(voxelSize_));
+    }
+    if (padding_ < 0) badParameter("padding", "must be >= 0 voxels, got " + std::to_string(padding_));
+  }
+  if (missPolicy_ != MissPolicy::Ignore && missPolicy_ != MissPolicy::CarveToMaxRange) {
+    badParameter("missPolicy", "is not Ignore or CarveToMaxRange");
+  }
+  if (!(maxRange_ >= 0.0) || !std::isfinite(maxRange_)) badParameter("maxRange", "must be >= 0 m and finite, got " + number(maxRange_));
+  if (threads_ < 0) badParameter("threads", "must be >= 0 (0: all cores), got " + std::to_string(threads_));
+  for (const auto& s : scans_) {
+    const double range = maxRange_ > 0.0 ? maxRange_ : s->maxRange;
+    if (missPolicy_ == MissPolicy::CarveToMaxRange && !s->misses.empty() && !(range > 0.0)) {
+      badParameter("maxRange", "is needed: scan '" + s->name +
+                                   "' has beams without a return and no maximum range; give one with setMissPolicy()");
+    }
+  }
 }
 
 GridGeometry ThreeClassCarver::resolveGeometry() const {
@@ -337,9 +346,10 @@ GridGeometry ThreeClassCarver::resolveGeometry() const {
   if (!(voxelSize_ > 0.0)) fail("no geometry; call setGeometry() or setVoxelSize() first");
   PointSet all;
   std::size_t n = 0;
-  for (const auto& s : scans_) n += s->points.size() + 1;
+  for (const auto& s : scans_) n += s ? s->points.size() + 1 : 0;
   all.reserve(n);
   for (const auto& s : scans_) {
+    if (!s) continue;
     all.insert(all.end(), s->points.begin(), s->points.end());
     all.push_back(s->origin());
   }
@@ -347,25 +357,30 @@ GridGeometry ThreeClassCarver::resolveGeometry() const {
   return boundingGeometry(all, voxelSize_, padding_);
 }
 
-void ThreeClassCarver::compute(CarvedModel& out) const {
-  if (scans_.empty()) fail("no input; call setInputCloud() or setInputClouds() first");
-  for (const auto& s : scans_) {
-    const double range = maxRange_ > 0.0 ? maxRange_ : s->maxRange;
-    if (missPolicy_ == MissPolicy::CarveToMaxRange && !s->misses.empty() && !(range > 0.0)) {
-      badParameter("scan '" + s->name +
-                   "' has beams without a return and no maximum range: give one with setMissPolicy()");
-    }
-  }
-  if (out.model.empty()) {
-    out.model = VoxelModel(resolveGeometry(), kUnknown);
-  } else if (haveGeometry_ && !(out.model.geometry() == geometry_)) {
-    badParameter("compute: the model to add to has the grid " + out.model.geometry().describe() +
-                 ", not the one set: " + geometry_.describe());
-  }
+void ThreeClassCarver::carveInputs(CarvedModel& out) const {
   for (const auto& s : scans_) {
     const double range = maxRange_ > 0.0 ? maxRange_ : s->maxRange;
     carveScan(*s, out.model, missPolicy_, range, threads_, out.stats);
   }
+}
+
+void ThreeClassCarver::compute(CarvedModel& out) const {
+  validate();
+  const GridGeometry geometry = resolveGeometry();
+  out = CarvedModel{};  // the old model's memory goes before the new one is made
+  out.model = VoxelModel(geometry, kUnknown);
+  carveInputs(out);
+}
+
+void ThreeClassCarver::addScans(CarvedModel& out) const {
+  validate();
+  if (out.model.empty()) {
+    out.model = VoxelModel(resolveGeometry(), kUnknown);
+  } else if (haveGeometry_ && !(out.model.geometry() == geometry_)) {
+    badParameter("geometry", "is " + geometry_.describe() + ", but the model to add to has the grid " +
+                                 out.model.geometry().describe());
+  }
+  carveInputs(out);
 }
 
 }  // namespace voxnav

@@ -14,10 +14,12 @@
 ///   voxnav::ThreeClassCarver carver;
 ///   carver.setGeometry(truth.geometry());            // or setVoxelSize(0.05): the scans' bounds
 ///   carver.setMissPolicy(MissPolicy::CarveToMaxRange, 30.0);
+///   carver.setInputScans(scans);                    // shared_ptrs, or borrowed: a std::vector<ScanCloud>
 ///   CarvedModel carved;
-///   for (auto& scan : scans) {                       // once per scan ...
-///     carver.setInputCloud(scan);
-///     carver.compute(carved);                        // ... each call adds the scan to `carved`
+///   carver.compute(carved);                          // a fresh model from the scans
+///   for (auto& more : later) {                       // or scan by scan ...
+///     carver.setInputScan(more);
+///     carver.addScans(carved);                       // ... each call adds the input to `carved`
 ///   }
 /// \endcode
 ///
@@ -37,6 +39,7 @@
 #include <vector>
 
 #include <voxnav/core/grid_geometry.h>
+#include <voxnav/core/operator.h>
 #include <voxnav/core/voxel_class.h>
 #include <voxnav/sensor/scan_cloud.h>
 
@@ -73,37 +76,64 @@ struct CarvedModel {
   CarvingStats stats;
 };
 
-class ThreeClassCarver {
+/// The operator (core/operator.h): scans in, a carved model out.
+class ThreeClassCarver : public Operator {
  public:
+  using Ptr = std::shared_ptr<ThreeClassCarver>;
+  using ConstPtr = std::shared_ptr<const ThreeClassCarver>;
+
   /// The grid to carve into (m), e.g. that of a model the scans are compared with (`--like`).
-  void setGeometry(const GridGeometry& geometry);
+  void setGeometry(const GridGeometry& geometry) {
+    geometry_ = geometry;
+    haveGeometry_ = true;
+  }
   /// No geometry given: the grid that holds every scan's returns and scanner positions, aligned to
-  /// multiples of `voxelSize` (m), with `padding` voxels around (boundingGeometry()).
-  void setVoxelSize(double voxelSize, int padding = 1);
-  /// The scan to carve next (replaces the inputs).
-  void setInputCloud(ScanCloudConstPtr scan);
-  /// The scans to carve next (replaces the inputs).
-  void setInputClouds(std::vector<ScanCloudConstPtr> scans);
-  /// How beams without a return are carved; `maxRange` (m) > 0 overrides each scan's own
+  /// multiples of `voxelSize` (m, > 0), with `padding` (>= 0) voxels around (boundingGeometry()).
+  void setVoxelSize(double voxelSize, int padding = 1) {
+    voxelSize_ = voxelSize;
+    padding_ = padding;
+  }
+  /// The scan to carve (replaces the inputs), shared.
+  void setInputScan(ScanCloudConstPtr scan);
+  /// The scan to carve (replaces the inputs), borrowed: the caller keeps it alive until
+  /// compute() or addScans() returns.
+  void setInputScan(const ScanCloud& scan);
+  void setInputScan(const ScanCloud&& scan) = delete;
+  /// The scans to carve (replace the inputs), shared.
+  void setInputScans(const std::vector<ScanCloudConstPtr>& scans);
+  /// The scans to carve (replace the inputs), borrowed (every element of `scans`).
+  void setInputScans(const std::vector<ScanCloud>& scans);
+  void setInputScans(const std::vector<ScanCloud>&& scans) = delete;
+  /// How beams without a return are carved; `maxRange` (m, >= 0) > 0 overrides each scan's own
   /// ScanCloud::maxRange (which CarveToMaxRange needs when maxRange is 0).
-  void setMissPolicy(MissPolicy policy, double maxRange = 0.0);
-  /// 0 (default): all cores. The result does not depend on it.
+  void setMissPolicy(MissPolicy policy, double maxRange = 0.0) {
+    missPolicy_ = policy;
+    maxRange_ = maxRange;
+  }
+  /// 0 (default): all cores; >= 0. The result does not depend on it.
   void setThreads(int threads) { threads_ = threads; }
 
-  /// Carves the input scans into `out`. When out.model is empty it is made first (every voxel
-  /// unknown) with the geometry set, or from the inputs' bounds at the voxel size; otherwise the
-  /// scans are added to it (its geometry must match the one set, if any). out.stats accumulates.
-  /// Throws std::logic_error naming the class without inputs or without geometry and voxel size,
-  /// std::invalid_argument for CarveToMaxRange without a range, MemoryLimitError when the grid
-  /// would exceed the memory budget.
+  /// Checks the inputs and the parameters: std::logic_error naming the class without inputs or
+  /// without geometry and voxel size; std::invalid_argument naming the class and the parameter
+  /// ('geometry', 'voxelSize', 'padding', 'maxRange', 'missPolicy', 'threads'), also for
+  /// CarveToMaxRange on a scan with misses and no range, and for a null scan. compute() and
+  /// addScans() call it.
+  void validate() const;
+  /// Carves the input scans into a fresh model: `out` is overwritten with a model of
+  /// resolveGeometry(), every voxel unknown, and the stats of these scans only. Throws as
+  /// validate(), and MemoryLimitError when the grid would exceed the memory budget.
   void compute(CarvedModel& out) const;
+  /// Adds the input scans to `out` (accumulating: voxels only go up, stats add up). When
+  /// out.model is empty it is made first as compute() makes it; otherwise its geometry must match
+  /// the one set, if any (std::invalid_argument naming the parameter 'geometry').
+  void addScans(CarvedModel& out) const;
 
   /// The geometry compute() would make for the current inputs (setGeometry or their bounds).
   [[nodiscard]] GridGeometry resolveGeometry() const;
-  [[nodiscard]] const char* className() const { return "ThreeClassCarver"; }
+  [[nodiscard]] const char* className() const override { return "ThreeClassCarver"; }
 
  private:
-  std::vector<ScanCloudConstPtr> scans_;
+  std::vector<InputPtr<ScanCloud>> scans_;
   GridGeometry geometry_;
   bool haveGeometry_ = false;
   double voxelSize_ = 0.0;
@@ -112,8 +142,7 @@ class ThreeClassCarver {
   double maxRange_ = 0.0;
   int threads_ = 0;
 
-  [[noreturn]] void fail(const std::string& message) const;
-  [[noreturn]] void badParameter(const std::string& message) const;
+  void carveInputs(CarvedModel& out) const;
 };
 
 /// Carves one scan into `carved` (values CarvedClass; the algorithm behind ThreeClassCarver).
