@@ -204,6 +204,11 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
     reference = static_cast<std::size_t>(it - inputs.begin());
   }
   reg.setReference(reference);
+  std::vector<ScanCloud> clouds;
+  clouds.reserve(inputs.size());
+  for (const auto& s : inputs) clouds.push_back(s.cloud);
+  reg.setInputScans(clouds);  // borrowed until compute() returns
+  reg.validate();             // a bad parameter fails before any output is made
 
   ensureDirectory(a.outDir);
   std::vector<std::string> inputFiles;
@@ -212,12 +217,6 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   for (const auto& s : inputs) io::refuseToOverwriteInput(out(s.cloud.name + ".pcd"), inputFiles);
   for (const char* f : {"poses.csv", "registration.json"}) io::refuseToOverwriteInput(out(f), inputFiles);
 
-  {
-    std::vector<ScanCloud> clouds;
-    clouds.reserve(inputs.size());
-    for (const auto& s : inputs) clouds.push_back(s.cloud);
-    reg.setInputScans(std::move(clouds));
-  }
   RegistrationResult result;
   reg.compute(result);
 

@@ -4,6 +4,7 @@
 voxnav_add_module(registration
   SOURCES
     src/scan_registration.cpp
+    src/scan_registration_parameters.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS ${PCL_LIBRARIES})
 # PCL's headers and definitions stay on this target; SYSTEM keeps PCL's own warnings out of our

@@ -176,7 +176,7 @@ TEST(CliRegister, BadUsageIsExitTwoWithTheReason) {
   EXPECT_EQ(runCli("register " + a + " " + b + " --method sac -o " + dir.file("reg")).exitCode, 2);
   auto vox = runCli("register " + a + " " + b + " --voxel-size 0 -o " + dir.file("reg"));
   EXPECT_EQ(vox.exitCode, 2);
-  EXPECT_NE(vox.output.find("ScanRegistration: voxel size must be a positive number of metres"), std::string::npos)
+  EXPECT_NE(vox.output.find("ScanRegistration: parameter 'voxelSize' must be a positive number of metres"), std::string::npos)
       << vox.output;
   // Writing the registered scans into the inputs' directory would overwrite them.
   auto over = runCli("register " + a + " " + b + " -o " + dir.file("given"));

@@ -56,7 +56,7 @@ double positionError(const Pose& a, const Pose& b) { return (a.position - b.posi
 
 RegistrationResult registerScans(std::vector<ScanCloud> scans, RegistrationMethod method = RegistrationMethod::Gicp) {
   ScanRegistration reg;
-  reg.setInputScans(std::move(scans));
+  reg.setInputScans(scans);  // borrowed: `scans` outlives compute()
   reg.setMethod(method);
   RegistrationResult r;
   reg.compute(r);
@@ -113,7 +113,8 @@ TEST(ScanRegistration, EveryMethodEitherRecoversThePoseOrSaysItDidNot) {
   const RoomScans& s = roomScans();
   for (const auto m : {RegistrationMethod::Icp, RegistrationMethod::Gicp, RegistrationMethod::Ndt}) {
     ScanRegistration reg;
-    reg.setInputScans({s.given[0], s.given[1]});
+    const std::vector<ScanCloud> inputs{s.given[0], s.given[1]};
+    reg.setInputScans(inputs);
     reg.setMethod(m);
     reg.setVoxelSize(0.1);
     RegistrationResult r;
@@ -149,7 +150,8 @@ TEST(ScanRegistration, SlidingAlongAFeaturelessCorridorIsNotConverged) {
   off.translation() = Eigen::Vector3d(2.0, 0, 0);
   applyCorrection(sb, off);
   ScanRegistration reg;
-  reg.setInputScans({sa, sb});
+  const std::vector<ScanCloud> inputs{sa, sb};
+  reg.setInputScans(inputs);
   reg.setVoxelSize(0.1);
   RegistrationResult r;
   reg.compute(r);
@@ -182,7 +184,8 @@ TEST(ScanRegistration, ScansWithoutOverlapAreNotConverged) {
   for (const auto m : {RegistrationMethod::Icp, RegistrationMethod::Gicp, RegistrationMethod::Ndt}) {
     SCOPED_TRACE(registrationMethodName(m));
     ScanRegistration reg;
-    reg.setInputScans({rs.given[0], far});
+    const std::vector<ScanCloud> inputs{rs.given[0], far};
+    reg.setInputScans(inputs);
     reg.setMethod(m);
     reg.setVoxelSize(0.1);
     RegistrationResult r;
@@ -199,7 +202,8 @@ TEST(ScanRegistration, ScansWithoutOverlapAreNotConverged) {
 TEST(ScanRegistration, UsingUpTheIterationsIsNotConvergence) {
   const RoomScans& rs = roomScans();
   ScanRegistration reg;
-  reg.setInputScans({rs.given[0], rs.given[1]});
+  const std::vector<ScanCloud> inputs{rs.given[0], rs.given[1]};
+  reg.setInputScans(inputs);
   reg.setVoxelSize(0.1);
   reg.setMaxIterations(1);
   RegistrationResult r;
@@ -216,7 +220,8 @@ TEST(ScanRegistration, AnEmptyScanIsReportedNotThrown) {
   ScanCloud empty;
   empty.name = "empty";
   ScanRegistration reg;
-  reg.setInputScans({rs.given[0], empty});
+  const std::vector<ScanCloud> inputs{rs.given[0], empty};
+  reg.setInputScans(inputs);
   reg.setVoxelSize(0.1);
   RegistrationResult r;
   reg.compute(r);
@@ -230,7 +235,8 @@ TEST(ScanRegistration, RepeatedRunsGiveIdenticalPoses) {
   for (const auto m : {RegistrationMethod::Icp, RegistrationMethod::Gicp, RegistrationMethod::Ndt}) {
     SCOPED_TRACE(registrationMethodName(m));
     ScanRegistration reg;
-    reg.setInputScans({rs.given[0], rs.given[1]});
+    const std::vector<ScanCloud> inputs{rs.given[0], rs.given[1]};
+    reg.setInputScans(inputs);
     reg.setMethod(m);
     reg.setVoxelSize(0.2);
     RegistrationResult r1, r2;
@@ -247,7 +253,8 @@ TEST(ScanRegistration, AChosenReferenceStaysAndTheOthersFollowIt) {
   // pose A^-1 B is the true one either way.
   const RoomScans& rs = roomScans();
   ScanRegistration reg;
-  reg.setInputScans({rs.given[0], rs.given[1]});
+  const std::vector<ScanCloud> inputs{rs.given[0], rs.given[1]};
+  reg.setInputScans(inputs);
   reg.setReference(1);
   RegistrationResult r;
   reg.compute(r);
@@ -269,7 +276,8 @@ TEST(ScanRegistration, RealCorridorScansConvergeWithOdometrySizedCorrections) {
   const std::string dir = VOXNAV_SOURCE_DIR "/../shared/data/scans/3dtk";
   if (!std::filesystem::exists(dir + "/scan000.3d")) GTEST_SKIP() << "no 3DTK scans at " << dir;
   ScanRegistration reg;
-  reg.setInputScans(io::readThreeDtkDirectory(dir));
+  const std::vector<ScanCloud> inputs = io::readThreeDtkDirectory(dir);
+  reg.setInputScans(inputs);
   ASSERT_EQ(reg.scans().size(), 3u);
   RegistrationResult r;
   reg.compute(r);
@@ -293,7 +301,8 @@ TEST(ScanRegistration, RealCorridorScansConvergeWithOdometrySizedCorrections) {
   ScanCloud moved = reg.scans()[1];
   applyCorrection(moved, test::poseError(moved.pose, {1, -0.7, 0.3}, {0.1, 0.2, 1}));
   ScanRegistration again;
-  again.setInputScans({reg.scans()[0], moved});
+  const std::vector<ScanCloud> againInputs{reg.scans()[0], moved};
+  again.setInputScans(againInputs);
   RegistrationResult r2;
   again.compute(r2);
   const ScanAlignment& b = r2.scans[1];
@@ -308,32 +317,60 @@ TEST(ScanRegistration, MisuseThrowsNamingTheClass) {
   auto message = [](const auto& f) {
     try {
       f();
+    } catch (const std::logic_error& e) {  // std::invalid_argument for parameters
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message([&] { reg.compute(r); }), "ScanRegistration: no input scans; call setInputScans() first");
+  const std::vector<ScanCloud> one(1);
+  reg.setInputScans(one);
+  reg.setReference(3);
+  EXPECT_EQ(message([&] { reg.compute(r); }),
+            "ScanRegistration: parameter 'reference' (index 3) is out of range for 1 scans");
+  reg.setReference(0);
+  // Setters only store; compute() refuses the value, naming the class and the parameter.
+  auto refused = [&](const auto& set) {
+    ScanRegistration bad;
+    bad.setInputScans(one);
+    set(bad);
+    RegistrationResult out;
+    try {
+      bad.compute(out);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  EXPECT_EQ(message([&] { reg.compute(r); }), "ScanRegistration: no input scans (setInputScans)");
-  reg.addScan(ScanCloud{});
-  reg.setReference(3);
-  EXPECT_EQ(message([&] { reg.compute(r); }), "ScanRegistration: reference index 3 is out of range for 1 scans");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (double v : {0.0, -0.05, nan, std::numeric_limits<double>::infinity()}) {
-    EXPECT_NE(message([&] { reg.setVoxelSize(v); }).find("ScanRegistration: voxel size"), std::string::npos);
-    EXPECT_NE(message([&] { reg.setMaxCorrespondenceDistance(v); }).find("ScanRegistration: max correspondence"),
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setVoxelSize(v); }).find("ScanRegistration: parameter 'voxelSize'"),
               std::string::npos);
-    EXPECT_NE(message([&] { reg.setInlierDistance(v); }).find("ScanRegistration: inlier distance"), std::string::npos);
-    EXPECT_NE(message([&] { reg.setMaxFitness(v); }).find("ScanRegistration: max fitness"), std::string::npos);
-    EXPECT_NE(message([&] { reg.setNdtResolution(v); }).find("ScanRegistration: NDT resolution"), std::string::npos);
-    EXPECT_NE(message([&] { reg.setConvergenceThresholds(v, 0.1); }).find("ScanRegistration: convergence"),
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setMaxCorrespondenceDistance(v); })
+                  .find("ScanRegistration: parameter 'maxCorrespondenceDistance'"),
               std::string::npos);
-    EXPECT_NE(message([&] { reg.setConvergenceThresholds(0.001, v); }).find("ScanRegistration: convergence"),
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setInlierDistance(v); }).find("ScanRegistration: parameter 'inlierDistance'"),
+              std::string::npos);
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setMaxFitness(v); }).find("ScanRegistration: parameter 'maxFitness'"),
+              std::string::npos);
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setNdtResolution(v); }).find("ScanRegistration: parameter 'ndtResolution'"),
+              std::string::npos);
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setConvergenceThresholds(v, 0.1); })
+                  .find("ScanRegistration: parameter 'convergenceThresholds'"),
+              std::string::npos);
+    EXPECT_NE(refused([&](ScanRegistration& x) { x.setConvergenceThresholds(0.001, v); })
+                  .find("ScanRegistration: parameter 'convergenceThresholds'"),
               std::string::npos);
   }
-  EXPECT_NE(message([&] { reg.setMaxIterations(0); }).find("ScanRegistration: max iterations"), std::string::npos);
-  EXPECT_NE(message([&] { reg.setMinInlierFraction(1.5); }).find("ScanRegistration: min inlier"), std::string::npos);
-  EXPECT_NE(message([&] { reg.setMinInlierFraction(nan); }).find("ScanRegistration: min inlier"), std::string::npos);
-  EXPECT_NE(message([&] { reg.setMinObservability(-1); }).find("ScanRegistration: min observability"), std::string::npos);
+  EXPECT_NE(refused([](ScanRegistration& x) { x.setMaxIterations(0); }).find("ScanRegistration: parameter 'maxIterations'"),
+            std::string::npos);
+  EXPECT_NE(refused([](ScanRegistration& x) { x.setMinInlierFraction(1.5); })
+                .find("ScanRegistration: parameter 'minInlierFraction' must lie in [0, 1], got 1.5"),
+            std::string::npos);
+  EXPECT_NE(refused([&](ScanRegistration& x) { x.setMinInlierFraction(nan); }).find("ScanRegistration: parameter 'minInlierFraction'"),
+            std::string::npos);
+  EXPECT_NE(refused([](ScanRegistration& x) { x.setMinObservability(-1); }).find("ScanRegistration: parameter 'minObservability'"),
+            std::string::npos);
   // The defaults that follow the voxel size.
   reg.setVoxelSize(0.1);
   EXPECT_DOUBLE_EQ(reg.inlierDistance(), 0.3);
@@ -342,6 +379,20 @@ TEST(ScanRegistration, MisuseThrowsNamingTheClass) {
   reg.setMaxFitness(0.01);
   EXPECT_DOUBLE_EQ(reg.inlierDistance(), 0.2);
   EXPECT_DOUBLE_EQ(reg.maxFitness(), 0.01);
+}
+
+TEST(ScanRegistration, BadParameterNamesClassAndParameter) {
+  const std::vector<ScanCloud> scans(2);
+  ScanRegistration reg;
+  reg.setInputScans(scans);
+  reg.setVoxelSize(-0.05);
+  RegistrationResult r;
+  try {
+    reg.compute(r);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ScanRegistration: parameter 'voxelSize' must be a positive number of metres, got -0.05");
+  }
 }
 
 TEST(RegistrationMethod, NamesRoundTripAndUnknownNamesThrow) {

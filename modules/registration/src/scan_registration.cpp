@@ -335,10 +335,6 @@ std::string describeMotion(const Eigen::Matrix<double, 6, 1>& m) {
          fmt("%.2f", v.y()) + ", " + fmt("%.2f", v.z()) + ")";
 }
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("ScanRegistration: " + what);
-}
-
 }  // namespace
 
 const char* registrationMethodName(RegistrationMethod m) {
@@ -365,54 +361,9 @@ std::size_t RegistrationResult::convergedCount() const {
   return static_cast<std::size_t>(std::count_if(scans.begin(), scans.end(), [](const ScanAlignment& s) { return s.converged; }));
 }
 
-void ScanRegistration::setVoxelSize(double m) {
-  require(std::isfinite(m) && m > 0.0, "voxel size must be a positive number of metres, got " + fmt("%g", m));
-  voxelSize_ = m;
-}
-void ScanRegistration::setMaxCorrespondenceDistance(double m) {
-  require(std::isfinite(m) && m > 0.0, "max correspondence distance must be a positive number of metres, got " + fmt("%g", m));
-  maxDistance_ = m;
-}
-void ScanRegistration::setMaxIterations(int n) {
-  require(n >= 1, "max iterations must be at least 1, got " + std::to_string(n));
-  maxIterations_ = n;
-}
-void ScanRegistration::setConvergenceThresholds(double translationM, double rotationDeg) {
-  require(std::isfinite(translationM) && translationM > 0.0 && std::isfinite(rotationDeg) && rotationDeg > 0.0,
-          "convergence thresholds must be positive (m, degrees), got " + fmt("%g", translationM) + ", " +
-              fmt("%g", rotationDeg));
-  epsTranslation_ = translationM;
-  epsRotationDeg_ = rotationDeg;
-}
-void ScanRegistration::setInlierDistance(double m) {
-  require(std::isfinite(m) && m > 0.0, "inlier distance must be a positive number of metres, got " + fmt("%g", m));
-  inlierDistance_ = m;
-}
-void ScanRegistration::setMaxFitness(double m2) {
-  require(std::isfinite(m2) && m2 > 0.0, "max fitness must be a positive number of square metres, got " + fmt("%g", m2));
-  maxFitness_ = m2;
-}
-void ScanRegistration::setMinInlierFraction(double f) {
-  require(f >= 0.0 && f <= 1.0, "min inlier fraction must lie in [0, 1], got " + fmt("%g", f));
-  minInliers_ = f;
-}
-void ScanRegistration::setMinObservability(double v) {
-  require(std::isfinite(v) && v >= 0.0, "min observability must be >= 0, got " + fmt("%g", v));
-  minObservability_ = v;
-}
-void ScanRegistration::setNdtResolution(double m) {
-  require(std::isfinite(m) && m > 0.0, "NDT resolution must be a positive number of metres, got " + fmt("%g", m));
-  ndtResolution_ = m;
-}
-double ScanRegistration::inlierDistance() const {
-  return std::isnan(inlierDistance_) ? 3.0 * voxelSize_ : inlierDistance_;
-}
-double ScanRegistration::maxFitness() const { return std::isnan(maxFitness_) ? 2.0 * voxelSize_ * voxelSize_ : maxFitness_; }
-
 void ScanRegistration::compute(RegistrationResult& result) const {
-  require(!scans_.empty(), "no input scans (setInputScans)");
-  require(reference_ < scans_.size(), "reference index " + std::to_string(reference_) + " is out of range for " +
-                                          std::to_string(scans_.size()) + " scans");
+  validate();
+  const std::vector<ScanCloud>& input = *scans_;
   const auto start = std::chrono::steady_clock::now();
   const auto since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -420,22 +371,22 @@ void ScanRegistration::compute(RegistrationResult& result) const {
   result = RegistrationResult{};
   result.method = method_;
   result.reference = reference_;
-  result.scans.resize(scans_.size());
+  result.scans.resize(input.size());
   const Params params{method_, maxDistance_, maxIterations_, epsTranslation_, epsRotationDeg_ * kDeg, ndtResolution_};
   const double inlierD = inlierDistance(), fitMax = maxFitness();
 
-  const Eigen::Vector3d offset = scans_[reference_].pose.position;
+  const Eigen::Vector3d offset = input[reference_].pose.position;
   const Eigen::Translation3d toShifted(-offset), fromShifted(offset);
 
-  for (std::size_t i = 0; i < scans_.size(); ++i) {
+  for (std::size_t i = 0; i < input.size(); ++i) {
     ScanAlignment& a = result.scans[i];
-    a.name = scans_[i].name;
-    a.initial = scans_[i].pose;
-    a.corrected = scans_[i].pose;
+    a.name = input[i].name;
+    a.initial = input[i].pose;
+    a.corrected = input[i].pose;
   }
   // The union of the registered scans, downsampled, in world coordinates.
   const auto t0 = std::chrono::steady_clock::now();
-  PointSet unionPoints = voxelDownsample(scans_[reference_].points, voxelSize_);
+  PointSet unionPoints = voxelDownsample(input[reference_].points, voxelSize_);
   {
     ScanAlignment& r = result.scans[reference_];
     r.reference = true;
@@ -445,11 +396,11 @@ void ScanRegistration::compute(RegistrationResult& result) const {
     r.seconds = since(t0);
   }
 
-  for (std::size_t i = 0; i < scans_.size(); ++i) {
+  for (std::size_t i = 0; i < input.size(); ++i) {
     if (i == reference_) continue;
     const auto ts = std::chrono::steady_clock::now();
     ScanAlignment& a = result.scans[i];
-    const PointSet source = voxelDownsample(scans_[i].points, voxelSize_);
+    const PointSet source = voxelDownsample(input[i].points, voxelSize_);
     a.sourcePoints = source.size();
     a.targetPoints = unionPoints.size();
     if (source.size() < kMinPoints || unionPoints.size() < kMinPoints) {

@@ -5,7 +5,7 @@
 ///
 /// \code
 ///   voxnav::ScanRegistration reg;
-///   reg.setInputScans(std::move(scans));        // ScanCloud: pose + world points (scan_cloud.h)
+///   reg.setInputScans(scans);                   // borrowed std::vector<ScanCloud> (or a shared_ptr to one)
 ///   reg.setMethod(voxnav::RegistrationMethod::Gicp);
 ///   voxnav::RegistrationResult result;
 ///   reg.compute(result);
@@ -31,12 +31,14 @@
 
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <voxnav/core/operator.h>
 #include <voxnav/core/point_set.h>
 #include <voxnav/sensor/scan_cloud.h>
 #include <voxnav/sensor/scanner.h>
@@ -103,43 +105,54 @@ struct RegistrationResult {
   [[nodiscard]] std::size_t convergedCount() const;
 };
 
-/// Aligns scans with approximate poses (see the file comment).
+/// Aligns scans with approximate poses (see the file comment); the operator (core/operator.h).
 ///
 /// Defaults (measured on simulated rooms and the 3DTK corridor scans, docs/registration.md):
 /// GICP, voxel 0.05 m, max correspondence distance 0.5 m, 100 iterations, translation epsilon
 /// 1e-4 m and rotation epsilon 1e-3 degrees per iteration, inlier distance 3 voxels, max fitness
 /// 2 voxel^2 (an RMS of 1.41 voxels), min inlier fraction 0.3, min observability 0.02, NDT resolution
-/// 0.5 m. Setters throw std::invalid_argument naming ScanRegistration for values out of range.
-class ScanRegistration {
+/// 0.5 m. Setters only store; validate() (called by compute()) throws std::invalid_argument naming
+/// ScanRegistration and the parameter for values out of range.
+class ScanRegistration : public Operator {
  public:
-  /// \param[in] scans the scans (kept; world points through their approximate poses).
-  void setInputScans(std::vector<ScanCloud> scans) { scans_ = std::move(scans); }
-  void addScan(ScanCloud scan) { scans_.push_back(std::move(scan)); }
-  [[nodiscard]] const std::vector<ScanCloud>& scans() const { return scans_; }
+  using Ptr = std::shared_ptr<ScanRegistration>;
+  using ConstPtr = std::shared_ptr<const ScanRegistration>;
+  using ScansConstPtr = std::shared_ptr<const std::vector<ScanCloud>>;
+
+  /// The scans (shared; world points through their approximate poses).
+  void setInputScans(ScansConstPtr scans) { scans_.share(std::move(scans)); }
+  /// The scans, borrowed: the caller keeps them alive and unchanged until compute() returns.
+  void setInputScans(const std::vector<ScanCloud>& scans) { scans_.borrow(scans); }
+  void setInputScans(const std::vector<ScanCloud>&& scans) = delete;
+  /// The input scans (empty without input).
+  [[nodiscard]] const std::vector<ScanCloud>& scans() const;
 
   void setMethod(RegistrationMethod m) { method_ = m; }
-  /// The index of the fixed scan (default 0); checked against the scans in compute().
+  /// The index of the fixed scan (default 0; < the number of scans).
   void setReference(std::size_t index) { reference_ = index; }
   /// Downsampling voxel edge (m, > 0): one point (the centroid) per occupied voxel.
-  void setVoxelSize(double m);
+  void setVoxelSize(double m) { voxelSize_ = m; }
   /// Source-target pairs farther apart than this are ignored by ICP and GICP (m, > 0).
-  void setMaxCorrespondenceDistance(double m);
+  void setMaxCorrespondenceDistance(double m) { maxDistance_ = m; }
   /// Outer iterations of the PCL method (>= 1). Using them all counts as not converged.
-  void setMaxIterations(int n);
+  void setMaxIterations(int n) { maxIterations_ = n; }
   /// Convergence: the last iteration moved the scan by less than `translationM` (m, > 0) and turned
   /// it by less than `rotationDeg` (degrees, > 0).
-  void setConvergenceThresholds(double translationM, double rotationDeg);
+  void setConvergenceThresholds(double translationM, double rotationDeg) {
+    epsTranslation_ = translationM;
+    epsRotationDeg_ = rotationDeg;
+  }
   /// The distance within which a point counts as an inlier for fitness, RMS, inlier fraction and
   /// observability (m, > 0). Default (NaN): 3 * voxel size.
-  void setInlierDistance(double m);
+  void setInlierDistance(double m) { inlierDistance_ = m; haveInlierDistance_ = true; }
   /// The largest accepted fitness (m^2, > 0). Default (NaN): 2 * voxel size squared.
-  void setMaxFitness(double m2);
+  void setMaxFitness(double m2) { maxFitness_ = m2; haveMaxFitness_ = true; }
   /// The smallest accepted inlier fraction, in [0, 1].
-  void setMinInlierFraction(double f);
+  void setMinInlierFraction(double f) { minInliers_ = f; }
   /// The smallest accepted observability (>= 0; 0 disables the check).
-  void setMinObservability(double v);
+  void setMinObservability(double v) { minObservability_ = v; }
   /// NDT cell edge (m, > 0).
-  void setNdtResolution(double m);
+  void setNdtResolution(double m) { ndtResolution_ = m; }
 
   [[nodiscard]] RegistrationMethod method() const { return method_; }
   [[nodiscard]] double voxelSize() const { return voxelSize_; }
@@ -150,15 +163,18 @@ class ScanRegistration {
   [[nodiscard]] double minInlierFraction() const { return minInliers_; }
   [[nodiscard]] double minObservability() const { return minObservability_; }
 
-  /// Registers every scan. Throws std::invalid_argument("ScanRegistration: ...") without scans or
-  /// with the reference index out of range. Scans that cannot be registered (too few points, no
+  /// Checks the input (std::logic_error without scans) and every parameter (std::invalid_argument
+  /// "ScanRegistration: parameter '<name>' ..." with the value and the allowed range; 'reference'
+  /// against the number of scans). compute() calls it.
+  void validate() const;
+  /// Validates, then registers every scan. Scans that cannot be registered (too few points, no
   /// overlap, PCL failures) are reported as not converged, never thrown.
-  /// \param[out] result one ScanAlignment per input scan, in input order.
+  /// \param[out] result one ScanAlignment per input scan, in input order (overwritten).
   void compute(RegistrationResult& result) const;
-  [[nodiscard]] const char* className() const { return "ScanRegistration"; }
+  [[nodiscard]] const char* className() const override { return "ScanRegistration"; }
 
  private:
-  std::vector<ScanCloud> scans_;
+  InputPtr<std::vector<ScanCloud>> scans_;
   RegistrationMethod method_ = RegistrationMethod::Gicp;
   std::size_t reference_ = 0;
   double voxelSize_ = 0.05;
@@ -168,6 +184,8 @@ class ScanRegistration {
   double epsRotationDeg_ = 1e-3;
   double inlierDistance_ = std::numeric_limits<double>::quiet_NaN();
   double maxFitness_ = std::numeric_limits<double>::quiet_NaN();
+  bool haveInlierDistance_ = false;  ///< set (else 3 * voxel size), so that a NaN set is refused
+  bool haveMaxFitness_ = false;
   double minInliers_ = 0.3;
   double minObservability_ = 0.02;
   double ndtResolution_ = 0.5;
