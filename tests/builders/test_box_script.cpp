@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include <voxnav/builders/box_script.h>
@@ -234,4 +236,34 @@ TEST(BoxScriptBuilder, MissingFileIsAnInputErrorNamingIt) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/x.boxes: cannot open box script");
   }
+}
+
+TEST(BoxScriptBuilder, BadParameterNamesClassAndParameter) {
+  BoxScriptBuilder b;
+  VoxelModel m;
+  try {
+    b.compute(m);
+    FAIL() << "expected std::logic_error";
+  } catch (const std::logic_error& e) {
+    EXPECT_STREQ(e.what(), "BoxScriptBuilder: no script; call setInputFile() or setScript() first");
+  }
+  b.setInputFile("");
+  try {
+    b.compute(m);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "BoxScriptBuilder: parameter 'path' (of setInputFile) is empty: give the box script's file");
+  }
+}
+
+TEST(BoxScriptBuilder, ComputeOverwritesItsOutput) {
+  const std::string script = "grid(dims = (4, 4, 4), voxel = 1)\nadd box((0, 0, 0), (4, 4, 1))\n";
+  BoxScriptBuilder b;
+  b.setScript(script, "t.boxes");
+  VoxelModel once, twice;
+  b.compute(once);
+  b.compute(twice);
+  b.compute(twice);
+  ASSERT_EQ(once.size(), twice.size());
+  EXPECT_TRUE(std::equal(once.data(), once.data() + once.size(), twice.data()));
 }

@@ -341,7 +341,7 @@ TEST(FloorplanBuilder, MisuseNamesTheClassAndTheBudgetIsCheckedFirst) {
   FloorplanBuilder b;
   VoxelModel m;
   EXPECT_EQ(messageOf([&] { b.compute(m); }), "FloorplanBuilder: no config; call setInputFile() or setConfig() first");
-  EXPECT_THROW(b.setDownscale(0), std::invalid_argument);
+  // The downscale is checked when compute() starts: BadParameterNamesClassAndParameter.
   // The toy plan needs 200 * 120 * 116 bytes = 2.78 MB: refused under a 1 MB budget.
   TempDir dir;
   const std::string config = ToyPlan().write(dir);
@@ -360,4 +360,17 @@ TEST(FloorplanBuilder, DownscaleOverrideChangesTheVoxelSize) {
   EXPECT_DOUBLE_EQ(m.geometry().voxelSize, 0.2);
   EXPECT_EQ(m.dims(), Eigen::Vector3i(50, 30, 29));  // 5.8 m / 0.2 m
   EXPECT_EQ(b.config().downscale, 4);
+}
+
+TEST(FloorplanBuilder, BadParameterNamesClassAndParameter) {
+  TempDir dir;
+  const std::string config = ToyPlan().write(dir);
+  FloorplanBuilder b;
+  b.setInputFile(config);
+  b.setDownscale(0);
+  VoxelModel m;
+  EXPECT_EQ(messageOf([&] { b.compute(m); }),
+            "FloorplanBuilder: parameter 'downscale' must be >= 1 image pixels per voxel, got 0");
+  b.setInputFile("");
+  EXPECT_EQ(messageOf([&] { b.compute(m); }), "FloorplanBuilder: parameter 'path' (of setInputFile) is empty: give the config file");
 }

@@ -864,8 +864,13 @@ VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) 
   return model;
 }
 
+void BoxScriptBuilder::validate() const {
+  if (!haveFile_ && !haveText_) fail("no script; call setInputFile() or setScript() first");
+  if (haveFile_ && path_.empty()) badParameter("path", "(of setInputFile) is empty: give the box script's file");
+}
+
 void BoxScriptBuilder::compute(VoxelModel& model) {
-  if (path_.empty() && !haveText_) throw std::logic_error("BoxScriptBuilder: no script; call setInputFile() or setScript() first");
+  validate();
   program_ = haveText_ ? evaluateBoxScript(text_, path_) : evaluateBoxScriptFile(path_);
   model = rasterizeBoxes(program_, &clipped_);
 }

@@ -251,23 +251,24 @@ VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanIma
 void FloorplanBuilder::setInputFile(const std::string& path) {
   path_ = path;
   haveConfig_ = false;
+  haveFile_ = true;
 }
 
 void FloorplanBuilder::setConfig(const FloorplanConfig& config) {
   config_ = config;
   haveConfig_ = true;
+  haveFile_ = false;
   path_.clear();
 }
 
-void FloorplanBuilder::setDownscale(int downscale) {
-  if (downscale < 1) throw std::invalid_argument("FloorplanBuilder: downscale must be >= 1, got " + std::to_string(downscale));
-  downscale_ = downscale;
+void FloorplanBuilder::validate() const {
+  if (!haveConfig_ && !haveFile_) fail("no config; call setInputFile() or setConfig() first");
+  if (haveFile_ && path_.empty()) badParameter("path", "(of setInputFile) is empty: give the config file");
+  if (downscale_ && *downscale_ < 1) badParameter("downscale", "must be >= 1 image pixels per voxel, got " + std::to_string(*downscale_));
 }
 
 void FloorplanBuilder::compute(VoxelModel& model) {
-  if (!haveConfig_ && path_.empty()) {
-    throw std::logic_error("FloorplanBuilder: no config; call setInputFile() or setConfig() first");
-  }
+  validate();
   if (!haveConfig_) config_ = readFloorplanConfig(path_);
   if (downscale_) config_.downscale = *downscale_;
   model = buildFloorplanModel(config_, reader_, &report_);

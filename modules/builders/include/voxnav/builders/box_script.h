@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 
 #include <voxnav/core/grid_geometry.h>
+#include <voxnav/core/operator.h>
 #include <voxnav/core/voxel_class.h>
 
 namespace voxnav {
@@ -79,29 +80,42 @@ using BoxScriptReader = std::function<std::optional<std::string>(const std::stri
 /// \param[out] clippedBoxes when not null, the number of boxes that reached outside the grid
 [[nodiscard]] VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes = nullptr);
 
-/// The operator form (style.md): set the script, compute the model.
-class BoxScriptBuilder {
+/// The operator form (core/operator.h): set the script, compute the model (evaluateBoxScript()
+/// and rasterizeBoxes() do the work).
+class BoxScriptBuilder : public Operator {
  public:
+  using Ptr = std::shared_ptr<BoxScriptBuilder>;
+  using ConstPtr = std::shared_ptr<const BoxScriptBuilder>;
+
+  /// The script file, read at compute() time.
   void setInputFile(const std::string& path) {
     path_ = path;
     text_.clear();
     haveText_ = false;
+    haveFile_ = true;
   }
+  /// The script text; `name` is used in messages and to resolve `include`.
   void setScript(const std::string& text, const std::string& name = "<script>") {
     text_ = text;
     path_ = name;
     haveText_ = true;
+    haveFile_ = false;
   }
-  /// Evaluates and rasterizes. Throws std::logic_error("BoxScriptBuilder: ...") when no script was
-  /// set, InputError for errors in the script, MemoryLimitError when the grid would not fit.
+  /// Checks that a script was set (std::logic_error naming the class) and that a file's path is
+  /// not empty (std::invalid_argument naming the parameter 'path'). compute() calls it.
+  void validate() const;
+  /// Validates, evaluates and rasterizes; `model` is overwritten. Throws InputError for errors in
+  /// the script, MemoryLimitError when the grid would not fit.
   void compute(VoxelModel& model);
   /// The evaluated program of the last compute().
   [[nodiscard]] const BoxProgram& program() const { return program_; }
   [[nodiscard]] std::size_t clippedBoxes() const { return clipped_; }
+  [[nodiscard]] const char* className() const override { return "BoxScriptBuilder"; }
 
  private:
   std::string path_, text_;
   bool haveText_ = false;
+  bool haveFile_ = false;
   BoxProgram program_;
   std::size_t clipped_ = 0;
 };

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include <voxnav/core/grid_geometry.h>
+#include <voxnav/core/operator.h>
 #include <voxnav/core/voxel_class.h>
 
 namespace voxnav {
@@ -129,28 +130,37 @@ struct FloorplanBuildReport {
 [[nodiscard]] VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanImageReader& reader = {},
                                              FloorplanBuildReport* report = nullptr);
 
-/// The operator form (style.md): set the config (or its file), optionally override the downscale,
-/// compute the model.
-class FloorplanBuilder {
+/// The operator form (core/operator.h): set the config (or its file), optionally override the
+/// downscale, compute the model (buildFloorplanModel() does the work).
+class FloorplanBuilder : public Operator {
  public:
+  using Ptr = std::shared_ptr<FloorplanBuilder>;
+  using ConstPtr = std::shared_ptr<const FloorplanBuilder>;
+
   /// Reads the config at compute() time.
   void setInputFile(const std::string& path);
   /// Uses a config given in code (validated at compute()).
   void setConfig(const FloorplanConfig& config);
-  /// Overrides the config's downscale (>= 1; std::invalid_argument naming the class otherwise).
-  void setDownscale(int downscale);
+  /// Overrides the config's downscale (>= 1, checked by validate()).
+  void setDownscale(int downscale) { downscale_ = downscale; }
   /// Serves images from somewhere other than the files (default: readGreyImage).
   void setImageReader(FloorplanImageReader reader) { reader_ = std::move(reader); }
-  /// Builds the model. std::logic_error("FloorplanBuilder: ...") when no config was set;
-  /// InputError for bad configs or images; MemoryLimitError when the grid would not fit.
+  /// Checks that a config was set (std::logic_error naming the class), that a file's path is not
+  /// empty ('path') and the downscale ('downscale' >= 1; std::invalid_argument naming the class and
+  /// the parameter). compute() calls it.
+  void validate() const;
+  /// Validates, then builds the model; `model` is overwritten. InputError for bad configs or
+  /// images; MemoryLimitError when the grid would not fit.
   void compute(VoxelModel& model);
   /// The config of the last compute() (with the overridden downscale).
   [[nodiscard]] const FloorplanConfig& config() const { return config_; }
   [[nodiscard]] const FloorplanBuildReport& report() const { return report_; }
+  [[nodiscard]] const char* className() const override { return "FloorplanBuilder"; }
 
  private:
   std::string path_;
   bool haveConfig_ = false;
+  bool haveFile_ = false;
   FloorplanConfig config_;
   std::optional<int> downscale_;
   FloorplanImageReader reader_;
