@@ -333,8 +333,8 @@ void BM_VoxelSceneNormals(benchmark::State& state) {
 /// ScanSimulator, upper_hall, 2 threads. Arg 0: the mesh scene, 1: the voxel scene.
 void BM_FullDomeStation(benchmark::State& state) {
   voxnav::ScanSimulator sim;
-  if (state.range(0) == 0) sim.setScene(std::shared_ptr<const voxnav::RayScene>(&meshScene(), [](const voxnav::RayScene*) {}));
-  else sim.setScene(std::shared_ptr<const voxnav::RayScene>(&voxelScene(), [](const voxnav::RayScene*) {}));
+  if (state.range(0) == 0) sim.setScene(meshScene());  // borrowed: the scenes live for the whole run
+  else sim.setScene(voxelScene());
   sim.setScanner(ScannerModel::terrestrial());
   sim.setThreads(kThreads);
   const voxnav::Station station{"upper_hall", voxnav::Pose::fromYawPitchRoll(kStations[0].cast<double>(), 0, 0, 0)};

@@ -260,5 +260,31 @@ TEST(ScanSimulator, RejectsMisuse) {
   EXPECT_THROW(sim.simulate(Station{}, r), std::invalid_argument);
 }
 
+TEST(ScanSimulator, BadParameterNamesClassAndParameter) {
+  const RayScene::ConstPtr scene = roomVoxels();
+  ScanSimulator sim;
+  sim.setScene(*scene);  // borrowed
+  ScannerModel bad = ScannerModel::demo();
+  bad.rows = 0;
+  sim.setScanner(bad);
+  ScanResult r;
+  try {
+    sim.simulate(Station{}, r);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("ScanSimulator: parameter 'scanner' is not valid: ", 0), 0u) << what;
+    EXPECT_NE(what.find("rows must be positive (got 0)"), std::string::npos) << what;
+  }
+  sim.setScanner(ScannerModel::demo());
+  sim.setThreads(-1);
+  try {
+    sim.simulate(Station{}, r);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ScanSimulator: parameter 'threads' must be >= 0 (0: all cores), got -1");
+  }
+}
+
 }  // namespace
 }  // namespace voxnav

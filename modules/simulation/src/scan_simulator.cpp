@@ -78,17 +78,19 @@ void gaussians(std::uint64_t key, std::size_t first, std::size_t count, std::vec
   }
 }
 
-}  // namespace
-
-void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
-  if (!scene_) throw std::logic_error("ScanSimulator: no scene (call setScene first)");
-  scanner_.validate();
-  if (!station.pose.position.allFinite()) throw std::invalid_argument("ScanSimulator: the station position is not finite");
+/// The station checks of both entry points; messages start with `who`.
+void checkStation(const Station& station, const std::string& who) {
+  if (!station.pose.position.allFinite()) throw std::invalid_argument(who + ": the station position is not finite");
   const double qn = station.pose.orientation.norm();
-  if (!std::isfinite(qn) || qn < 1e-9) throw std::invalid_argument("ScanSimulator: the station orientation is not a rotation");
+  if (!std::isfinite(qn) || qn < 1e-9) throw std::invalid_argument(who + ": the station orientation is not a rotation");
+}
+
+/// The simulation (see the file comment); arguments checked by the callers.
+void simulateBeams(const RayScene& scene, const ScannerModel& scanner, const Station& station, bool wantNormals, int threads,
+                   ScanResult& result) {
   const auto start = std::chrono::steady_clock::now();
 
-  const ScannerModel& sc = scanner_;
+  const ScannerModel& sc = scanner;
   const int rows = sc.rows, columns = sc.columns;
   const std::size_t beams = sc.beams();
   result.station = station;
@@ -99,7 +101,7 @@ void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
   // 100 MB would cost as much as the noise.
   result.image.range.resize(beams);
   result.points.resize(beams);
-  if (normals_) {
+  if (wantNormals) {
     result.normals.resize(beams);
     result.incidenceDeg.resize(beams);
   } else {
@@ -132,9 +134,7 @@ void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
   // enough for two threads to balance and for the directions to stay in cache.
   const std::size_t rowsPerBlock = std::max<std::size_t>(1, 16384 / static_cast<std::size_t>(columns));
   std::atomic<std::size_t> hitCount{0};
-  const RayScene& scene = *scene_;
-  const bool wantNormals = normals_;
-  detail::parallelChunks(static_cast<std::size_t>(rows), rowsPerBlock, threads_, [&](std::size_t r0, std::size_t r1) {
+  detail::parallelChunks(static_cast<std::size_t>(rows), rowsPerBlock, threads, [&](std::size_t r0, std::size_t r1) {
     const std::size_t first = r0 * static_cast<std::size_t>(columns);
     const std::size_t count = (r1 - r0) * static_cast<std::size_t>(columns);
     std::vector<Eigen::Vector3f> dirs(count);
@@ -185,6 +185,32 @@ void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
   });
   result.hits = hitCount.load();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void simulateScan(const RayScene& scene, const ScannerModel& scanner, const Station& station, bool wantNormals,
+                  int threads, ScanResult& result) {
+  scanner.validate();
+  if (threads < 0) throw std::invalid_argument("simulateScan: threads must be >= 0, got " + std::to_string(threads));
+  checkStation(station, "simulateScan");
+  simulateBeams(scene, scanner, station, wantNormals, threads, result);
+}
+
+void ScanSimulator::validate() const {
+  if (!scene_) fail("no scene; call setScene() first");
+  try {
+    scanner_.validate();
+  } catch (const std::invalid_argument& e) {
+    badParameter("scanner", std::string("is not valid: ") + e.what());
+  }
+  if (threads_ < 0) badParameter("threads", "must be >= 0 (0: all cores), got " + std::to_string(threads_));
+}
+
+void ScanSimulator::simulate(const Station& station, ScanResult& result) const {
+  validate();
+  checkStation(station, className());
+  simulateBeams(*scene_, scanner_, station, normals_, threads_, result);
 }
 
 }  // namespace voxnav
