@@ -191,8 +191,8 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   s.sources = nav.from.size();
   double studySeconds = 0.0;
   for (std::size_t k = 0; k < clouds.size(); ++k) {
-    carver.setInputCloud(clouds[k]);
-    carver.compute(carved);
+    carver.setInputScan(clouds[k]);
+    carver.addScans(carved);  // accumulates: after k + 1 scans, the model of the first k + 1
     Stopwatch sw;
     study.push_back(pipeline::stationsStudyRow(carved.model, k + 1, truth, *in.truthNavigation->space, nav, nav.from));
     studySeconds += sw.seconds();

@@ -856,11 +856,14 @@ VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) 
   return model;
 }
 
+void BoxScriptBuilder::validate() const {
+  if (!haveFile_ && !haveText_) fail("no script; call setInputFile() or setScript() first");
+  if (haveFile_ && path_.empty()) badParameter("path", "(of setInputFile) is empty: give the box script's file");
+  if (haveFile_ && !reader_) fail("no reader for " + path_ + "; pass one to setInputFile() (io::tryReadTextFile reads files)");
+}
+
 void BoxScriptBuilder::compute(VoxelModel& model) {
-  if (path_.empty() && !haveText_) throw std::logic_error("BoxScriptBuilder: no script; call setInputFile() or setScript() first");
-  if (!haveText_ && !reader_) {
-    throw std::logic_error("BoxScriptBuilder: no reader for " + path_ + "; pass one to setInputFile() (io::tryReadTextFile reads files)");
-  }
+  validate();
   program_ = haveText_ ? evaluateBoxScript(text_, path_, reader_) : evaluateBoxScriptFile(path_, reader_);
   model = rasterizeBoxes(program_, &clipped_);
 }

@@ -25,9 +25,8 @@ TruthComparison compareWithTruth(const VoxelModel& carved, const VoxelModel& tru
   TruthComparison c;
   c.classes = evaluateCarving(carved, truth);
   auto navigateOne = [&keepAt](const VoxelModel& m, ClassScheme scheme) {
-    auto grid = std::shared_ptr<const VoxelModel>(&m, [](const VoxelModel*) {});  // borrowed for compute()
     NavigableSpace nav;
-    nav.setInputGrid(grid, scheme);
+    nav.setInputGrid(m, scheme);
     if (keepAt) nav.keepContaining(*keepAt);
     auto result = std::make_shared<NavigableSpaceResult>();
     nav.compute(*result);
@@ -47,8 +46,7 @@ StationsStudyRow stationsStudyRow(const VoxelModel& carved, std::size_t stations
   row.classes = countClasses(carved);
   row.surfaceObserved = evaluateCarving(carved, truth).surfaceObservedFraction();
   NavigableSpace ns;
-  auto grid = std::shared_ptr<const VoxelModel>(&carved, [](const VoxelModel*) {});  // borrowed for compute()
-  ns.setInputGrid(grid, ClassScheme::Carved);
+  ns.setInputGrid(carved, ClassScheme::Carved);
   ns.setActor(nav.actor);
   {
     ns.keepAllAbove(1.0);

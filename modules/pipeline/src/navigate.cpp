@@ -28,9 +28,8 @@ NavigationRun navigate(const VoxelModel& model, ClassScheme scheme, const Naviga
   NavigationRun run;
 
   // 1. Navigable space.
-  auto grid = std::shared_ptr<const VoxelModel>(&model, [](const VoxelModel*) {});  // borrowed for the call
   NavigableSpace nav;
-  nav.setInputGrid(grid, scheme);
+  nav.setInputGrid(model, scheme);
   nav.setActor(s.actor);
   nav.setMode(s.mode);
   nav.setConnectivity(s.connectivity);
