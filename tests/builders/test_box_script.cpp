@@ -248,7 +248,7 @@ TEST(BoxScriptBuilder, BadParameterNamesClassAndParameter) {
   } catch (const std::logic_error& e) {
     EXPECT_STREQ(e.what(), "BoxScriptBuilder: no script; call setInputFile() or setScript() first");
   }
-  b.setInputFile("");
+  b.setInputFile("", io::tryReadTextFile);
   try {
     b.compute(m);
     FAIL() << "expected std::invalid_argument";

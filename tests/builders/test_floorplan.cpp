@@ -371,11 +371,12 @@ TEST(FloorplanBuilder, BadParameterNamesClassAndParameter) {
   TempDir dir;
   const std::string config = ToyPlan().write(dir);
   FloorplanBuilder b;
-  b.setInputFile(config);
+  b.setInputFile(config, io::tryReadTextFile);
+  b.setImageReader(io::readGreyImage);
   b.setDownscale(0);
   VoxelModel m;
   EXPECT_EQ(messageOf([&] { b.compute(m); }),
             "FloorplanBuilder: parameter 'downscale' must be >= 1 image pixels per voxel, got 0");
-  b.setInputFile("");
+  b.setInputFile("", io::tryReadTextFile);
   EXPECT_EQ(messageOf([&] { b.compute(m); }), "FloorplanBuilder: parameter 'path' (of setInputFile) is empty: give the config file");
 }
