@@ -71,18 +71,15 @@
 #include <Eigen/Eigenvalues>
 
 #include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/registration/gicp.h>
-#include <pcl/registration/icp.h>
-#include <pcl/registration/ndt.h>
+
+#include "pcl_alignment.h"
 
 namespace voxnav {
 
 namespace {
 
-using PointT = pcl::PointXYZ;
-using Cloud = pcl::PointCloud<PointT>;
+using PointT = detail::PclPoint;
+using Cloud = detail::PclCloud;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
@@ -114,107 +111,15 @@ Cloud::Ptr toCloud(const PointSet& points, const Eigen::Vector3d& offset) {
   return c;
 }
 
-/// PCL keeps the iteration count protected; these expose it.
-template <class Base>
-class Exposed : public Base {
- public:
-  [[nodiscard]] int iterations() const { return this->nr_iterations_; }
-};
-
-struct PclOutcome {
-  Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();  ///< in the shifted frame
-  int iterations = 0;
-  bool pclConverged = false;
-  bool byCriterion = false;
-  std::string failure;  ///< why PCL stopped without its criterion
-};
-
-struct Params {
-  RegistrationMethod method;
-  double maxDistance;
-  int maxIterations;
-  double epsT, epsR;  // m, radians
-  double ndtResolution;
-};
+using detail::PclOutcome;
+using Params = detail::PclParams;
 
 PclOutcome runPcl(const Params& p, const Cloud::Ptr& source, const Cloud::Ptr& target) {
   PclOutcome out;
-  Cloud aligned;
-  const std::string budget = "used all " + std::to_string(p.maxIterations) + " iterations without meeting the step criterion";
   switch (p.method) {
-    case RegistrationMethod::Icp: {
-      Exposed<pcl::IterativeClosestPoint<PointT, PointT>> icp;
-      icp.setInputSource(source);
-      icp.setInputTarget(target);
-      icp.setMaxCorrespondenceDistance(p.maxDistance);
-      icp.setMaximumIterations(p.maxIterations);
-      // PCL's ICP compares the squared translation of a step with this, and the cosine of its angle
-      // with the rotation epsilon.
-      icp.setTransformationEpsilon(p.epsT * p.epsT);
-      icp.setTransformationRotationEpsilon(std::cos(p.epsR));
-      icp.align(aligned);
-      out.transform = icp.getFinalTransformation();
-      out.iterations = icp.iterations();
-      out.pclConverged = icp.hasConverged();
-      using CC = pcl::registration::DefaultConvergenceCriteria<float>;
-      const auto state = icp.getConvergeCriteria()->getConvergenceState();
-      out.byCriterion = out.pclConverged && (state == CC::CONVERGENCE_CRITERIA_TRANSFORM ||
-                                             state == CC::CONVERGENCE_CRITERIA_ABS_MSE ||
-                                             state == CC::CONVERGENCE_CRITERIA_REL_MSE);
-      if (state == CC::CONVERGENCE_CRITERIA_NO_CORRESPONDENCES) {
-        out.failure = "too few correspondences within the max correspondence distance";
-      } else if (!out.byCriterion) {
-        out.failure = budget;
-      }
-      break;
-    }
-    case RegistrationMethod::Gicp: {
-      Exposed<pcl::GeneralizedIterativeClosestPoint<PointT, PointT>> gicp;
-      gicp.setInputSource(source);
-      gicp.setInputTarget(target);
-      gicp.setMaxCorrespondenceDistance(p.maxDistance);
-      gicp.setMaximumIterations(p.maxIterations);
-      // GICP stops when no matrix entry changed by more than these (translation in m, rotation
-      // entries ~ radians).
-      gicp.setTransformationEpsilon(p.epsT);
-      gicp.setRotationEpsilon(p.epsR);
-      gicp.align(aligned);
-      out.transform = gicp.getFinalTransformation();
-      out.iterations = gicp.iterations();
-      out.pclConverged = gicp.hasConverged();
-      // PCL's GICP sets converged also when it reaches max_iterations_; only an earlier stop is
-      // the step criterion. It stops unconverged when an optimisation step fails (too few
-      // correspondences for BFGS).
-      out.byCriterion = out.pclConverged && out.iterations < p.maxIterations;
-      if (!out.pclConverged) {
-        out.failure = "the optimisation failed (too few correspondences within the max correspondence distance)";
-      } else if (!out.byCriterion) {
-        out.failure = budget;
-      }
-      break;
-    }
-    case RegistrationMethod::Ndt: {
-      Exposed<pcl::NormalDistributionsTransform<PointT, PointT>> ndt;
-      ndt.setResolution(static_cast<float>(p.ndtResolution));
-      ndt.setInputSource(source);
-      ndt.setInputTarget(target);
-      ndt.setMaximumIterations(p.maxIterations);
-      // PCL's NDT compares the squared translation of a step with this, and the cosine of its
-      // angle with the rotation epsilon.
-      ndt.setTransformationEpsilon(p.epsT * p.epsT);
-      ndt.setTransformationRotationEpsilon(std::cos(p.epsR));
-      ndt.align(aligned);
-      out.transform = ndt.getFinalTransformation();
-      out.iterations = ndt.iterations();
-      out.pclConverged = ndt.hasConverged();
-      out.byCriterion = out.pclConverged && out.iterations < p.maxIterations;
-      if (!out.pclConverged) {
-        out.failure = "NDT found no usable gradient (no target cells near the scan)";
-      } else if (!out.byCriterion) {
-        out.failure = budget;
-      }
-      break;
-    }
+    case RegistrationMethod::Icp: out = detail::alignIcp(p, source, target); break;
+    case RegistrationMethod::Gicp: out = detail::alignGicp(p, source, target); break;
+    case RegistrationMethod::Ndt: out = detail::alignNdt(p, source, target); break;
   }
   if (!out.transform.allFinite()) {
     out.transform.setIdentity();
