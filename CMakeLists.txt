@@ -21,8 +21,11 @@ option(VOXNAV_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(VOXNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(VoxnavOptions)
 include(VoxnavModule)
+include(VoxnavGraph)    # the module graph check (ctest ModuleGraph.*)
+include(VoxnavInstall)  # cmake --install: headers, static libraries, voxnavConfig.cmake
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # voxnav set-up on Debian 12: installs the Debian packages that are missing, builds, and runs.
 #
-#   bash scripts/setup.sh demo    install + Release build + `voxnav demo` into out/demo
-#   bash scripts/setup.sh test    install + Release build + every test (ctest)
-#   bash scripts/setup.sh asan    install + Debug build with ASan/UBSan + every test
-#   bash scripts/setup.sh bench   install + Release build + the benchmarks (bench/)
+#   bash scripts/setup.sh demo    install + Release build of the `voxnav` program only + `voxnav demo` into out/demo
+#   bash scripts/setup.sh test    install + Release build (library, program, tests) + every test (ctest)
+#   bash scripts/setup.sh asan    install + Debug build with ASan/UBSan (library, program, tests) + every test
+#   bash scripts/setup.sh bench   install + Release build with the benchmarks (bench/) + the benchmarks
 #   bash scripts/setup.sh deps    only the packages
 #
+# Each command builds only what it runs: `demo` neither tests nor benchmarks, `test`/`asan` no
+# benchmarks (presets release and debug-asan), `bench` turns them on (preset bench, same build dir).
 # Idempotent: packages already installed are not touched, builds are incremental.
 # Needs root (or sudo) only when something is missing. Nothing is downloaded but Debian packages.
 set -euo pipefail
@@ -41,9 +43,9 @@ install_deps() {
 
 jobs() { nproc 2>/dev/null || echo 2; }
 
-build() {  # build PRESET
+build() {  # build CONFIGURE_PRESET [BUILD_PRESET]
   cmake --preset "$1" >/dev/null
-  cmake --build --preset "$1" -j "$(jobs)"
+  cmake --build --preset "${2:-$1}" -j "$(jobs)"
 }
 
 cmd=${1:-demo}
@@ -51,7 +53,7 @@ case "$cmd" in
   deps) install_deps ;;
   demo)
     install_deps
-    build release
+    build release demo
     ./build/release/apps/voxnav/voxnav demo -o out/demo
     ;;
   test)
@@ -66,7 +68,7 @@ case "$cmd" in
     ;;
   bench)
     install_deps
-    build release
+    build bench
     for b in build/release/bench/bench_*; do [ -x "$b" ] && "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; done
     ;;
   *) echo "usage: $0 {demo|test|asan|bench|deps}" >&2; exit 2 ;;

@@ -4,3 +4,6 @@ foreach(dir core sensor io builders render navigation simulation carving registr
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The module graph: forbidden links (e.g. carving -> Embree) and heavy includes in public headers.
+voxnav_add_module_graph_tests()
