@@ -17,8 +17,9 @@ target_compile_definitions(voxnav_registration PRIVATE ${PCL_DEFINITIONS})
 # PCL_NO_PRECOMPILE, for the NDT TU only: NDT's VoxelGridCovariance (and the k-d tree it holds) is
 # compiled here rather than taken from Debian's precompiled instances. Mixing the two broke NDT:
 # the leaves map that libpcl_filters fills was destroyed with this TU's idea of its nodes
-# (heap-buffer-overflow under ASan; PCL issue #4944 is the same crash). ICP, GICP and the
-# judgement's k-d tree use the precompiled instances, which compiles much faster.
+# (heap-buffer-overflow under ASan; PCL issue #4944 is the same crash). The other three TUs see
+# only the declarations of PCL's precompiled templates (k-d tree, search), which is what makes them
+# cheaper; ICP and GICP themselves are header templates and are compiled here either way.
 set_source_files_properties(src/ndt_alignment.cpp PROPERTIES COMPILE_DEFINITIONS PCL_NO_PRECOMPILE
   # GCC 12 reports -Wmaybe-uninitialized inside Eigen's JacobiSVD inlined into PCL's NDT step
   # (ndt.hpp:128); the middle end reports it although both are SYSTEM headers. A false positive.
