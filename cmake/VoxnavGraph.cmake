@@ -19,7 +19,9 @@ set(VOXNAV_FORBIDDEN_LINKS
   "core|embree" "core|pcl_|libpcl" "core|opencv" "core|assimp"
   "sensor|embree" "sensor|pcl_|libpcl" "sensor|opencv" "sensor|assimp"
   "navigation|pcl_|libpcl" "navigation|opencv" "navigation|assimp"
-  "carving|pcl_|libpcl" "carving|opencv" "carving|assimp")
+  "carving|pcl_|libpcl" "carving|opencv" "carving|assimp"
+  # pipeline runs the workflows on values; it draws (render: OpenCV) but never ray-casts or reads files.
+  "pipeline|embree" "pipeline|pcl_|libpcl" "pipeline|assimp")
 # Pairs that must hold, so the check cannot pass by matching nothing (a renamed target, say).
 set(VOXNAV_REQUIRED_LINKS "simulation|embree" "io|pcl_|libpcl")
 # Public headers (modules/*/include) must not include these, directly or through our own headers.

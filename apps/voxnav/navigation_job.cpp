@@ -19,12 +19,6 @@
 namespace voxnav::cli {
 namespace {
 
-std::string num(double v, int digits = 4) {
-  std::ostringstream s;
-  s << std::setprecision(digits) << std::fixed << v;
-  return s.str();
-}
-
 nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
 /// The JSON summary of a navigation run: actor, kernel, space, field, exits, routes, timings, files.

@@ -67,7 +67,7 @@ TEST(InstalledVoxnav, OneCarvedBeamMakesTheCrossedVoxelsTransparentAndItsEndHard
   scan->points.push_back(Eigen::Vector3f(5.5f, 1.5f, 1.5f));
   voxnav::ThreeClassCarver carver;
   carver.setGeometry(voxnav::GridGeometry({10, 4, 4}, {0, 0, 0}, 1.0));
-  carver.setInputClouds({scan});
+  carver.setInputScans({scan});
   voxnav::CarvedModel c;
   carver.compute(c);
   const voxnav::ClassCounts n = voxnav::countClasses(c.model);

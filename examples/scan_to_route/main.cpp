@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     // Carve: every beam makes the voxels it crosses transparent and its end voxel hard.
     voxnav::ThreeClassCarver carver;
     carver.setVoxelSize(voxel);
-    carver.setInputClouds(scans);
+    carver.setInputScans(scans);
     voxnav::CarvedModel carved;
     carver.compute(carved);
     const voxnav::ClassCounts n = voxnav::countClasses(carved.model);

@@ -226,7 +226,7 @@ TEST(ThreeClassCarver, GeometryFromTheScansBoundsHoldsEveryReturnAndTheScanner) 
   carver.compute(out);
   const GridGeometry& g = out.model.geometry();
   EXPECT_DOUBLE_EQ(g.voxelSize, 0.5);
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(3.2, 1.1, 1.0), Eigen::Vector3d(1.0, -2.1, 0.2), Eigen::Vector3d(1, 1, 1)}) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(3.2, 1.1, 1.0), Eigen::Vector3d(1.0, -2.1, 0.2), Eigen::Vector3d(1, 1, 1)}) {
     EXPECT_TRUE(g.contains(g.voxelOf(p))) << p.transpose();
   }
   EXPECT_EQ(countClasses(out.model).hard, 2u);
@@ -340,7 +340,9 @@ TEST(ThreeClassCarver, SegmentVoxelsAreTheCellsTheSegmentMeetsInWalkOrder) {
     std::set<std::size_t> walked;
     for (std::size_t k = 0; k < walk.size(); ++k) {
       walked.insert(g.index(walk[k]));
-      if (k > 0) EXPECT_EQ((walk[k] - walk[k - 1]).cwiseAbs().sum(), 1) << "not face-connected";
+      if (k > 0) {
+        EXPECT_EQ((walk[k] - walk[k - 1]).cwiseAbs().sum(), 1) << "not face-connected";
+      }
     }
     EXPECT_EQ(walked.size(), walk.size()) << "a voxel visited twice";
     std::set<std::size_t> met;

@@ -132,6 +132,8 @@ TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
   const auto n = nlohmann::json::parse(nav.output);
   EXPECT_GT(n["navigable_floor_voxels"].get<std::size_t>(), 100u);
   for (const auto& s : n["storeys"]) {
-    if (s["floor_z_m"].is_number()) EXPECT_NEAR(s["floor_z_m"].get<double>(), -0.4, 0.25) << s.dump();
+    if (s["floor_z_m"].is_number()) {
+      EXPECT_NEAR(s["floor_z_m"].get<double>(), -0.4, 0.25) << s.dump();
+    }
   }
 }

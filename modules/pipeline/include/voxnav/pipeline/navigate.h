@@ -12,7 +12,7 @@
 #include <voxnav/navigation/distance_field.h>
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 
 namespace voxnav::pipeline {
 

@@ -7,7 +7,7 @@
 
 #include <voxnav/core/voxel_class.h>
 #include <voxnav/render/colouring.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 #include <voxnav/render/oblique.h>
 #include <voxnav/render/plan.h>
 

@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/core/point_set.h>
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 #include <voxnav/sensor/scan_result.h>
 
 namespace voxnav::pipeline {

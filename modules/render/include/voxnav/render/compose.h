@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include <voxnav/render/image.h>
+#include <voxnav/core/image.h>
 
 namespace voxnav {
 
