@@ -42,3 +42,13 @@ target_link_libraries(voxnav PRIVATE
   voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::simulation voxnav::registration voxnav::carving
   voxnav::pipeline voxnav_office_dataset
   CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)
+
+# The command files share most of what they compile (CLI11's and nlohmann-json's templates, Eigen,
+# our headers): built as two unity batches (one per core), the program compiles that twice instead
+# of sixteen times: 80 CPU s instead of 233 s from scratch (docs/building.md). A change to one
+# command file then recompiles its batch (about 40 s); -DVOXNAV_APP_UNITY=OFF for file-by-file.
+option(VOXNAV_APP_UNITY "Build the voxnav program's sources as two unity batches" ON)
+if(VOXNAV_APP_UNITY)
+  set_target_properties(voxnav PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
+  set_source_files_properties(${embedded_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
