@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "../common/pgm.h"
 #include "../common/temp_dir.h"
 #include "cli_runner.h"
 
 using voxnav::test::CliRun;
 using voxnav::test::runCli;
+using voxnav::test::writePgm;
 
 namespace fs = std::filesystem;
 
@@ -24,15 +26,6 @@ const char* kRoom =
     "grid(size = (3, 2, 2), voxel = 0.1)\n"
     "add box((0, 0, 0), (3, 2, 0.1))\n"
     "add box((0, 0, 0), (0.1, 2, 2))\n";
-
-/// A binary PGM (OpenCV reads it like any other format): value(col, row) per pixel.
-template <typename F>
-void writePgm(const std::string& path, int w, int h, F&& value) {
-  std::ofstream f(path, std::ios::binary);
-  f << "P5\n" << w << " " << h << "\n255\n";
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) f.put(static_cast<char>(value(c, r)));
-}
 
 class CliFailures : public ::testing::Test {
  protected:

@@ -8,22 +8,15 @@
 
 #include <voxnav/io/nrrd.h>
 
+#include "../common/pgm.h"
 #include "../common/temp_dir.h"
 #include "cli_runner.h"
 
 using voxnav::test::runCli;
+using voxnav::test::writePgm;
 using voxnav::test::TempDir;
 
 namespace {
-
-/// A binary PGM (OpenCV reads it like any other format): value(col, row) per pixel.
-template <typename F>
-void writePgm(const std::string& path, int w, int h, F&& value) {
-  std::ofstream f(path, std::ios::binary);
-  f << "P5\n" << w << " " << h << "\n255\n";
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) f.put(static_cast<char>(value(c, r)));
-}
 
 /// One storey of 4 x 3 m at 20 px/m: a slab with a 2-step platform (grey 100 = 0.2 m) and
 /// walls 0.2 m thick around it, 2.5 m high.

@@ -12,6 +12,7 @@
 // temporary when imwrite fails. Cost: linear in pixels, plus zlib for PNG.
 
 #include <voxnav/io/image_file.h>
+#include <voxnav/sensor/range_image_check.h>
 
 #include <algorithm>
 #include <cmath>
@@ -64,17 +65,6 @@ void encodeImage(const std::string& path, const cv::Mat& m, const char* who, con
     }
     if (!ok) throw std::runtime_error(std::string(who) + ": cannot write '" + path + "'");
   });
-}
-
-void checkRange(const RangeImage& image, const char* who) {
-  if (image.rows <= 0 || image.columns <= 0) {
-    throw std::invalid_argument(std::string(who) + ": empty range image (" + std::to_string(image.rows) + " x " +
-                                std::to_string(image.columns) + ")");
-  }
-  if (image.range.size() != static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns)) {
-    throw std::invalid_argument(std::string(who) + ": " + std::to_string(image.range.size()) + " ranges for " +
-                                std::to_string(image.rows) + " x " + std::to_string(image.columns) + " beams");
-  }
 }
 
 }  // namespace
@@ -168,7 +158,7 @@ void writePng(const std::string& path, const GreyImage& image, int compression) 
 }
 
 void writeRangePng16(const std::string& path, const RangeImage& image) {
-  checkRange(image, "writeRangePng16");
+  requireConsistentRangeImage(image, "writeRangePng16");
   cv::Mat mm(image.rows, image.columns, CV_16UC1);
   for (int r = 0; r < image.rows; ++r) {
     auto* row = mm.ptr<std::uint16_t>(r);
@@ -206,7 +196,7 @@ RangeImage readRangePng16(const std::string& path) {
 }
 
 void writeRangeTiff(const std::string& path, const RangeImage& image) {
-  checkRange(image, "writeRangeTiff");
+  requireConsistentRangeImage(image, "writeRangeTiff");
   cv::Mat m(image.rows, image.columns, CV_32FC1);
   for (int r = 0; r < image.rows; ++r) {
     auto* row = m.ptr<float>(r);

@@ -11,6 +11,7 @@
 // Cost: O(picture pixels) plus O(beams) for the range maximum.
 
 #include <voxnav/render/range_image.h>
+#include <voxnav/sensor/range_image_check.h>
 
 #include <algorithm>
 #include <array>
@@ -25,17 +26,6 @@ namespace voxnav {
 namespace {
 
 constexpr Rgb kBackground{255, 255, 255};
-
-void checkImage(const RangeImage& image, const char* who) {
-  if (image.rows <= 0 || image.columns <= 0) {
-    throw std::invalid_argument(std::string(who) + ": empty range image (" + std::to_string(image.rows) + " x " +
-                                std::to_string(image.columns) + ")");
-  }
-  if (image.range.size() != static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.columns)) {
-    throw std::invalid_argument(std::string(who) + ": " + std::to_string(image.range.size()) + " ranges for " +
-                                std::to_string(image.rows) + " x " + std::to_string(image.columns) + " beams");
-  }
-}
 
 int px(double v) { return static_cast<int>(std::lround(v)); }
 
@@ -56,7 +46,7 @@ std::string degrees(double v) {
 }  // namespace
 
 Image renderRangeImage(const RangeImage& image, const RangeImageView& view) {
-  checkImage(image, "renderRangeImage");
+  requireConsistentRangeImage(image, "renderRangeImage");
   if (view.width < 0 || view.width > 20000) {
     throw std::invalid_argument("renderRangeImage: width must lie in [0, 20000] pixels, got " + std::to_string(view.width));
   }
