@@ -19,6 +19,8 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/image_file.h>
 
+#include "../common/range_images.h"
+
 #include "../common/temp_dir.h"
 
 namespace voxnav::io {
@@ -28,17 +30,8 @@ namespace fs = std::filesystem;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-RangeImage filled(int rows, int columns, float value) {
-  RangeImage im;
-  im.rows = rows;
-  im.columns = columns;
-  im.range.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(columns), value);
-  return im;
-}
-
-float& at(RangeImage& im, int r, int c) {
-  return im.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(im.columns) + static_cast<std::size_t>(c)];
-}
+using test::at;
+using test::filled;
 
 Image randomImage(int w, int h, unsigned seed) {
   std::mt19937 rng(seed);

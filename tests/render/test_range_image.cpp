@@ -12,22 +12,15 @@
 #include <voxnav/core/image.h>
 #include <voxnav/render/range_image.h>
 
+#include "../common/range_images.h"
+
 namespace voxnav {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-RangeImage filled(int rows, int columns, float value) {
-  RangeImage im;
-  im.rows = rows;
-  im.columns = columns;
-  im.range.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(columns), value);
-  return im;
-}
-
-float& at(RangeImage& im, int r, int c) {
-  return im.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(im.columns) + static_cast<std::size_t>(c)];
-}
+using test::at;
+using test::filled;
 
 }  // namespace
 
