@@ -35,6 +35,30 @@ nlohmann::json carvingJson(const CarvedModel& c) {
           {"beams_per_second", s.seconds > 0.0 ? static_cast<double>(s.beams()) / s.seconds : 0.0}};
 }
 
+nlohmann::json evidenceJson(const EvidenceStats& stats) {
+  nlohmann::json st = nlohmann::json::array();
+  for (const StationPrior& p : stats.stations) {
+    nlohmann::json j = {{"name", p.name}, {"applied", p.applied}};
+    if (p.applied) {
+      j["floor_z_m"] = p.floorZ;
+      j["blind_cone_radius_m"] = p.coneRadius;
+      j["ring_openings"] = p.openings;
+      j["inferred_air_voxels"] = p.air;
+      j["inferred_floor_voxels"] = p.floor;
+    } else {
+      j["why_not"] = p.why;
+    }
+    st.push_back(j);
+  }
+  return {{"station_prior", st},
+          {"prior_air_voxels", stats.priorAir},
+          {"prior_floor_voxels", stats.priorFloor},
+          {"inference_candidates", stats.candidates},
+          {"inferred_floor_voxels", stats.inferredFloor},
+          {"inferred_air_voxels", stats.inferredAir},
+          {"seconds", stats.seconds}};
+}
+
 nlohmann::json truthJson(const pipeline::TruthComparison& c) {
   const CarvingEvaluation& e = c.classes;
   const double cell = c.truthSpace->geometry.voxelSize * c.truthSpace->geometry.voxelSize;

@@ -11,6 +11,7 @@
 
 #include <voxnav/carving/carving_evaluation.h>
 #include <voxnav/carving/three_class_carver.h>
+#include <voxnav/carving/evidence_completion.h>
 #include <voxnav/pipeline/carving_study.h>
 
 namespace voxnav::cli {
@@ -23,6 +24,9 @@ std::vector<std::string> writeCarvedPictures(const VoxelModel& carved, const std
 
 /// The class counts and carving statistics.
 [[nodiscard]] nlohmann::json carvingJson(const CarvedModel& carved);
+
+/// What evidence completion did (per station and in all).
+[[nodiscard]] nlohmann::json evidenceJson(const EvidenceStats& stats);
 
 /// The comparison of pipeline::compareWithTruth() as JSON.
 [[nodiscard]] nlohmann::json truthJson(const pipeline::TruthComparison& c);

@@ -8,8 +8,10 @@
 #include <filesystem>
 
 #include <voxnav/carving/carving_evaluation.h>
+#include <voxnav/carving/evidence_completion.h>
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/pipeline/carve_scans.h>
 #include <voxnav/pipeline/carving_study.h>
 #include <voxnav/sensor/scan_cloud.h>
 
@@ -22,9 +24,13 @@ std::string pct(double f) { return formatted("%.1f", 100.0 * f) + "%"; }
 
 /// What the carving section measured (runCarvingDemo), for its JSON and its report.
 struct CarvingSection {
-  CarvedModel carved;  ///< all scans
-  ClassCounts classes;
-  std::vector<pipeline::StationsStudyRow> study;  ///< after 1, 2, ... stations
+  CarvedModel carved;  ///< all scans, observed classes only
+  CompletedModel completed;  ///< with the evidence (station prior, floor inference)
+  ClassCounts classes;       ///< of `completed`
+  int padding = 0;           ///< voxels added around the hand-made model's grid in x and y
+  pipeline::TruthComparison strict;  ///< the paper's strict rule (observed floor only) against the truth
+  std::vector<pipeline::StationsStudyRow> study;  ///< after 1, 2, ... stations, with the evidence
+  std::vector<pipeline::StationsStudyRow> studyStrict;  ///< the same, strict
   std::size_t sources = 0;                        ///< route sources of the study and of carvedNav
   std::vector<std::string> fig5;                  ///< the carved model's pictures
   pipeline::TruthComparison cmp;
@@ -89,18 +95,54 @@ void reportCarving(MarkdownReport& report, const CarvingSection& s, const Naviga
   report.line();
   for (const auto& p : fig5) report.line("![" + p + "](" + p + ")");
   report.line();
+  report.line("### The evidence the scanner leaves (evidence completion)");
+  report.line();
+  report.line("Carved, the model knows only what beams showed. Two kinds of unknown voxels are explained by the scans");
+  report.line("themselves (docs/carving.md): the **station prior** (the scanner stood there: the blind cone under it,");
+  report.line("down to the floor observed around the cone, is air, and the floor under it floor) and **floor inference");
+  report.line("from sparse sampling** (an unknown voxel");
+  report.line("at observed floor height, under carved air, in a gap no wider than the beam spacing the station's geometry");
+  report.line("predicts there, is floor). Both become *inferred* classes, never overwriting an observation. The grid is");
+  report.line("the hand-made model's padded by " + std::to_string(s.padding) +
+              " voxels in x and y, so the doorway at its east face keeps the air outside it.");
+  report.line();
+  report.line("| | |");
+  report.line("|---|---|");
+  std::size_t applied = 0;
+  double coneSum = 0.0;
+  for (const StationPrior& sp : s.completed.stats.stations) {
+    applied += sp.applied ? 1 : 0;
+    coneSum += sp.applied ? sp.coneRadius : 0.0;
+  }
+  report.line("| station prior | " + std::to_string(applied) + " of " + std::to_string(s.completed.stats.stations.size()) +
+              " stations, blind cone radius on the floor " +
+              formatted("%.2f", applied ? coneSum / static_cast<double>(applied) : 0.0) + " m on average: " +
+              std::to_string(s.completed.stats.priorAir) + " voxels inferred air, " + std::to_string(s.completed.stats.priorFloor) +
+              " inferred floor |");
+  report.line("| floor inference | " + std::to_string(s.completed.stats.inferredFloor) + " of " +
+              std::to_string(s.completed.stats.candidates) + " candidate voxels (unknown, at floor height, under carved air) inferred floor, " +
+              std::to_string(s.completed.stats.inferredAir) + " voxels above them inferred air |");
+  report.line("| inferred where the hand-made model disagrees | " + std::to_string(e.airInferredHard) + " floor voxels on air, " +
+              std::to_string(e.hardInferredTransparent) + " air voxels on hard |");
+  report.line();
   report.line("### Navigation on the carved model (Fig. 6)");
   report.line();
-  report.line("Hard and unknown voxels block; a floor must be an observed hard voxel. The same actor, exit and route");
-  report.line("sources as on the hand-made model; the navigable space kept is the component at the exit.");
+  report.line("Hard and unknown voxels block; a floor must be a hard voxel, observed or (with the evidence) inferred.");
+  report.line("The same actor, exit and route sources as on the hand-made model; the navigable space kept is the");
+  report.line("component at the exit. *Strict* is the paper's rule: observed floor only, no evidence (the same grid).");
   report.line();
-  report.line("| | hand-made model | carved model |");
-  report.line("|---|---|---|");
+  const pipeline::TruthComparison& st = s.strict;
+  report.line("| | hand-made model | carved, with the evidence | carved, strict |");
+  report.line("|---|---|---|---|");
   report.line("| navigable floor | " + formatted("%.2f", cmp.truthSpace->floorArea()) + " m² | " +
-              formatted("%.2f", cmp.carvedSpace->floorArea()) + " m² |");
-  report.line("| navigable floor in common | " + formatted("%.2f", static_cast<double>(cmp.floors.common) * cell) +
-              " m²: IoU " + formatted("%.3f", cmp.floors.iou()) + ", precision " + formatted("%.3f", cmp.floors.precision()) +
-              ", recall " + formatted("%.3f", cmp.floors.recall()) + " | |");
+              formatted("%.2f", cmp.carvedSpace->floorArea()) + " m² | " +
+              (st.carvedSpace ? formatted("%.2f", st.carvedSpace->floorArea()) + " m²" : std::string("exit not reached")) + " |");
+  auto agreement = [&](const pipeline::TruthComparison& c) {
+    return formatted("%.2f", static_cast<double>(c.floors.common) * cell) + " m²: IoU " + formatted("%.3f", c.floors.iou()) +
+           ", precision " + formatted("%.3f", c.floors.precision()) + ", recall " + formatted("%.3f", c.floors.recall());
+  };
+  report.line("| navigable floor in common with the hand-made model | | " + agreement(cmp) + " | " +
+              (st.carvedSpace ? agreement(st) : std::string()) + " |");
   if (!unreachableExit.empty()) {
     report.line();
     report.line("These stations did not observe the exit's surroundings as navigable, so the carved model has no route");
@@ -113,8 +155,8 @@ void reportCarving(MarkdownReport& report, const CarvingSection& s, const Naviga
     report.line("Routes from the same 20 sources: field distance at the source, route length (smoothed), and how many");
     report.line("of the carved route's voxels border unknown space (its reliability: 0 = seen all around).");
     report.line();
-    report.line("| route | distance hand-made (m) | distance carved (m) | difference (m) | length hand-made (m) | length carved (m) | voxels next to unknown |");
-    report.line("|---|---|---|---|---|---|---|");
+    report.line("| route | distance hand-made (m) | distance carved (m) | difference (m) | length hand-made (m) | length carved (m) | voxels next to unknown | voxels on inferred floor |");
+    report.line("|---|---|---|---|---|---|---|---|");
     for (std::size_t k = 0; k < carvedNav.routes.size() && k < truthNavigation.routes.size(); ++k) {
       const Route& t = truthNavigation.routes[k];
       const Route& c = carvedNav.routes[k];
@@ -123,7 +165,8 @@ void reportCarving(MarkdownReport& report, const CarvingSection& s, const Naviga
                   (c.reached ? formatted("%.2f", c.fieldDistance) : std::string("not routable")) + " | " +
                   (c.reached ? formatted("%+.2f", static_cast<double>(c.fieldDistance - t.fieldDistance)) : std::string("")) + " | " +
                   formatted("%.2f", t.smoothedLength) + " | " + (c.reached ? formatted("%.2f", c.smoothedLength) : std::string("")) +
-                  " | " + (c.reached ? std::to_string(rel.borderUnknown) + " of " + std::to_string(rel.voxels) : std::string("")) + " |");
+                  " | " + (c.reached ? std::to_string(rel.borderUnknown) + " of " + std::to_string(rel.voxels) : std::string("")) +
+                  " | " + (c.reached ? std::to_string(rel.inferredFloor) + " of " + std::to_string(rel.voxels) : std::string("")) + " |");
     }
     report.line();
     report.line(std::to_string(s.routableOnBoth) + " of " + std::to_string(carvedNav.routes.size()) +
@@ -140,19 +183,26 @@ void reportCarving(MarkdownReport& report, const CarvingSection& s, const Naviga
               std::to_string(s.study.size()) + ". Unknown space blocks, so an unscanned room is not navigable; each");
   report.line("added station can only turn unknown voxels into transparent or hard ones.");
   report.line();
-  report.line("| stations | hard | transparent | unknown | surface observed | navigable floor at the exit (m²) | all navigable floor ≥ 1 m² (m²) | floor IoU with hand-made | exit reachable | routable sources (of " +
+  report.line("With the evidence, and (in brackets) strict:");
+  report.line();
+  report.line("| stations | hard | transparent | unknown | surface observed | navigable floor at the exit (m²) | all navigable floor ≥ 1 m² (m²) | floor IoU with hand-made | precision | exit reachable | routable sources (of " +
               std::to_string(s.sources) + ") |");
-  report.line("|---|---|---|---|---|---|---|---|---|---|");
-  for (const pipeline::StationsStudyRow& r : s.study) {
-    report.line("| " + std::to_string(r.stations) + " | " + std::to_string(r.classes.hard) + " | " +
-                std::to_string(r.classes.transparent) + " | " + std::to_string(r.classes.unknown) + " | " +
-                pct(r.surfaceObserved) + " | " + formatted("%.2f", r.floorArea) + " | " + formatted("%.2f", r.allFloorArea) +
-                " | " + formatted("%.3f", r.floors.iou()) +
-                " | " + (r.exitReached ? "yes" : "no") + " | " + std::to_string(r.routable) + " |");
+  report.line("|---|---|---|---|---|---|---|---|---|---|---|");
+  for (std::size_t k = 0; k < s.study.size(); ++k) {
+    const pipeline::StationsStudyRow& r = s.study[k];
+    const pipeline::StationsStudyRow& t = s.studyStrict[k];
+    report.line("| " + std::to_string(r.stations) + " | " + std::to_string(r.classes.hard + r.classes.inferredHard) + " | " +
+                std::to_string(r.classes.transparent + r.classes.inferredTransparent) + " | " + std::to_string(r.classes.unknown) + " | " +
+                pct(r.surfaceObserved) + " | " + formatted("%.2f", r.floorArea) + " (" + formatted("%.2f", t.floorArea) + ") | " +
+                formatted("%.2f", r.allFloorArea) + " (" + formatted("%.2f", t.allFloorArea) + ") | " + formatted("%.3f", r.floors.iou()) +
+                " (" + formatted("%.3f", t.floors.iou()) + ") | " + formatted("%.3f", r.floors.precision()) + " | " +
+                (r.exitReached ? "yes" : "no") + " (" + (t.exitReached ? "yes" : "no") + ") | " + std::to_string(r.routable) + " (" +
+                std::to_string(t.routable) + ") |");
   }
   report.line();
-  report.line("Files: `carved.nrrd` (0 unknown, 1 transparent, 2 hard), `carved_nav_*` (navigation on it; the routes'");
-  report.line("GeoJSON carries `border_unknown_voxels` per route).");
+  report.line("Files: `carved.nrrd` (0 unknown, 1 transparent, 2 hard, 3 inferred transparent, 4 inferred hard),");
+  report.line("`carved_strict.nrrd` (the observed classes only), `carved_nav_*` (navigation on `carved.nrrd`; the routes'");
+  report.line("GeoJSON carries `border_unknown_voxels` and `inferred_floor_voxels` per route).");
   report.line();
 }
 
@@ -176,65 +226,97 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   for (const Route& r : in.truthNavigation->routes) nav.from.push_back(r.from);
   nav.randomSources = 0;
 
-  // 1. The scans carved one after the other into the hand-made model's grid; after each, the
-  //    number-of-stations study measures what the stations so far recovered.
+  // 1. The scans carved one after the other into the hand-made model's grid, padded so that the
+  //    doorway at its east face keeps the air outside it; after each, the number-of-stations
+  //    study measures what the stations so far recovered, with the evidence and strict.
   std::vector<ScanCloudConstPtr> clouds;
-  for (const ScanResult& s : *in.scans) clouds.push_back(std::make_shared<const ScanCloud>(scanCloudFrom(s)));
+  std::vector<EvidenceStation> stations;
+  for (const ScanResult& s : *in.scans) {
+    clouds.push_back(std::make_shared<const ScanCloud>(scanCloudFrom(s)));
+    stations.push_back(evidenceStation(*clouds.back()));
+  }
+  CarvingSection s;
+  s.padding = pipeline::doorwayPadding(nav.actor, g.voxelSize);
+  const GridGeometry padded = paddedGeometry(g, s.padding);
+  const VoxelModel truthPadded = paddedGrid(truth, s.padding, 0, kAir);
   ThreeClassCarver carver;
-  carver.setGeometry(g);
+  carver.setGeometry(padded);
   // In a simulation a beam without a return truly met nothing within the scanner's range: it left
   // through a door or a window. Carving it keeps the doorways (and the exit in one) transparent.
   carver.setMissPolicy(MissPolicy::CarveToMaxRange);
-  CarvingSection s;
   CarvedModel& carved = s.carved;
-  std::vector<pipeline::StationsStudyRow>& study = s.study;
   s.sources = nav.from.size();
   double studySeconds = 0.0;
+  std::shared_ptr<NavigableSpaceResult> truthSpace;
+  {
+    NavigableSpace ns;
+    ns.setInputGrid(truthPadded, ClassScheme::Model);
+    ns.setActor(nav.actor);
+    ns.keepContaining(nav.seedPoint);
+    truthSpace = std::make_shared<NavigableSpaceResult>();
+    ns.compute(*truthSpace);
+  }
+  EvidenceCompletion completion;
   for (std::size_t k = 0; k < clouds.size(); ++k) {
     carver.setInputScan(clouds[k]);
     carver.addScans(carved);  // accumulates: after k + 1 scans, the model of the first k + 1
     Stopwatch sw;
-    study.push_back(pipeline::stationsStudyRow(carved.model, k + 1, truth, *in.truthNavigation->space, nav, nav.from));
+    completion.setInputGrid(carved.model, ClassScheme::Carved);
+    completion.setStations(std::vector<EvidenceStation>(stations.begin(), stations.begin() + static_cast<std::ptrdiff_t>(k + 1)));
+    completion.compute(s.completed);
+    s.study.push_back(pipeline::stationsStudyRow(s.completed.model, k + 1, truthPadded, *truthSpace, nav, nav.from));
+    s.studyStrict.push_back(pipeline::stationsStudyRow(carved.model, k + 1, truthPadded, *truthSpace, nav, nav.from));
     studySeconds += sw.seconds();
   }
   summary["seconds_study"] = studySeconds;
-  io::writeModel(out("carved.nrrd"), carved.model, ClassScheme::Carved,
-                 {{"voxnav_source", std::to_string(clouds.size()) + " simulated scans of the apartment"}});
+  const std::string source = std::to_string(clouds.size()) + " simulated scans of the apartment";
+  io::writeModel(out("carved.nrrd"), s.completed.model, ClassScheme::Carved,
+                 {{"voxnav_source", source + ", with the station prior and floor inference"}});
+  io::writeModel(out("carved_strict.nrrd"), carved.model, ClassScheme::Carved, {{"voxnav_source", source}});
   summary["carving"] = carvingJson(carved);
-  s.classes = countClasses(carved.model);
+  summary["evidence"] = evidenceJson(s.completed.stats);
+  s.classes = countClasses(s.completed.model);
   const ClassCounts& n = s.classes;
   ctx.say("carved " + std::to_string(clouds.size()) + " scans: " + std::to_string(n.hard) + " hard, " +
           std::to_string(n.transparent) + " transparent, " + std::to_string(n.unknown) + " unknown voxels in " +
-          formatted("%.3f", carved.stats.seconds) + " s");
+          formatted("%.3f", carved.stats.seconds) + " s; inferred " + std::to_string(n.inferredHard) + " floor and " +
+          std::to_string(n.inferredTransparent) + " air voxels in " + formatted("%.3f", s.completed.stats.seconds) + " s");
+  const VoxelModel& model = s.completed.model;
 
   const double upperCut = in.storeyFloorZ.empty() ? NAN : in.storeyFloorZ.back() + 1.2;
   std::vector<std::string>& fig5 = s.fig5;
-  fig5 = writeCarvedPictures(carved.model, outDir, "carved_", upperCut);
+  fig5 = writeCarvedPictures(model, outDir, "carved_", upperCut);
   if (in.storeyFloorZ.size() > 1) {
     const double groundCut = in.storeyFloorZ.front() + 1.2;
-    const std::vector<std::string> ground = writeCarvedPictures(carved.model, outDir, "carved_ground_", groundCut);
+    const std::vector<std::string> ground = writeCarvedPictures(model, outDir, "carved_ground_", groundCut);
     fig5.insert(fig5.end(), ground.begin(), ground.end());
   }
   pictures.insert(pictures.end(), fig5.begin(), fig5.end());
 
-  // 2. Against the hand-made model.
+  // 2. Against the hand-made model, with the evidence and strict.
   // The component at the exit, or, when these stations left the exit's surroundings unobserved,
   // the largest one (said in the report).
   std::string& unreachableExit = s.unreachableExit;
   pipeline::TruthComparison& cmp = s.cmp;
   try {
-    cmp = pipeline::compareWithTruth(carved.model, truth, in.navigation.exits.front().position);
+    cmp = pipeline::compareWithTruth(model, truthPadded, in.navigation.exits.front().position);
   } catch (const std::invalid_argument& e) {
     unreachableExit = e.what();
-    cmp = pipeline::compareWithTruth(carved.model, truth);
+    cmp = pipeline::compareWithTruth(model, truthPadded);
+  }
+  try {
+    s.strict = pipeline::compareWithTruth(carved.model, truthPadded, in.navigation.exits.front().position);
+  } catch (const std::invalid_argument&) {
+    s.strict = pipeline::TruthComparison{};  // strict: the exit's surroundings not navigable (said in the report)
   }
   summary["truth"] = truthJson(cmp);
+  if (s.strict.carvedSpace) summary["truth_strict"] = truthJson(s.strict);
 
   // 3. Navigation on the carved model, from the hand-made model's route sources.
   NavigationOutcome& carvedNav = s.carvedNav;
   if (unreachableExit.empty()) {
     try {
-      carvedNav = runNavigation(carved.model, ClassScheme::Carved, nav, outDir);
+      carvedNav = runNavigation(model, ClassScheme::Carved, nav, outDir);
     } catch (const std::invalid_argument& e) {
       unreachableExit = e.what();
     }
@@ -245,13 +327,18 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
 
   // 4. The number-of-stations study (measured above).
   nlohmann::json studyJson = nlohmann::json::array();
-  for (const pipeline::StationsStudyRow& r : study) {
+  for (std::size_t k = 0; k < s.study.size(); ++k) {
+    const pipeline::StationsStudyRow& r = s.study[k];
+    const pipeline::StationsStudyRow& t = s.studyStrict[k];
     studyJson.push_back({{"stations", r.stations}, {"hard", r.classes.hard}, {"transparent", r.classes.transparent},
                          {"unknown", r.classes.unknown}, {"surface_observed_fraction", r.surfaceObserved},
                          {"navigable_floor_m2", r.floorArea}, {"navigable_floor_all_components_m2", r.allFloorArea},
                          {"floor_iou", r.floors.iou()},
                          {"floor_precision", r.floors.precision()}, {"floor_recall", r.floors.recall()},
-                         {"exit_reached", r.exitReached}, {"routable_sources", r.routable}});
+                         {"exit_reached", r.exitReached}, {"routable_sources", r.routable},
+                         {"strict", {{"navigable_floor_m2", t.floorArea}, {"floor_iou", t.floors.iou()},
+                                     {"floor_precision", t.floors.precision()}, {"exit_reached", t.exitReached},
+                                     {"routable_sources", t.routable}}}});
   }
   summary["stations_study"] = studyJson;
   if (unreachableExit.empty()) {

@@ -69,6 +69,8 @@ nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& 
     if (k < res.reliability.size()) {
       rs.back()["border_unknown_voxels"] = res.reliability[k].borderUnknown;
       rs.back()["border_unknown_fraction"] = res.reliability[k].fraction();
+      rs.back()["inferred_floor_voxels"] = res.reliability[k].inferredFloor;
+      rs.back()["inferred_floor_fraction"] = res.reliability[k].inferredFraction();
     }
   }
   j["routes"] = rs;
@@ -97,7 +99,8 @@ io::RoutesData routesData(const std::vector<Route>& routes, const DistanceFieldR
     rec.fieldDistance = r.fieldDistance;
     rec.from = r.from;
     if (reliability != nullptr && k < reliability->size()) {
-      rec.borderUnknown = io::RouteBorderUnknown{(*reliability)[k].borderUnknown, (*reliability)[k].fraction()};
+      const RouteReliability& rel = (*reliability)[k];
+      rec.borderUnknown = io::RouteBorderUnknown{rel.borderUnknown, rel.fraction(), rel.inferredFloor, rel.inferredFraction()};
     }
     data.routes.push_back(std::move(rec));
   }

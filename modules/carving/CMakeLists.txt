@@ -4,5 +4,6 @@ voxnav_add_module(carving
   SOURCES
     src/three_class_carver.cpp
     src/carving_evaluation.cpp
+    src/evidence_completion.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS Threads::Threads)

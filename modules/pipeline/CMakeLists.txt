@@ -5,6 +5,7 @@
 # app writes outputs through io and builds its summaries from the structs.
 voxnav_add_module(pipeline
   SOURCES
+    src/carve_scans.cpp
     src/carving_study.cpp
     src/floor_census.cpp
     src/navigate.cpp

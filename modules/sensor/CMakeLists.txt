@@ -6,4 +6,5 @@ voxnav_add_module(sensor
     src/scanner.cpp
     src/scan_cloud.cpp
     src/scan_result.cpp
+    src/scan_sampling.cpp
   PUBLIC_DEPS voxnav::core)

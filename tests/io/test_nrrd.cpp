@@ -500,8 +500,11 @@ TEST(Model, RoundTripKeepsTheSchemeAndTheOtherKeys) {
   VoxelModel m(GridGeometry({3, 2, 2}, {0, 0, 0}, 0.2), kUnknown);
   m.at(1, 1, 1) = kCarvedHard;
   m.at(0, 0, 0) = kTransparent;
+  m.at(2, 0, 0) = kInferredTransparent;
+  m.at(2, 1, 0) = kInferredHard;
   writeModel(path, m, ClassScheme::Carved, {{"voxnav_source", "scan 1"}, {"voxnav_classes", "air/hard"}});
-  EXPECT_TRUE(contains(headerOf(path), "\nvoxnav_classes:=unknown/transparent/hard\n")) << headerOf(path);
+  EXPECT_TRUE(contains(headerOf(path), "\nvoxnav_classes:=unknown/transparent/hard/inferred-transparent/inferred-hard\n"))
+      << headerOf(path);
   EXPECT_TRUE(contains(headerOf(path), "\nencoding: gzip\n"));
   const ModelFile f = readModel(path);
   EXPECT_EQ(f.scheme, ClassScheme::Carved);
@@ -529,9 +532,12 @@ TEST(Model, ValueAboveTheSchemeIsRefusedNamingTheVoxel) {
   EXPECT_EQ(e.file(), path);
   EXPECT_TRUE(contains(e.what(), "voxel (3,2,1) holds 2")) << e.what();
   EXPECT_TRUE(contains(e.what(), "air/hard")) << e.what();
-  // The same values are fine as a carved model.
+  // The same values are fine as a carved model, under the old name of the scheme too.
   writeNrrd(path, m, {{"voxnav_classes", "unknown/transparent/hard"}});
   EXPECT_EQ(readModel(path).scheme, ClassScheme::Carved);
+  m.at(3, 2, 1) = 5;  // above inferred hard
+  writeNrrd(path, m, {{"voxnav_classes", "unknown/transparent/hard/inferred-transparent/inferred-hard"}});
+  EXPECT_TRUE(contains(inputErrorOf([&] { (void)readModel(path); }).what(), "voxel (3,2,1) holds 5"));
 }
 
 TEST(Model, UnknownSchemeIsRefused) {

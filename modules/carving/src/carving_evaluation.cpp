@@ -36,10 +36,14 @@ CarvingEvaluation evaluateCarving(const VoxelModel& carved, const VoxelModel& tr
           if (c == kTransparent) ++ev.airTransparent;
           else if (c == kUnknown) ++ev.airUnknown;
           else if (c == kCarvedHard) ++ev.airHard;
+          else if (c == kInferredTransparent) ++ev.airInferredTransparent;
+          else if (c == kInferredHard) ++ev.airInferredHard;
           continue;
         }
         ++ev.truthHard;
         if (c == kTransparent) ++ev.hardTransparent;
+        if (c == kInferredTransparent) ++ev.hardInferredTransparent;
+        if (c == kInferredHard) ++ev.hardInferredHard;
         const bool surface = truthAir(x - 1, y, z) || truthAir(x + 1, y, z) || truthAir(x, y - 1, z) ||
                              truthAir(x, y + 1, z) || truthAir(x, y, z - 1) || truthAir(x, y, z + 1);
         if (!surface) continue;

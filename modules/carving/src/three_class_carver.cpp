@@ -203,14 +203,16 @@ inline void nudgeIntoSurface(const double a[3], double b[3]) {
 
 ClassCounts countClasses(const VoxelModel& carved) {
   ClassCounts c;
-  std::size_t n[3] = {0, 0, 0};
+  std::size_t n[5] = {0, 0, 0, 0, 0};
   for (std::size_t i = 0; i < carved.size(); ++i) {
     const std::uint8_t v = carved[i];
-    if (v <= kCarvedHard) ++n[v];
+    if (v <= kInferredHard) ++n[v];
   }
   c.unknown = n[kUnknown];
   c.transparent = n[kTransparent];
   c.hard = n[kCarvedHard];
+  c.inferredTransparent = n[kInferredTransparent];
+  c.inferredHard = n[kInferredHard];
   return c;
 }
 

@@ -695,10 +695,6 @@ template DenseGrid<float> readNrrd<float>(const std::string&, std::map<std::stri
 
 // ---------------------------------------------------------------- models
 
-namespace {
-std::uint8_t largestClass(ClassScheme scheme) { return scheme == ClassScheme::Model ? kHard : kCarvedHard; }
-}  // namespace
-
 ModelFile readModel(const std::string& path) {
   ModelFile m;
   m.grid = readNrrd<std::uint8_t>(path, &m.keyValues);
@@ -708,7 +704,7 @@ ModelFile readModel(const std::string& path) {
       m.scheme = parseClassScheme(it->second);
     } catch (const std::invalid_argument&) {
       throw InputError(path, std::string("unknown ") + kClassesKey + " '" + it->second +
-                                 "' (expected 'air/hard' or 'unknown/transparent/hard')");
+                                 "' (expected 'air/hard' or '" + classSchemeName(ClassScheme::Carved) + "')");
     }
     m.keyValues.erase(it);
   }

@@ -44,6 +44,8 @@ std::string routesGeoJson(const RoutesData& data) {
       if (r.borderUnknown) {
         features.back()["properties"]["border_unknown_voxels"] = r.borderUnknown->voxels;
         features.back()["properties"]["border_unknown_fraction"] = r.borderUnknown->fraction;
+        features.back()["properties"]["inferred_floor_voxels"] = r.borderUnknown->inferredFloorVoxels;
+        features.back()["properties"]["inferred_floor_fraction"] = r.borderUnknown->inferredFloorFraction;
       }
     }
   }

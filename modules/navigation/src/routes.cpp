@@ -6,7 +6,6 @@
 
 #include <voxnav/navigation/routes.h>
 
-#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -178,15 +177,21 @@ RouteReliability routeReliability(const Route& route, const VoxelModel& carved) 
   r.voxels = route.voxels.size();
   for (const Eigen::Vector3i& v : route.voxels) {
     // Where the actor's feet are: the route voxel, or the one above it when it is the floor itself.
-    // What lies below the feet is floor (observed hard, or solid never seen); what matters is the
-    // space beside and above them.
-    const Eigen::Vector3i s = carved.get(v.x(), v.y(), v.z(), kUnknown) == kCarvedHard ? Eigen::Vector3i(v.x(), v.y(), v.z() + 1) : v;
+    // What lies below the feet is floor (observed hard, inferred, or solid never seen); what
+    // matters is the space beside and above them.
+    const std::uint8_t here = carved.get(v.x(), v.y(), v.z(), kUnknown);
+    const Eigen::Vector3i s = isHard(here, ClassScheme::Carved) ? Eigen::Vector3i(v.x(), v.y(), v.z() + 1) : v;
     bool unknown = false;
     for (int dz = 0; dz <= 1 && !unknown; ++dz)
       for (int dy = -1; dy <= 1 && !unknown; ++dy)
         for (int dx = -1; dx <= 1 && !unknown; ++dx)
           unknown = carved.get(s.x() + dx, s.y() + dy, s.z() + dz, kUnknown) == kUnknown;
     r.borderUnknown += unknown ? 1 : 0;
+    // The floor the feet stand on: the first voxel below them that is not empty (the layer above
+    // a navigable floor holds no blocking voxel).
+    int z = s.z() - 1;
+    while (z >= 0 && !isBlocking(carved.get(s.x(), s.y(), z, kUnknown), ClassScheme::Carved)) --z;
+    r.inferredFloor += z >= 0 && carved.get(s.x(), s.y(), z, kUnknown) == kInferredHard ? 1 : 0;
   }
   return r;
 }

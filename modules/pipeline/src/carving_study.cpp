@@ -88,7 +88,9 @@ std::vector<NamedImage> carvedPictures(const VoxelModel& carved, double cutZ) {
   DenseGrid<std::uint32_t> labels(g, 0u);
   VoxelColouring colours;
   colours.labels = &labels;
-  colours.labelColours = {{1, kHardGrey}, {2, kTransparentBlue}, {3, kUnknownSlate}};
+  // Inferred classes (carving/scan_evidence.h) in a warm tint of their observed colour.
+  const Rgb inferredHard{214, 160, 92}, inferredTransparent{238, 204, 150};
+  colours.labelColours = {{1, kHardGrey}, {2, kTransparentBlue}, {3, kUnknownSlate}, {4, inferredHard}, {5, inferredTransparent}};
   const std::string cut = std::isfinite(cutZ) ? ", cut at " + formatted("%.2f", cutZ) + " m" : std::string();
   struct Picture {
     const char* name;
@@ -106,12 +108,20 @@ std::vector<NamedImage> carvedPictures(const VoxelModel& carved, double cutZ) {
     if (p.hard) colours.labelNames[1] = "hard";
     if (p.transparent) colours.labelNames[2] = "transparent";
     if (p.unknown) colours.labelNames[3] = "unknown";
+    bool anyInferredHard = false, anyInferredTransparent = false;
     for (std::size_t i = 0; i < carved.size(); ++i) {
       const std::uint8_t v = carved[i];
-      const bool on = (p.hard && v == kCarvedHard) || (p.transparent && v == kTransparent) || (p.unknown && v == kUnknown);
+      const bool hard = v == kCarvedHard || v == kInferredHard, transparent = v == kTransparent || v == kInferredTransparent;
+      const bool on = (p.hard && hard) || (p.transparent && transparent) || (p.unknown && v == kUnknown);
       shown[i] = on ? kHard : kAir;
-      labels[i] = on ? (v == kCarvedHard ? 1u : v == kTransparent ? 2u : 3u) : 0u;
+      std::uint32_t label = 0;
+      if (on) label = v == kCarvedHard ? 1u : v == kTransparent ? 2u : v == kUnknown ? 3u : v == kInferredHard ? 4u : 5u;
+      labels[i] = label;
+      anyInferredHard = anyInferredHard || label == 4;
+      anyInferredTransparent = anyInferredTransparent || label == 5;
     }
+    if (anyInferredHard) colours.labelNames[4] = "inferred hard";
+    if (anyInferredTransparent) colours.labelNames[5] = "inferred transparent";
     ObliqueView view;
     view.title = p.title;
     if (std::isfinite(cutZ)) view.maxZ = cutZ;

@@ -166,7 +166,7 @@ Prepared prepare(const VoxelModel& model, ClassScheme scheme, const ObliqueView&
         if (res.active() && res.coloured(i)) {
           m = kDrawColoured;
         } else if (carved) {
-          if (v[i] == kCarvedHard) m = kDrawHard;
+          if (v[i] == kCarvedHard || v[i] == kInferredHard) m = kDrawHard;
           else if (v[i] == kUnknown && view.showUnknown) m = kDrawUnknown;
         } else if (v[i] == kHard) {
           m = kDrawHard;

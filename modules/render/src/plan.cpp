@@ -163,7 +163,7 @@ Image blank(const PlanSetup& s, const detail::Legend& legend) {
 
 bool isDrawn(std::uint8_t v, ClassScheme scheme, bool coloured) {
   if (coloured) return true;
-  return scheme == ClassScheme::Model ? v == kHard : (v == kCarvedHard || v == kUnknown);
+  return isBlocking(v, scheme);
 }
 
 }  // namespace

@@ -58,6 +58,7 @@ ScanCloud scanCloudFrom(const ScanResult& scan) {
   out.name = scan.station.name;
   out.pose = scan.station.pose;
   out.maxRange = scan.scanner.maxRange;
+  out.sampling = samplingOf(scan.scanner);
   const int rows = scan.image.rows, columns = scan.image.columns;
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(columns);
   if (scan.points.size() != n) {
@@ -93,6 +94,7 @@ ScanCloud scanCloudFromRangeImage(const RangeImage& image, const ScannerModel& s
   out.name = name;
   out.pose = pose;
   out.maxRange = scanner.maxRange;
+  out.sampling = samplingOf(scanner);
   const Eigen::Vector3d t = pose.position;
   for (int r = 0; r < image.rows; ++r) {
     for (int c = 0; c < image.columns; ++c) {

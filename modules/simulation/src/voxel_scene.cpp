@@ -172,7 +172,7 @@ void VoxelScene::Impl::buildDistance() {
     for (std::size_t i = 0; i < v.size(); ++i) radius[i] = v[i] == kHard ? 0 : kFar;
   } else {
     for (std::size_t i = 0; i < v.size(); ++i) {
-      radius[i] = (v[i] == kCarvedHard || (unknownBlocks && v[i] == kUnknown)) ? 0 : kFar;
+      radius[i] = (v[i] == kCarvedHard || v[i] == kInferredHard || (unknownBlocks && v[i] == kUnknown)) ? 0 : kFar;
     }
   }
   std::vector<std::uint8_t> acc(static_cast<std::size_t>(nx));

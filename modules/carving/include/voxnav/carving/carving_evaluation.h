@@ -26,10 +26,17 @@ struct CarvingEvaluation {
   std::size_t airUnknown = 0;         ///< truth air left unknown
   std::size_t hardTransparent = 0;    ///< truth hard carved transparent (errors)
   std::size_t airHard = 0;            ///< truth air carved hard (errors)
+  // Evidence completion (scan_evidence.h): what was inferred, and where the inference is wrong.
+  std::size_t airInferredTransparent = 0;   ///< truth air inferred transparent
+  std::size_t hardInferredTransparent = 0;  ///< truth hard inferred transparent (errors: a solid called empty)
+  std::size_t hardInferredHard = 0;         ///< truth hard inferred hard
+  std::size_t airInferredHard = 0;          ///< truth air inferred hard (errors: an opening called floor)
 
   [[nodiscard]] double surfaceObservedFraction() const { return ratio(surfaceObserved, truthSurface); }
   [[nodiscard]] double surfaceNearFraction() const { return ratio(surfaceNearHard, truthSurface); }
   [[nodiscard]] double airRecoveredFraction() const { return ratio(airTransparent, truthAir); }
+  /// Truth air carved or inferred transparent.
+  [[nodiscard]] double airKnownFraction() const { return ratio(airTransparent + airInferredTransparent, truthAir); }
   /// Carved hard voxels that are truth hard, of all carved hard voxels.
   [[nodiscard]] double hardPrecision() const {
     return ratio(carved.hard - std::min(carved.hard, airHard), carved.hard);
@@ -40,7 +47,7 @@ struct CarvingEvaluation {
 };
 
 /// Compares a carved model with a truth model on the same grid.
-/// \param[in] carved values CarvedClass (0 unknown, 1 transparent, 2 hard).
+/// \param[in] carved values CarvedClass (0 unknown, 1 transparent, 2 hard, 3 inferred transparent, 4 inferred hard).
 /// \param[in] truth  values ModelClass (0 air, 1 hard). A surface voxel needs an air face neighbour
 ///                   inside the grid (the outside is not seen from inside).
 /// Throws std::invalid_argument when the grids differ.

@@ -67,6 +67,7 @@ struct CarvingStats {
 /// Counts of the three classes in a carved model.
 struct ClassCounts {
   std::size_t unknown = 0, transparent = 0, hard = 0;
+  std::size_t inferredTransparent = 0, inferredHard = 0;  ///< evidence completion (scan_evidence.h)
 };
 [[nodiscard]] ClassCounts countClasses(const VoxelModel& carved);
 

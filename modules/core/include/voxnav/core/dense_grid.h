@@ -79,4 +79,22 @@ class DenseGrid {
   std::vector<T> data_;
 };
 
+/// The geometry of `g` grown by `xy` voxels on each side in x and y and `z` voxels below and
+/// above (the origin moves out by as much); e.g. to leave room outside a doorway at a grid's edge.
+[[nodiscard]] inline GridGeometry paddedGeometry(const GridGeometry& g, int xy, int z = 0) {
+  return GridGeometry(g.dims + Eigen::Vector3i(2 * xy, 2 * xy, 2 * z),
+                      g.origin - g.voxelSize * Eigen::Vector3d(xy, xy, z), g.voxelSize);
+}
+
+/// `grid` inside a grid grown by paddedGeometry(grid.geometry(), xy, z), the new voxels `fill`.
+template <class T>
+[[nodiscard]] DenseGrid<T> paddedGrid(const DenseGrid<T>& grid, int xy, int z, T fill) {
+  const GridGeometry& g = grid.geometry();
+  DenseGrid<T> out(paddedGeometry(g, xy, z), fill);
+  for (int k = 0; k < g.dims.z(); ++k)
+    for (int j = 0; j < g.dims.y(); ++j)
+      for (int i = 0; i < g.dims.x(); ++i) out.at(i + xy, j + xy, k + z) = grid.at(i, j, k);
+  return out;
+}
+
 }  // namespace voxnav

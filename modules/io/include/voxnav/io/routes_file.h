@@ -28,6 +28,8 @@ namespace voxnav::io {
 struct RouteBorderUnknown {
   std::size_t voxels = 0;  ///< descent voxels with an unknown voxel beside or above the actor's feet
   double fraction = 0.0;   ///< of the route's descent voxels (0..1)
+  std::size_t inferredFloorVoxels = 0;  ///< descent voxels standing on inferred floor (carving/evidence_completion.h)
+  double inferredFloorFraction = 0.0;   ///< of the route's descent voxels (0..1)
 };
 
 /// One route as it is written.

@@ -89,12 +89,20 @@ class RoutePlanner : public Operator {
 /// it when the route voxel is the hard floor) and the 17 voxels beside and above it are looked at
 /// (not the floor level below the feet, which holds solid that is never seen); the route voxel
 /// borders unknown space when one of them is unknown. A route through well-observed space has none;
-/// a route along unobserved space may run into an obstacle nobody saw.
+/// a route along unobserved space may run into an obstacle nobody saw. And the route voxels whose
+/// floor (the first blocking voxel below the feet) is inferred rather than observed hard
+/// (carving/scan_evidence.h): there the floor is a consequence of the scanner's presence or of its
+/// sampling, not of a return.
 struct RouteReliability {
   std::size_t voxels = 0;           ///< descent voxels of the route
   std::size_t borderUnknown = 0;    ///< ... with an unknown voxel beside or above the actor's feet
+  std::size_t inferredFloor = 0;    ///< ... standing on inferred floor (CarvedClass::InferredHard), not observed floor
   [[nodiscard]] double fraction() const {
     return voxels == 0 ? 0.0 : static_cast<double>(borderUnknown) / static_cast<double>(voxels);
+  }
+  /// The share of the route that stands on inferred rather than observed floor.
+  [[nodiscard]] double inferredFraction() const {
+    return voxels == 0 ? 0.0 : static_cast<double>(inferredFloor) / static_cast<double>(voxels);
   }
 };
 /// \param[in] route  a route (its descent voxels).

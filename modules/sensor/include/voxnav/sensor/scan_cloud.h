@@ -21,6 +21,7 @@
 
 #include <voxnav/core/point_set.h>
 #include <voxnav/sensor/scan_result.h>
+#include <voxnav/sensor/scan_sampling.h>
 #include <voxnav/sensor/scanner.h>
 
 namespace voxnav {
@@ -31,6 +32,7 @@ struct ScanCloud {
   PointSet points;                        ///< the returns (world frame, m), all finite
   std::vector<Eigen::Vector3f> misses;    ///< unit world directions of beams without a return (when known)
   double maxRange = 0.0;                  ///< the scanner's maximum range (m) when known, else 0
+  ScanSampling sampling;                  ///< the scanner's angular steps and blind cone when the source states them
 
   [[nodiscard]] Eigen::Vector3f origin() const { return pose.position.cast<float>(); }
   [[nodiscard]] std::size_t beams() const { return points.size() + misses.size(); }

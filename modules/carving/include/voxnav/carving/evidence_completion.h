@@ -1,0 +1,135 @@
+#pragma once
+/// \file evidence_completion.h
+/// \brief The evidence a scanner leaves besides its returns, added to a carved model: where it
+///        stood (the station prior) and how densely it sampled (floor inference from sparse
+///        sampling).
+///
+/// A carved model says only what beams showed: unknown wherever no beam went. Two kinds of voxels
+/// are unknown for reasons that the scan itself explains, and the navigation then treats as walls:
+///
+/// - **The station prior.** A terrestrial scanner does not see a cone around its nadir (the
+///   tripod; ScanSampling::blindConeDeg, 30 degrees for a scanner whose lowest beam is at -60): a
+///   disc of floor of radius h tan(cone) under every station (0.9 m at 1.6 m) and the air above it
+///   stay unknown. But the scanner stood there: the column from the scanner down to the floor and
+///   the cone down to the floor are air, and the floor under it is floor. The floor height is the
+///   one observed around the cone (the most common height of observed floor whose column is seen
+///   from the scanner down to it, at the cone's edge); where the ring around the cone shows an
+///   opening (a beam went below the floor height: a stairwell, a step down), the disc is not
+///   completed within one voxel of the openings' convex hull; a column whose first observed voxel
+///   above the cone is hard (a table, a wall seen above the cone) is left alone.
+/// - **Floor inference from sparse sampling.** Beams one elevation step apart meet a floor h below
+///   the scanner (h^2 + d^2) / h * step apart at horizontal distance d (5 cm at 4.4 m and 24 cm at
+///   10 m for 1.6 m and 0.2 degrees), and one azimuth step apart d * step apart. The floor between
+///   them is unknown under carved air: a sieve, and an actor cannot cross it. An unknown voxel is
+///   inferred floor when it lies at the height of observed floor, under carved air (the first
+///   observed voxel above it is transparent), inside a gap — along the radial or the tangential
+///   direction of a station that sees the voxel above it (the segment from the scanner crosses
+///   only transparent voxels) — that is bounded by observed floor on both sides and no wider than
+///   that station's predicted spacing there plus `margin` voxels. Wider holes stay unknown: a
+///   beam of that station would have entered them. A voxel observed transparent at floor height
+///   (a beam went through the floor plane: an opening) ends a gap without closing it. The unknown
+///   voxels between the inferred floor and the carved air above it become inferred transparent.
+///
+/// Both are computed from the observed classes only (any inferred value in the input is first
+/// dropped), the priors of all stations from the same observed model and then merged (inferred
+/// hard over inferred transparent), the inference once over the model with the priors, so the
+/// result does not depend on the order of the stations, nor on the thread count. Observed voxels
+/// are never changed: only unknown voxels become CarvedClass::InferredTransparent or
+/// CarvedClass::InferredHard (core/voxel_class.h), which navigation uses as their observed
+/// counterparts and routeReliability() counts.
+///
+/// \code
+///   voxnav::EvidenceCompletion completion;
+///   completion.setInputGrid(carved.model, ClassScheme::Carved);  // a carved model
+///   completion.setStations(evidenceStations(scans));          // pose, sampling, range per scan
+///   voxnav::CompletedModel completed;
+///   completion.compute(completed);                            // completed.model, completed.stats
+/// \endcode
+///
+/// Cost: the prior O(stations * (search radius)^2 * height); the inference O(candidates *
+/// stations * gap length) plus a segment walk per accepted gap, where candidates are the unknown
+/// voxels at a height that holds observed floor with carved air above them.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <voxnav/core/grid_operator.h>
+#include <voxnav/core/voxel_class.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scan_sampling.h>
+
+namespace voxnav {
+
+/// What evidence completion needs to know of one scan.
+struct EvidenceStation {
+  std::string name;
+  Pose pose;              ///< scanner to world
+  ScanSampling sampling;  ///< its steps and blind cone (stated or estimated)
+  double maxRange = 0.0;  ///< m; 0: not known (no limit on where its sampling is used)
+};
+
+/// A scan's station: pose, range and sampling (the scan's own, else estimated from its returns).
+[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan);
+/// evidenceStation() of every scan.
+[[nodiscard]] std::vector<EvidenceStation> evidenceStations(const std::vector<ScanCloud>& scans);
+
+/// What the station prior did at one station.
+struct StationPrior {
+  std::string name;
+  bool applied = false;     ///< a floor was found around the cone
+  std::string why;          ///< when not applied: why not
+  double floorZ = 0.0;      ///< top of the floor voxels under the station (m)
+  double coneRadius = 0.0;  ///< radius (m) of the blind cone on that floor
+  std::size_t openings = 0; ///< ring columns around the cone that showed an opening
+  std::size_t air = 0, floor = 0;  ///< voxels this station's prior made inferred transparent / hard
+};
+
+struct EvidenceStats {
+  std::vector<StationPrior> stations;
+  std::size_t priorAir = 0, priorFloor = 0;  ///< voxels the priors made inferred transparent / hard (merged)
+  std::size_t candidates = 0;                ///< unknown voxels at floor height under carved air
+  std::size_t inferredFloor = 0;             ///< of them inferred floor
+  std::size_t inferredAir = 0;               ///< unknown voxels between inferred floor and carved air made transparent
+  double seconds = 0.0;
+};
+
+struct CompletedModel {
+  VoxelModel model;  ///< values CarvedClass, with inferred classes
+  EvidenceStats stats;
+};
+
+/// The operator (core/operator.h): a carved model and its stations in, the completed model out.
+class EvidenceCompletion : public GridOperator {
+ public:
+  using Ptr = std::shared_ptr<EvidenceCompletion>;
+  using ConstPtr = std::shared_ptr<const EvidenceCompletion>;
+
+  /// The stations whose scans were carved into the input.
+  void setStations(const std::vector<EvidenceStation>& stations) { stations_ = stations; }
+  /// The station prior (default on).
+  void setStationPrior(bool on) { prior_ = on; }
+  /// Floor inference from sparse sampling (default on).
+  void setFloorInference(bool on) { inference_ = on; }
+  /// Voxels added to the predicted spacing before a gap is too wide (default 1: a gap is measured
+  /// in whole voxels, the spacing between points anywhere in them).
+  void setMargin(double voxels) { margin_ = voxels; }
+  /// 0 (default): all cores. The result does not depend on it.
+  void setThreads(int threads) { threads_ = threads; }
+
+  /// std::logic_error without an input; std::invalid_argument naming the parameter: the input
+  /// must be a carved model ('input'), 'margin' finite and >= 0, 'threads' >= 0, every station's
+  /// position finite ('stations').
+  void validate() const;
+  /// Validates, then completes; `out` is overwritten.
+  void compute(CompletedModel& out);
+  [[nodiscard]] const char* className() const override { return "EvidenceCompletion"; }
+
+ private:
+  std::vector<EvidenceStation> stations_;
+  bool prior_ = true, inference_ = true;
+  double margin_ = 1.0;
+  int threads_ = 0;
+};
+
+}  // namespace voxnav

@@ -1,0 +1,443 @@
+// EvidenceCompletion: the station prior and floor inference from sparse sampling
+// (evidence_completion.h has the what and why; this file the how).
+//
+// Everything works in voxel units: u = (p - origin) / size, so a voxel (x, y, z) spans
+// [x, x + 1) and its centre is x + 0.5. Columns are (x, y); a floor voxel's top is z + 1.
+//
+// The station prior, per station, reads only the observed model B:
+//  1. Around the station, every column within a search radius is walked down from the scanner's
+//     height through transparent voxels; the first other voxel, when hard, is the column's seen
+//     surface. Those at the cone's edge (horizontal distance within [-1, w] voxels of the cone
+//     radius at their depth, w = max(3 voxels, 0.15 m)) vote for the floor height; the most
+//     voted height wins if at least a quarter of the ring's circumference (and 4 columns) voted.
+//  2. The ring [r, r + w] at that floor: columns whose walk goes below the floor (transparent at
+//     floor height) are openings; their convex hull, grown by one voxel, is not completed.
+//  3. Every column of the cone's footprint (distance <= r + 0.5) outside the openings: the voxel
+//     just above the cone's part of the column must be transparent (else something stands in it,
+//     seen above the cone: left alone); the column is walked down from there to the floor,
+//     unknown -> inferred transparent, until a hard voxel (then no floor) or the floor voxel,
+//     which becomes inferred hard when unknown.
+// The stations' changes are merged by maximum (inferred hard over inferred transparent), on
+// unknown voxels only.
+//
+// Floor inference reads B' = B + priors. Floor voxels F: hard (observed or inferred) under air
+// (transparent or inferred transparent). Candidates: unknown voxels at a height holding F, whose
+// first non-unknown voxel above (within 8) is air. For each candidate and station (in any order:
+// the first that accepts decides nothing that another would decide differently, acceptance is a
+// property of the pair), with h the scanner's height above the candidate's top and d the
+// horizontal distance: along the radial and the tangential direction the columns at the
+// candidate's height are stepped through in half-voxel steps from the candidate, both ways, until
+// a column that is not a candidate; it must be floor (F at this height, or a transparent voxel
+// right above F one voxel lower: noisy floors straddle two voxel layers). The gap is the unknown
+// run between the two ends; it is accepted when no longer than the station's predicted spacing at
+// the far end plus the margin, and when the segment from the scanner to the air voxel above the
+// candidate crosses only air (one unknown voxel tolerated: the segment grazes the floor). The
+// decisions are collected per chunk and applied afterwards, so threads never race.
+
+#include <voxnav/carving/evidence_completion.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/core/parallel.h>
+
+namespace voxnav {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool isAir(std::uint8_t v) { return v == kTransparent || v == kInferredTransparent; }
+bool isSolid(std::uint8_t v) { return v == kCarvedHard || v == kInferredHard; }
+
+struct Grid {
+  const GridGeometry& g;
+  const std::vector<std::uint8_t>& v;
+  int nx, ny, nz;
+  Grid(const GridGeometry& geometry, const std::vector<std::uint8_t>& values)
+      : g(geometry), v(values), nx(geometry.dims.x()), ny(geometry.dims.y()), nz(geometry.dims.z()) {}
+  [[nodiscard]] std::size_t index(int x, int y, int z) const { return g.index(x, y, z); }
+  [[nodiscard]] std::uint8_t at(int x, int y, int z) const {
+    return g.contains(x, y, z) ? v[g.index(x, y, z)] : kUnknown;
+  }
+  [[nodiscard]] bool floorAt(int x, int y, int z) const { return isSolid(at(x, y, z)) && isAir(at(x, y, z + 1)); }
+};
+
+struct Point2 {
+  double x, y;
+};
+
+double cross(const Point2& o, const Point2& a, const Point2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+/// Andrew's monotone chain: the convex hull, counter-clockwise, without repeated points.
+std::vector<Point2> convexHull(std::vector<Point2> p) {
+  std::sort(p.begin(), p.end(), [](const Point2& a, const Point2& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  p.erase(std::unique(p.begin(), p.end(), [](const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; }), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Point2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+double segmentDistance(const Point2& q, const Point2& a, const Point2& b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy) / l2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(q.x - a.x - t * dx, q.y - a.y - t * dy);
+}
+
+/// Distance from q to the convex polygon (0 inside); a polygon of 1 or 2 points is a point or segment.
+double hullDistance(const Point2& q, const std::vector<Point2>& hull) {
+  if (hull.empty()) return std::numeric_limits<double>::infinity();
+  if (hull.size() == 1) return std::hypot(q.x - hull[0].x, q.y - hull[0].y);
+  bool inside = hull.size() >= 3;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Point2& a = hull[i];
+    const Point2& b = hull[(i + 1) % hull.size()];
+    best = std::min(best, segmentDistance(q, a, b));
+    if (hull.size() >= 3 && cross(a, b, q) < 0) inside = false;
+  }
+  return inside ? 0.0 : best;
+}
+
+/// One station's prior on the observed model `B`: the voxels it makes inferred, as (index, value).
+StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<std::pair<std::size_t, std::uint8_t>>& changes) {
+  StationPrior r;
+  r.name = st.name;
+  const GridGeometry& g = B.g;
+  const double s = g.voxelSize;
+  const Eigen::Vector3d p = (st.pose.position - g.origin) / s;
+  const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
+  const int sz = static_cast<int>(std::floor(p.z()));
+  if (cx < 0 || cy < 0 || cx >= B.nx || cy >= B.ny || sz < 1) {
+    r.why = "the station lies outside the grid";
+    return r;
+  }
+  const double cone = st.sampling.blindConeDeg() * kPi / 180.0;
+  if (cone >= 80.0 * kPi / 180.0) {
+    r.why = "the blind cone is implausibly wide (" + std::to_string(st.sampling.blindConeDeg()) + " deg)";
+    return r;
+  }
+  const double tanCone = std::tan(cone);
+  const int top = std::min(sz, B.nz - 1);
+  const double w = std::max(3.0, std::ceil(0.15 / s));
+  const double searchR = std::min(static_cast<double>(top + 1) * tanCone + w, 4.0 / s + w);
+  const int R = static_cast<int>(std::ceil(searchR));
+
+  // The first seen surface below the scanner per column: z of the hard voxel under transparent
+  // ones, or -1; `below`: the walk passed the given height in transparent voxels.
+  auto walkDown = [&](int x, int y, int& surface) {
+    int z = top;
+    while (z >= 0 && B.at(x, y, z) == kTransparent) --z;
+    surface = (z >= 0 && z < top && B.at(x, y, z) == kCarvedHard) ? z : -1;
+    return z;  // the first non-transparent voxel (or -1)
+  };
+  auto distance = [&](int x, int y) { return std::hypot(x + 0.5 - p.x(), y + 0.5 - p.y()); };
+
+  // 1. The floor height voted by the columns at the cone's edge.
+  std::map<int, int> votes;
+  for (int y = std::max(0, cy - R); y <= std::min(B.ny - 1, cy + R); ++y) {
+    for (int x = std::max(0, cx - R); x <= std::min(B.nx - 1, cx + R); ++x) {
+      const double rho = distance(x, y);
+      if (rho > searchR) continue;
+      int surface;
+      walkDown(x, y, surface);
+      if (surface < 0) continue;
+      const double edge = (p.z() - (surface + 1)) * tanCone;
+      if (p.z() - (surface + 1) < 1.0) continue;  // not below the scanner
+      if (rho >= edge - 1.0 && rho <= edge + w) ++votes[surface];
+    }
+  }
+  int floorZ = -1, best = 0;
+  for (const auto& [z, n] : votes) {
+    if (n > best || (n == best && z > floorZ)) best = n, floorZ = z;
+  }
+  if (floorZ < 0) {
+    r.why = "no floor observed around the blind cone";
+    return r;
+  }
+  const double h = p.z() - (floorZ + 1);
+  const double coneR = h * tanCone;
+  const double needed = std::max(4.0, 0.25 * 2.0 * kPi * std::max(coneR, 1.0));
+  if (best < needed) {
+    r.why = "too little floor observed around the blind cone (" + std::to_string(best) + " columns)";
+    return r;
+  }
+  r.floorZ = g.origin.z() + (floorZ + 1) * s;
+  r.coneRadius = coneR * s;
+
+  // 2. The ring around the cone, by azimuth sector: floor, openings (the walk went below the
+  //    floor: a stairwell, a step down) and obstacles (it stopped on something hard above the floor:
+  //    a wall, a table reaching into the cone).
+  std::vector<Point2> openings, obstacles;
+  const int RR = static_cast<int>(std::ceil(coneR + w));
+  const int sectors = std::clamp(static_cast<int>(std::lround(2.0 * kPi * std::max(coneR, 1.0) / 1.5)), 8, 64);
+  std::vector<int> sectorFloor(static_cast<std::size_t>(sectors), 0), sectorOther(static_cast<std::size_t>(sectors), 0);
+  auto sectorOf = [&](int x, int y) {
+    const double a = std::atan2(y + 0.5 - p.y(), x + 0.5 - p.x());
+    return static_cast<int>(std::floor((a + kPi) / (2.0 * kPi) * sectors)) % sectors;
+  };
+  for (int y = std::max(0, cy - RR); y <= std::min(B.ny - 1, cy + RR); ++y) {
+    for (int x = std::max(0, cx - RR); x <= std::min(B.nx - 1, cx + RR); ++x) {
+      const double rho = distance(x, y);
+      if (rho < coneR || rho > coneR + w) continue;
+      int surface;
+      const int stop = walkDown(x, y, surface);
+      const std::size_t k = static_cast<std::size_t>(sectorOf(x, y));
+      if (surface >= floorZ - 1 && surface <= floorZ + 1) {
+        ++sectorFloor[k];
+      } else {
+        ++sectorOther[k];
+        if (stop < floorZ - 1 || (stop < floorZ && surface < 0)) openings.push_back({x + 0.5, y + 0.5});
+        else if (surface > floorZ + 1) obstacles.push_back({x + 0.5, y + 0.5});
+      }
+    }
+  }
+  r.openings = openings.size();
+  const std::vector<Point2> openHull = convexHull(openings), obstacleHull = convexHull(obstacles);
+  auto sectorClear = [&](int k) {
+    const std::size_t i = static_cast<std::size_t>((k + sectors) % sectors);
+    return sectorFloor[i] > 0 && sectorOther[i] == 0;
+  };
+
+  // 3. The cone's footprint.
+  for (int y = std::max(0, cy - RR); y <= std::min(B.ny - 1, cy + RR); ++y) {
+    for (int x = std::max(0, cx - RR); x <= std::min(B.nx - 1, cx + RR); ++x) {
+      const double rho = distance(x, y);
+      const bool own = x == cx && y == cy;
+      if (!own && rho > coneR + 0.5) continue;
+      // Completed only where the ring beyond shows floor and nothing else (this sector and its
+      // neighbours), and away from the openings and obstacles seen on the ring.
+      if (!own) {
+        const int k = sectorOf(x, y);
+        if (rho >= 1.0 && !(sectorClear(k - 1) && sectorClear(k) && sectorClear(k + 1))) continue;
+        const Point2 q{x + 0.5, y + 0.5};
+        if (hullDistance(q, openHull) <= 1.0 || hullDistance(q, obstacleHull) <= 1.0) continue;
+      }
+      // The highest voxel of the column inside the cone (its centre at least rho / tan below the scanner).
+      int zTop = tanCone > 1e-3 ? static_cast<int>(std::floor(p.z() - rho / tanCone - 0.5)) : floorZ;
+      if (own) zTop = std::max(zTop, top);
+      zTop = std::min(zTop, top);
+      if (zTop <= floorZ) {
+        // The cone is thinner than a voxel here: only the floor, when the column above it is seen.
+        if (!isAir(B.at(x, y, floorZ + 1))) continue;
+      } else if (!own && zTop + 1 <= top && B.at(x, y, zTop + 1) != kTransparent) {
+        continue;  // the column above the cone is not seen as empty: something may stand in it
+      }
+      bool blocked = false;
+      std::size_t air = 0;
+      std::vector<std::pair<std::size_t, std::uint8_t>> column;
+      for (int z = zTop; z > floorZ; --z) {
+        const std::uint8_t v = B.at(x, y, z);
+        if (v == kUnknown) {
+          column.emplace_back(B.index(x, y, z), kInferredTransparent);
+          ++air;
+        } else if (v != kTransparent) {
+          blocked = true;
+          break;
+        }
+      }
+      const std::uint8_t f = B.at(x, y, floorZ);
+      if (!blocked && f == kUnknown) {
+        column.emplace_back(B.index(x, y, floorZ), kInferredHard);
+        ++r.floor;
+      }
+      r.air += air;
+      changes.insert(changes.end(), column.begin(), column.end());
+    }
+  }
+  r.applied = true;
+  return r;
+}
+
+/// Floor inference: the decisions (index, value) for the candidates in [begin, end) of `cands`.
+struct Candidate {
+  int x, y, z;
+  int above;  ///< unknown voxels between it and the air above
+};
+
+bool segmentThroughAir(const Grid& B, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  const std::vector<Eigen::Vector3i> cells = segmentVoxels(B.g, B.g.origin + from * B.g.voxelSize, B.g.origin + to * B.g.voxelSize);
+  int unknown = 0;
+  for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
+    const std::uint8_t v = B.at(cells[i].x(), cells[i].y(), cells[i].z());
+    if (isAir(v)) continue;
+    if (v == kUnknown && ++unknown <= 1) continue;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+EvidenceStation evidenceStation(const ScanCloud& scan) { return {scan.name, scan.pose, samplingOrEstimate(scan), scan.maxRange}; }
+
+std::vector<EvidenceStation> evidenceStations(const std::vector<ScanCloud>& scans) {
+  std::vector<EvidenceStation> out;
+  out.reserve(scans.size());
+  for (const ScanCloud& s : scans) out.push_back(evidenceStation(s));
+  return out;
+}
+
+void EvidenceCompletion::validate() const {
+  validateInput();
+  if (classScheme() != ClassScheme::Carved) badParameter("input", "must be a carved model (unknown/transparent/hard)");
+  if (!(margin_ >= 0.0) || !std::isfinite(margin_)) badParameter("margin", "must be >= 0 voxels and finite, got " + number(margin_));
+  if (threads_ < 0) badParameter("threads", "must be >= 0 (0: all cores), got " + std::to_string(threads_));
+  for (const EvidenceStation& st : stations_) {
+    if (!st.pose.position.allFinite()) badParameter("stations", "station '" + st.name + "' has no finite position");
+  }
+}
+
+void EvidenceCompletion::compute(CompletedModel& out) {
+  validate();
+  const auto start = std::chrono::steady_clock::now();
+  const VoxelModel& input = resolveInput();
+  const GridGeometry& g = input.geometry();
+  CompletedModel result;
+  result.model = VoxelModel(g, kUnknown);
+  std::vector<std::uint8_t>& v = result.model.values();
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = observedOnly(input[i]);
+
+  // The station prior: every station on the observed model, merged by maximum.
+  if (prior_) {
+    const std::vector<std::uint8_t> observed = v;
+    const Grid B(g, observed);
+    for (const EvidenceStation& st : stations_) {
+      std::vector<std::pair<std::size_t, std::uint8_t>> changes;
+      result.stats.stations.push_back(stationPrior(B, st, changes));
+      for (const auto& [i, value] : changes) v[i] = std::max(v[i], value);
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      result.stats.priorAir += v[i] == kInferredTransparent ? 1 : 0;
+      result.stats.priorFloor += v[i] == kInferredHard ? 1 : 0;
+    }
+  }
+
+  if (inference_) {
+    const std::vector<std::uint8_t> base = v;
+    const Grid B(g, base);
+    // Heights that hold observed floor.
+    std::vector<char> floorLevel(static_cast<std::size_t>(B.nz), 0);
+    for (int z = 0; z + 1 < B.nz; ++z) {
+      for (int y = 0; y < B.ny && !floorLevel[static_cast<std::size_t>(z)]; ++y)
+        for (int x = 0; x < B.nx; ++x)
+          if (B.floorAt(x, y, z)) {
+            floorLevel[static_cast<std::size_t>(z)] = 1;
+            break;
+          }
+    }
+    constexpr int kMaxAbove = 8;
+    std::vector<Candidate> cands;
+    for (int z = 0; z + 1 < B.nz; ++z) {
+      if (!floorLevel[static_cast<std::size_t>(z)]) continue;
+      for (int y = 0; y < B.ny; ++y)
+        for (int x = 0; x < B.nx; ++x) {
+          if (B.at(x, y, z) != kUnknown) continue;
+          int a = 0;
+          while (a < kMaxAbove && z + 1 + a < B.nz && B.at(x, y, z + 1 + a) == kUnknown) ++a;
+          if (z + 1 + a < B.nz && isAir(B.at(x, y, z + 1 + a))) cands.push_back({x, y, z, a});
+        }
+    }
+    result.stats.candidates = cands.size();
+    // Candidate lookup for the walks: the unknown voxel at (x, y, z) is a candidate when the
+    // first non-unknown voxel above it is air (the same test as above, recomputed per step).
+    auto isCandidate = [&](int x, int y, int z) {
+      if (B.at(x, y, z) != kUnknown) return false;
+      int a = 0;
+      while (a < kMaxAbove && z + 1 + a < B.nz && B.at(x, y, z + 1 + a) == kUnknown) ++a;
+      return z + 1 + a < B.nz && isAir(B.at(x, y, z + 1 + a));
+    };
+    auto endsOnFloor = [&](int x, int y, int z) {
+      if (!B.g.contains(x, y, z)) return false;
+      if (B.floorAt(x, y, z)) return true;
+      return isAir(B.at(x, y, z)) && B.floorAt(x, y, z - 1);
+    };
+    // Distance (voxels) from the candidate's centre to the first non-candidate column along
+    // `dir`, when that column is floor and within `limit`; else infinity.
+    auto reach = [&](const Candidate& c, double dx, double dy, double limit) {
+      const double x0 = c.x + 0.5, y0 = c.y + 0.5;
+      int lastX = c.x, lastY = c.y;
+      for (double t = 0.5; t <= limit + 1.0; t += 0.5) {
+        const int x = static_cast<int>(std::floor(x0 + t * dx)), y = static_cast<int>(std::floor(y0 + t * dy));
+        if (x == lastX && y == lastY) continue;
+        lastX = x, lastY = y;
+        if (isCandidate(x, y, c.z)) continue;
+        return endsOnFloor(x, y, c.z) ? t : std::numeric_limits<double>::infinity();
+      }
+      return std::numeric_limits<double>::infinity();
+    };
+    const double s = g.voxelSize;
+    std::vector<std::vector<std::pair<std::size_t, std::uint8_t>>> decided((cands.size() + 4095) / 4096);
+    detail::parallelChunks(cands.size(), 4096, threads_, [&](std::size_t begin, std::size_t end) {
+      auto& mine = decided[begin / 4096];
+      for (std::size_t i = begin; i < end; ++i) {
+        const Candidate& c = cands[i];
+        for (const EvidenceStation& st : stations_) {
+          if (!st.sampling.known()) continue;
+          const Eigen::Vector3d p = (st.pose.position - g.origin) / s;
+          const double h = p.z() - (c.z + 1);
+          const double vx = c.x + 0.5 - p.x(), vy = c.y + 0.5 - p.y();
+          const double d = std::hypot(vx, vy);
+          if (h < 0.5 || d < 1.0) continue;
+          if (st.maxRange > 0.0 && std::hypot(d, h) * s > st.maxRange) continue;
+          const double el = st.sampling.elevationStepDeg * kPi / 180.0, az = st.sampling.azimuthStepDeg * kPi / 180.0;
+          const double ux = vx / d, uy = vy / d;
+          bool accepted = false;
+          double gapLen = 0.0;
+          for (int dir = 0; dir < 2 && !accepted; ++dir) {
+            const double dx = dir == 0 ? ux : -uy, dy = dir == 0 ? uy : ux;
+            // The predicted spacing at horizontal distance dd; the walks go no farther than the
+            // widest gap that could be accepted (the spacing grows with the distance).
+            auto spacing = [&](double dd) { return dir == 0 ? (h * h + dd * dd) / h * el : dd * az; };
+            const double limit = spacing(d + spacing(d) + margin_ + 1.0) + margin_ + 1.0;
+            const double a = reach(c, dx, dy, limit), b = reach(c, -dx, -dy, limit);
+            if (!std::isfinite(a) || !std::isfinite(b)) continue;
+            const double gap = a + b - 1.0;  // unknown voxels between the two floor ends
+            const double far = dir == 0 ? d + a : std::hypot(d, std::max(a, b));
+            if (gap <= spacing(far) + margin_) {
+              accepted = true;
+              gapLen = gap;
+            }
+          }
+          if (!accepted) continue;
+          // The unknown voxels above may be no more than the beam over the gap leaves.
+          const double allowedAbove = std::ceil((gapLen + 1.0) * h / d) + 1.0;
+          if (c.above > allowedAbove) continue;
+          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + 0.5);
+          if (!segmentThroughAir(B, p, target)) continue;
+          mine.emplace_back(B.index(c.x, c.y, c.z), kInferredHard);
+          for (int k = 1; k <= c.above; ++k) mine.emplace_back(B.index(c.x, c.y, c.z + k), kInferredTransparent);
+          break;
+        }
+      }
+    });
+    for (const auto& chunk : decided) {
+      for (const auto& [i, value] : chunk) {
+        if (base[i] == kUnknown) v[i] = std::max(v[i], value);
+      }
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (base[i] != kUnknown) continue;
+      result.stats.inferredFloor += v[i] == kInferredHard ? 1 : 0;
+      result.stats.inferredAir += v[i] == kInferredTransparent ? 1 : 0;
+    }
+  }
+  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out = std::move(result);
+}
+
+}  // namespace voxnav

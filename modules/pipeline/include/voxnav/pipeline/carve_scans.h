@@ -1,0 +1,46 @@
+#pragma once
+/// \file carve_scans.h
+/// \brief "Scans in, a model to navigate out": the scans carved into three classes
+///        (ThreeClassCarver), then the evidence the scanners leave added (EvidenceCompletion:
+///        the station prior and floor inference from sparse sampling), on a grid padded so that
+///        a doorway at its edge keeps the air outside it. The one place where the app, the demo,
+///        the planner's verification and the examples turn scans into a model.
+
+#include <vector>
+
+#include <voxnav/carving/evidence_completion.h>
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/navigation/actor.h>
+#include <voxnav/sensor/scan_cloud.h>
+
+namespace voxnav::pipeline {
+
+struct CarveSettings {
+  MissPolicy misses = MissPolicy::Ignore;
+  double maxRange = 0.0;        ///< m; 0: each scan's own (CarveToMaxRange)
+  bool stationPrior = true;     ///< EvidenceCompletion::setStationPrior
+  bool floorInference = true;   ///< EvidenceCompletion::setFloorInference
+  double margin = 1.0;          ///< EvidenceCompletion::setMargin (voxels)
+  int threads = 0;              ///< 0: all cores
+  /// The evidence steps on: the model navigation should use. Off: the paper's strict rule (only
+  /// observed hard floor, unknown blocks).
+  [[nodiscard]] bool completes() const { return stationPrior || floorInference; }
+};
+
+struct CarvedScans {
+  CarvedModel carved;         ///< what the beams observed (values 0..2), with the carving stats
+  CompletedModel completed;   ///< with the inferred classes; empty when !settings.completes()
+  /// The model to navigate: completed.model when completed, else carved.model.
+  [[nodiscard]] const VoxelModel& model() const { return completed.model.empty() ? carved.model : completed.model; }
+};
+
+/// Voxels to pad a grid by on each side in x and y so that an actor standing in a doorway at the
+/// grid's edge has its clearance disk inside the grid: the kernel's reach plus one.
+[[nodiscard]] int doorwayPadding(const Actor& actor, double voxelSize);
+
+/// Carves `scans` into `geometry` and completes the evidence (settings).
+/// Throws what ThreeClassCarver and EvidenceCompletion throw.
+[[nodiscard]] CarvedScans carveScans(const std::vector<ScanCloud>& scans, const GridGeometry& geometry,
+                                     const CarveSettings& settings);
+
+}  // namespace voxnav::pipeline

@@ -1,0 +1,150 @@
+// ScanSampling: a scanner model's angular sampling, or the one measured from a scan's returns.
+//
+// The measurement (estimateSampling): every return becomes a unit direction in the scanner frame,
+// put in a hash of cubic cells on the unit sphere. For up to 4,000 returns spread evenly through
+// the scan, the nearest other direction is searched in the 27 cells around it, twice: among the
+// neighbours whose offset is mostly in elevation (|d elevation| >= |d azimuth| * cos(elevation))
+// and among those mostly in azimuth. The medians of the two nearest angles are the steps. On a
+// lattice of steps (a, e) the nearest neighbour in elevation is e away and the nearest in azimuth
+// a * cos(elevation); medians ignore the returns at edges and holes. The cell size is three
+// times the mean spacing the returns would have over the sphere they cover (from the elevation
+// range), so the true neighbours lie in the 27 cells; a lattice much coarser along one axis than
+// the other (a tilting 2D scanner) is found by doubling the cell until the median is stable.
+
+#include <voxnav/sensor/scan_sampling.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scanner_angles.h>
+
+namespace voxnav {
+namespace {
+
+constexpr double kDeg = 180.0 / detail::kPi;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+struct CellKey {
+  std::int64_t operator()(int x, int y, int z) const {
+    return (static_cast<std::int64_t>(x) + (1 << 20)) | ((static_cast<std::int64_t>(y) + (1 << 20)) << 21) |
+           ((static_cast<std::int64_t>(z) + (1 << 20)) << 42);
+  }
+};
+
+/// The median nearest-neighbour angles (elevation-wise, azimuth-wise; radians) of `sample` among
+/// `dirs`, with cells of size `cell`; NaN where fewer than a quarter of the samples found one.
+std::pair<double, double> nearestSteps(const std::vector<Eigen::Vector3d>& dirs, const std::vector<std::size_t>& sample,
+                                       double cell) {
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
+  cells.reserve(dirs.size());
+  const CellKey key;
+  auto cellOf = [&](const Eigen::Vector3d& d, int& x, int& y, int& z) {
+    x = static_cast<int>(std::floor(d.x() / cell));
+    y = static_cast<int>(std::floor(d.y() / cell));
+    z = static_cast<int>(std::floor(d.z() / cell));
+  };
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    int x, y, z;
+    cellOf(dirs[i], x, y, z);
+    cells[key(x, y, z)].push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<double> el, az;
+  for (const std::size_t i : sample) {
+    const Eigen::Vector3d& d = dirs[i];
+    const double phi = std::asin(std::clamp(d.z(), -1.0, 1.0)), theta = std::atan2(d.y(), d.x());
+    const double cphi = std::cos(phi);
+    double bestEl = std::numeric_limits<double>::infinity(), bestAz = bestEl;
+    int cx, cy, cz;
+    cellOf(d, cx, cy, cz);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells.find(key(cx + dx, cy + dy, cz + dz));
+          if (it == cells.end()) continue;
+          for (const std::uint32_t j : it->second) {
+            const double angle = std::acos(std::clamp(d.dot(dirs[j]), -1.0, 1.0));
+            if (!(angle > 1e-6) || (angle >= bestEl && angle >= bestAz)) continue;
+            const Eigen::Vector3d& e = dirs[j];
+            const double dPhi = std::asin(std::clamp(e.z(), -1.0, 1.0)) - phi;
+            double dTheta = std::atan2(e.y(), e.x()) - theta;
+            if (dTheta > detail::kPi) dTheta -= 2 * detail::kPi;
+            if (dTheta < -detail::kPi) dTheta += 2 * detail::kPi;
+            if (std::abs(dPhi) >= std::abs(dTheta) * cphi) bestEl = std::min(bestEl, angle);
+            else bestAz = std::min(bestAz, angle);
+          }
+        }
+    if (std::isfinite(bestEl)) el.push_back(bestEl);
+    if (std::isfinite(bestAz) && cphi > 1e-3) az.push_back(bestAz / cphi);  // as an azimuth step
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t enough = sample.size() / 4;
+  return {el.size() >= std::max<std::size_t>(enough, 1) ? quantile(el, 0.5) : nan,
+          az.size() >= std::max<std::size_t>(enough, 1) ? quantile(az, 0.5) : nan};
+}
+
+}  // namespace
+
+ScanSampling samplingOf(const ScannerModel& scanner) {
+  ScanSampling s;
+  s.elevationStepDeg = scanner.elevationStepDeg;
+  s.azimuthStepDeg = scanner.azimuthStepDeg;
+  s.highestElevationDeg = scanner.elevationMaxDeg;
+  s.lowestElevationDeg = scanner.elevationMaxDeg - static_cast<double>(scanner.rows - 1) * scanner.elevationStepDeg;
+  s.estimated = false;
+  return s;
+}
+
+ScanSampling estimateSampling(const ScanCloud& scan) {
+  ScanSampling s;
+  s.estimated = true;
+  const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
+  std::vector<Eigen::Vector3d> dirs;
+  dirs.reserve(scan.points.size());
+  for (const Eigen::Vector3f& p : scan.points) {
+    const Eigen::Vector3d d = toScanner * (p.cast<double>() - scan.pose.position);
+    const double n = d.norm();
+    if (n > 0.0 && std::isfinite(n)) dirs.push_back(d / n);
+  }
+  if (dirs.size() < 16) return s;
+  std::vector<double> elevations(dirs.size());
+  for (std::size_t i = 0; i < dirs.size(); ++i) elevations[i] = std::asin(std::clamp(dirs[i].z(), -1.0, 1.0)) * kDeg;
+  s.lowestElevationDeg = quantile(elevations, 0.001);
+  s.highestElevationDeg = quantile(elevations, 0.999);
+
+  const std::size_t want = std::min<std::size_t>(4000, dirs.size());
+  std::vector<std::size_t> sample(want);
+  for (std::size_t k = 0; k < want; ++k) sample[k] = k * dirs.size() / want;
+  // Solid angle of the elevation band the returns cover, and the mean spacing over it.
+  const double band = 2.0 * detail::kPi * (std::sin(s.highestElevationDeg / kDeg) - std::sin(s.lowestElevationDeg / kDeg));
+  double cell = 3.0 * std::sqrt(std::max(band, 1e-6) / static_cast<double>(dirs.size()));
+  std::pair<double, double> steps = nearestSteps(dirs, sample, cell);
+  // A lattice much coarser along one axis: grow the cells until both steps are found and stable.
+  for (int round = 0; round < 6; ++round) {
+    const bool found = std::isfinite(steps.first) && std::isfinite(steps.second);
+    if (found && std::max(steps.first, steps.second) < 0.5 * cell) break;
+    cell *= 2.0;
+    steps = nearestSteps(dirs, sample, cell);
+  }
+  if (std::isfinite(steps.first) && std::isfinite(steps.second)) {
+    s.elevationStepDeg = steps.first * kDeg;
+    s.azimuthStepDeg = steps.second * kDeg;
+  }
+  return s;
+}
+
+ScanSampling samplingOrEstimate(const ScanCloud& scan) {
+  return scan.sampling.known() ? scan.sampling : estimateSampling(scan);
+}
+
+}  // namespace voxnav
