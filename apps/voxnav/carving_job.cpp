@@ -38,7 +38,14 @@ nlohmann::json carvingJson(const CarvedModel& c) {
 nlohmann::json evidenceJson(const EvidenceStats& stats) {
   nlohmann::json st = nlohmann::json::array();
   for (const StationPrior& p : stats.stations) {
-    nlohmann::json j = {{"name", p.name}, {"applied", p.applied}};
+    nlohmann::json j = {{"name", p.name},
+                        {"applied", p.applied},
+                        {"sampling", {{"elevation_step_deg", p.sampling.elevationStepDeg},
+                                      {"azimuth_step_deg", p.sampling.azimuthStepDeg},
+                                      {"lowest_elevation_deg", p.sampling.lowestElevationDeg},
+                                      {"highest_elevation_deg", p.sampling.highestElevationDeg},
+                                      {"blind_cone_deg", p.sampling.blindConeDeg()},
+                                      {"estimated", p.sampling.estimated}}}};
     if (p.applied) {
       j["floor_z_m"] = p.floorZ;
       j["blind_cone_radius_m"] = p.coneRadius;
@@ -53,6 +60,8 @@ nlohmann::json evidenceJson(const EvidenceStats& stats) {
   return {{"station_prior", st},
           {"prior_air_voxels", stats.priorAir},
           {"prior_floor_voxels", stats.priorFloor},
+          {"air_candidates", stats.airCandidates},
+          {"fan_air_voxels", stats.fanAir},
           {"inference_candidates", stats.candidates},
           {"inferred_floor_voxels", stats.inferredFloor},
           {"inferred_air_voxels", stats.inferredAir},

@@ -1,16 +1,23 @@
 /// \file cmd_carve.cpp
 /// \brief `voxnav carve SCANS... -o MODEL.nrrd`: scans with poses carved into a three-class model
-///        (unknown / transparent / hard), optionally evaluated against a truth model.
+///        (unknown / transparent / hard), completed with the evidence the scanners leave (the
+///        station prior and floor inference: inferred transparent / inferred hard), optionally
+///        evaluated against a truth model.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
 
 #include <voxnav/carving/carving_evaluation.h>
+#include <voxnav/carving/evidence_completion.h>
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/scan_file.h>
+#include <voxnav/io/stations.h>
+#include <voxnav/registration/scan_registration.h>
+#include <voxnav/pipeline/carve_scans.h>
 
 #include "carving_job.h"
 #include <CLI/CLI.hpp>
@@ -22,15 +29,17 @@ namespace {
 
 struct CarveArgs {
   std::vector<std::string> scans;
-  std::string output, like, truth, misses = "ignore", keepAt;
+  std::string output, like, truth, misses = "ignore", keepAt, poses;
   double voxelSize = NAN, maxRange = 0.0, cutZ = NAN;
-  int padding = 1, threads = 0;
-  bool noPictures = false;
+  int padding = -1, threads = 0;
+  double margin = 1.0;
+  bool noPictures = false, noStationPrior = false, noFloorInference = false, noAirInference = false;
 };
 
 void runCarve(Context& ctx, const CarveArgs& a) {
   namespace fs = std::filesystem;
   std::vector<std::string> inputs = a.scans;
+  if (!a.poses.empty()) inputs.push_back(a.poses);
   if (!a.like.empty()) inputs.push_back(a.like);
   if (!a.truth.empty()) inputs.push_back(a.truth);
   io::refuseToOverwriteInput(a.output, inputs);
@@ -48,7 +57,9 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   if (!a.like.empty()) {
     carver.setGeometry(io::readNrrdInfo(a.like).geometry);
   } else if (std::isfinite(a.voxelSize)) {
-    carver.setVoxelSize(a.voxelSize, a.padding);
+    // Room for the clearance disk of an actor in a doorway at the scans' edge.
+    const int padding = a.padding >= 0 ? a.padding : pipeline::doorwayPadding(Actor::pedestrian(), a.voxelSize);
+    carver.setVoxelSize(a.voxelSize, padding);
   } else if (truth) {
     carver.setGeometry(truth->grid.geometry());
   } else {
@@ -59,8 +70,18 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   Stopwatch sw;
   std::vector<ScanCloudConstPtr> scans;
   nlohmann::json perScan = nlohmann::json::array();
+  // --poses: each scan moved rigidly from the pose it came with to the one the file gives it
+  // (e.g. `voxnav register`'s poses.csv), so that the original files, with their beams without a
+  // return, are carved where registration put them.
+  std::vector<Station> poses;
+  if (!a.poses.empty()) poses = io::readStations(a.poses);
   for (const std::string& path : a.scans) {
     for (ScanCloud& s : io::readScans(path)) {
+      if (!a.poses.empty()) {
+        const auto it = std::find_if(poses.begin(), poses.end(), [&](const Station& st) { return st.name == s.name; });
+        if (it == poses.end()) throw InputError(a.poses, "no pose for scan '" + s.name + "' (from " + path + ")");
+        applyCorrection(s, toIsometry(it->pose) * toIsometry(s.pose).inverse());
+      }
       perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
                          {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}}});
       scans.push_back(std::make_shared<const ScanCloud>(std::move(s)));
@@ -76,28 +97,57 @@ void runCarve(Context& ctx, const CarveArgs& a) {
                                 ", the carved model " + carved.model.geometry().describe() +
                                 ": carve --like the truth (or leave --like and --voxel-size out)");
   }
+  // The evidence the scanners leave (unless both steps are off: the paper's strict rule).
+  CompletedModel completed;
+  const bool complete = !a.noStationPrior || !a.noFloorInference || !a.noAirInference;
+  if (complete) {
+    EvidenceCompletion completion;
+    completion.setInputGrid(carved.model, ClassScheme::Carved);
+    std::vector<EvidenceStation> stations;
+    for (const auto& sc : scans) stations.push_back(evidenceStation(*sc));
+    completion.setStations(stations);
+    completion.setStationPrior(!a.noStationPrior);
+    completion.setFloorInference(!a.noFloorInference);
+    completion.setAirInference(!a.noAirInference);
+    completion.setMargin(a.margin);
+    completion.setThreads(a.threads);
+    completion.compute(completed);
+  }
+  const VoxelModel& model = complete ? completed.model : carved.model;
   sw = Stopwatch();
-  io::writeModel(a.output, carved.model, ClassScheme::Carved,
-                 {{"voxnav_source", std::to_string(carved.stats.scans) + " scans carved"}});
+  io::writeModel(a.output, model, ClassScheme::Carved,
+                 {{"voxnav_source", std::to_string(carved.stats.scans) + " scans carved" +
+                                        (complete ? std::string(", with the evidence of the stations") : std::string())}});
   const double writeSeconds = sw.seconds();
 
   ctx.summary = carvingJson(carved);
+  if (complete) ctx.summary["evidence"] = evidenceJson(completed.stats);
   ctx.summary["output"] = a.output;
   ctx.summary["scan_files"] = perScan;
   ctx.summary["miss_policy"] = a.misses;
-  const ClassCounts n = countClasses(carved.model);
+  const ClassCounts n = countClasses(model);
   ctx.say("carved " + std::to_string(carved.stats.scans) + " scans (" + std::to_string(carved.stats.beams()) +
           " beams) into " + carved.model.geometry().describe() + ": " + std::to_string(n.hard) + " hard, " +
           std::to_string(n.transparent) + " transparent, " + std::to_string(n.unknown) + " unknown (" +
           formatted("%.2f", carved.stats.seconds) + " s, " +
           formatted("%.1f", static_cast<double>(carved.stats.beams()) / std::max(carved.stats.seconds, 1e-9) / 1e6) +
           " M beams/s)");
+  if (complete) {
+    std::size_t applied = 0;
+    for (const StationPrior& p : completed.stats.stations) applied += p.applied ? 1 : 0;
+    ctx.say("evidence: the station prior at " + std::to_string(applied) + " of " + std::to_string(scans.size()) +
+            " stations, " + std::to_string(n.inferredHard) + " voxels inferred floor and " + std::to_string(n.inferredTransparent) +
+            " inferred air (" + formatted("%.2f", completed.stats.seconds) + " s)");
+    for (const StationPrior& p : completed.stats.stations) {
+      if (!p.applied && !a.noStationPrior) ctx.say("  station prior not applied at " + p.name + ": " + p.why);
+    }
+  }
 
   if (truth) {
     sw = Stopwatch();
     std::optional<Eigen::Vector3d> seed;
     if (!a.keepAt.empty()) seed = parseVec3(a.keepAt, "--keep-at");
-    const pipeline::TruthComparison cmp = pipeline::compareWithTruth(carved.model, truth->grid, seed);
+    const pipeline::TruthComparison cmp = pipeline::compareWithTruth(model, truth->grid, seed);
     ctx.summary["truth"] = truthJson(cmp);
     ctx.summary["truth"]["file"] = a.truth;
     ctx.summary["seconds_evaluation"] = sw.seconds();
@@ -114,7 +164,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     const std::string dir = outPath.has_parent_path() ? outPath.parent_path().string() : ".";
     std::string stem = outPath.filename().string();
     if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".nrrd") stem.resize(stem.size() - 5);
-    ctx.summary["pictures"] = writeCarvedPictures(carved.model, dir, stem + "_", a.cutZ);
+    ctx.summary["pictures"] = writeCarvedPictures(model, dir, stem + "_", a.cutZ);
     ctx.summary["seconds_pictures"] = sw.seconds();
   }
   ctx.summary["seconds_read"] = readSeconds;
@@ -128,15 +178,32 @@ Command addCarveCommand(CLI::App& app) {
   auto a = std::make_shared<CarveArgs>();
   CLI::App* c = app.add_subcommand(
       "carve", "Scans with poses carved into a three-class model: 0 unknown, 1 transparent (crossed by a beam), "
-               "2 hard (a beam ended there; hard wins over transparent)");
+               "2 hard (a beam ended there; hard wins over transparent); then completed with what the stations imply: "
+               "3 inferred transparent, 4 inferred hard (docs/carving.md)");
   c->footer(io::describeScanFormats());
   c->add_option("scans", a->scans, "Scan files (.pcd .ply .3d .ptx .e57), each with its pose")
       ->required()
       ->check(CLI::ExistingFile);
   c->add_option("-o,--output", a->output, "The carved model (.nrrd, voxnav_classes unknown/transparent/hard)")->required();
+  c->add_option("--poses", a->poses,
+                "Stations CSV (name,x,y,z,yaw,pitch,roll; e.g. voxnav register's poses.csv): each scan is moved "
+                "rigidly to the pose of its name before carving")
+      ->check(CLI::ExistingFile);
   c->add_option("--like", a->like, "Carve into the grid (dims, origin, voxel size) of this model")->check(CLI::ExistingFile);
   c->add_option("--voxel-size", a->voxelSize, "Voxel size (m) of a grid around the scans' returns and positions");
-  c->add_option("--padding", a->padding, "With --voxel-size: empty voxels around the scans' bounds")->capture_default_str();
+  c->add_option("--padding", a->padding,
+                "With --voxel-size: empty voxels around the scans' bounds (default: the pedestrian's clearance disk "
+                "plus one, so that a doorway at the edge keeps the air outside it)");
+  c->add_flag("--no-station-prior", a->noStationPrior,
+              "Do not complete the blind cone under each station (the air down to the floor observed around it, "
+              "and that floor)");
+  c->add_flag("--no-floor-inference", a->noFloorInference,
+              "Do not infer floor in gaps no wider than the beam spacing the station geometry predicts (with "
+              "--no-station-prior and --no-air-inference: the paper's strict rule, only observed classes)");
+  c->add_flag("--no-air-inference", a->noAirInference,
+              "Do not infer air between beams one angular step apart that all went farther (the sieve far from "
+              "a scanner)");
+  c->add_option("--margin", a->margin, "Floor inference: voxels added to the predicted beam spacing")->capture_default_str();
   c->add_option("--truth", a->truth,
                 "A hand-made model (air/hard) to evaluate against: class counts, hard surface observed, air "
                 "recovered, navigable-floor precision and recall (its grid is used when --like and --voxel-size are absent)")

@@ -27,6 +27,7 @@
 #include <voxnav/io/stations.h>
 #include <voxnav/io/text_file.h>
 #include <voxnav/io/threedtk.h>
+#include <voxnav/registration/levelling.h>
 #include <voxnav/registration/scan_registration.h>
 
 #include <CLI/CLI.hpp>
@@ -48,6 +49,8 @@ struct RegisterArgs {
   double minInliers = 0.3, minObservability = 0.02, ndtResolution = 0.5;
   double epsTranslation = 1e-4, epsRotation = 1e-3;
   int maxIterations = 100;
+  std::string level = "auto";
+  double maxTilt = 10.0;
 };
 
 /// One input scan, with the organised layout when it came from an organised PCD.
@@ -207,6 +210,53 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   RegistrationResult result;
   reg.compute(result);
 
+  // Levelling (levelling.h): each scan's own floor made horizontal by a rotation about its
+  // scanner, which also removes the pitch and roll errors that registration leaves along a
+  // featureless corridor (0.8 degrees is 11 cm of floor height at 8 m); a scan without a floor of
+  // its own is turned with the floor of all registered scans together.
+  std::vector<LevellingResult> levels(inputs.size());
+  LevellingResult global;
+  if (a.level != "off") {
+    std::vector<ScanCloud> registered = clouds;
+    for (std::size_t i = 0; i < registered.size(); ++i) applyCorrection(registered[i], result.scans[i].correction);
+    LevellingSettings ls;
+    ls.maxTiltDeg = a.maxTilt;
+    ls.reference = reference;
+    global = findLevelling(registered, ls);
+    std::size_t levelled = 0;
+    double maxTilt = 0.0;
+    for (std::size_t i = 0; i < registered.size(); ++i) {
+      LevellingSettings own = ls;
+      own.reference = 0;
+      LevellingResult r = a.level == "per-scan" ? findLevelling({registered[i]}, own) : global;
+      if (!r.found && global.found) {
+        r = global;
+        r.reason = "no floor of its own: the floor of all scans";
+      }
+      // auto: level a tilt the voxels would show (over 0.1 degrees), keep the frame otherwise.
+      const bool apply = r.found && (a.level == "on" || r.tiltDeg > 0.1);
+      if (!apply && a.level == "on") {
+        throw std::invalid_argument("--level on: scan '" + result.scans[i].name + "': " + (r.found ? "no tilt" : r.reason));
+      }
+      if (apply) {
+        ScanAlignment& sa = result.scans[i];
+        sa.correction = r.correction * sa.correction;
+        sa.corrected = toPose(r.correction * toIsometry(sa.corrected));
+        ++levelled;
+        maxTilt = std::max(maxTilt, r.tiltDeg);
+      }
+      r.found = apply;
+      levels[i] = r;
+    }
+    if (levelled > 0) {
+      ctx.say("levelled " + std::to_string(levelled) + " of " + std::to_string(inputs.size()) +
+              " scans on their floor (tilted up to " + formatted("%.2f", maxTilt) + " degrees; all scans together " +
+              (global.found ? formatted("%.2f", global.tiltDeg) + " degrees)" : std::string("no floor)")));
+    } else {
+      ctx.say("not levelled: " + (global.found ? std::string("no tilt") : global.reason));
+    }
+  }
+
   Stopwatch ws;
   std::vector<Station> stations;
   nlohmann::json perScan = nlohmann::json::array();
@@ -265,6 +315,19 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   summary["converged_count"] = result.convergedCount();
   summary["all_converged"] = result.allConverged();
   summary["scans"] = perScan;
+  nlohmann::json lv = nlohmann::json::array();
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const LevellingResult& l = levels[i];
+    lv.push_back({{"name", result.scans[i].name},
+                  {"levelled", l.found},
+                  {"tilt_deg", l.tiltDeg},
+                  {"floor_normal", {l.normal.x(), l.normal.y(), l.normal.z()}},
+                  {"floor_points", l.inliers},
+                  {"points_below_scanner", l.points},
+                  {"reason", l.reason}});
+  }
+  summary["levelling"] = {{"mode", a.level}, {"all_scans_tilt_deg", global.tiltDeg}, {"all_scans_floor_found", global.found},
+                          {"scans", lv}};
   summary["seconds"] = {{"read", readSeconds}, {"register", result.seconds}};
   io::writeTextFile(out("registration.json"), summary.dump(2) + "\n");
   io::writeTextFile(out("poses.csv"), io::formatStations(stations));
@@ -312,6 +375,14 @@ Command addRegisterCommand(CLI::App& app) {
   c->add_option("-o,--output", a->outDir,
                 "Output directory (created when missing): poses.csv (a stations file), registration.json, <name>.pcd")
       ->required();
+  c->add_option("--level", a->level,
+                "Make each scan's floor horizontal after registration (a rotation about its scanner; a scan without a "
+                "floor of its own turns with the floor of all scans): auto (where a plane within --max-tilt of "
+                "horizontal holds a fifth of the points below the scanner and is tilted more than 0.1 deg), on (fail "
+                "without one) or off (keep the registered frame)")
+      ->check(CLI::IsMember({"auto", "on", "per-scan", "off"}))
+      ->capture_default_str();
+  c->add_option("--max-tilt", a->maxTilt, "Levelling: the most a floor may be tilted (degrees)")->capture_default_str();
   c->add_option("--method", a->method, "Registration method: gicp (plane-to-plane), icp (point-to-point) or ndt")
       ->check(CLI::IsMember({"gicp", "icp", "ndt"}, CLI::ignore_case))
       ->capture_default_str();

@@ -9,6 +9,7 @@ voxnav_add_module(registration
     src/icp_alignment.cpp
     src/gicp_alignment.cpp
     src/ndt_alignment.cpp
+    src/levelling.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS ${PCL_LIBRARIES})
 # PCL's headers and definitions stay on this target; SYSTEM keeps PCL's own warnings out of our

@@ -117,6 +117,7 @@ double hullDistance(const Point2& q, const std::vector<Point2>& hull) {
 StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<std::pair<std::size_t, std::uint8_t>>& changes) {
   StationPrior r;
   r.name = st.name;
+  r.sampling = st.sampling;
   const GridGeometry& g = B.g;
   const double s = g.voxelSize;
   const Eigen::Vector3d p = (st.pose.position - g.origin) / s;
@@ -269,21 +270,50 @@ struct Candidate {
   int above;  ///< unknown voxels between it and the air above
 };
 
+/// The station sees the place: the segment from the scanner crosses air only, but for two voxels
+/// (a segment that grazes the floor passes the voxels where its neighbours' beams ended).
 bool segmentThroughAir(const Grid& B, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   const std::vector<Eigen::Vector3i> cells = segmentVoxels(B.g, B.g.origin + from * B.g.voxelSize, B.g.origin + to * B.g.voxelSize);
-  int unknown = 0;
+  int other = 0;
   for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
-    const std::uint8_t v = B.at(cells[i].x(), cells[i].y(), cells[i].z());
-    if (isAir(v)) continue;
-    if (v == kUnknown && ++unknown <= 1) continue;
-    return false;
+    if (isAir(B.at(cells[i].x(), cells[i].y(), cells[i].z()))) continue;
+    if (++other > 2) return false;
   }
   return true;
 }
 
 }  // namespace
 
-EvidenceStation evidenceStation(const ScanCloud& scan) { return {scan.name, scan.pose, samplingOrEstimate(scan), scan.maxRange}; }
+BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling) {
+  BeamMap m;
+  if (!sampling.known()) return m;
+  m.elevationStepDeg = sampling.elevationStepDeg;
+  m.azimuthStepDeg = sampling.azimuthStepDeg;
+  m.rows = static_cast<int>(std::ceil(180.0 / m.elevationStepDeg)) + 1;
+  m.columns = static_cast<int>(std::ceil(360.0 / m.azimuthStepDeg));
+  m.range.assign(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns), std::numeric_limits<float>::quiet_NaN());
+  const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
+  auto put = [&](const Eigen::Vector3d& dir, float range) {
+    const double el = std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi, az = std::atan2(dir.y(), dir.x()) * 180.0 / kPi;
+    const int r = std::clamp(static_cast<int>(std::lround((el + 90.0) / m.elevationStepDeg)), 0, m.rows - 1);
+    const int c = static_cast<int>(std::lround((az + 180.0) / m.azimuthStepDeg)) % m.columns;
+    float& cell = m.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
+    if (!(cell <= range)) cell = range;  // NaN or farther: keep the shortest
+  };
+  for (const Eigen::Vector3f& p : scan.points) {
+    const Eigen::Vector3d d = toScanner * (p.cast<double>() - scan.pose.position);
+    const double n = d.norm();
+    if (n > 0.0) put(d / n, static_cast<float>(n));
+  }
+  for (const Eigen::Vector3f& w : scan.misses) put((toScanner * w.cast<double>()).normalized(), std::numeric_limits<float>::infinity());
+  return m;
+}
+
+EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams) {
+  EvidenceStation st{scan.name, scan.pose, samplingOrEstimate(scan), scan.maxRange, nullptr};
+  if (withBeams && st.sampling.known()) st.beams = std::make_shared<const BeamMap>(beamMapOf(scan, st.sampling));
+  return st;
+}
 
 std::vector<EvidenceStation> evidenceStations(const std::vector<ScanCloud>& scans) {
   std::vector<EvidenceStation> out;
@@ -327,6 +357,95 @@ void EvidenceCompletion::compute(CompletedModel& out) {
     }
   }
 
+  // Air inference: unknown voxels near carved air that lie inside a station's beam fan.
+  if (air_) {
+    const std::vector<std::uint8_t> base = v;
+    const Grid B(g, base);
+    const int nx = B.nx, ny = B.ny, nz = B.nz;
+    // Within two voxels (6-neighbour steps) of air.
+    std::vector<std::uint8_t> near(base.size(), 0);
+    for (std::size_t i = 0; i < base.size(); ++i) near[i] = isAir(base[i]) ? 2 : 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      const std::vector<std::uint8_t> prev = near;
+      const std::uint8_t mark = pass == 0 ? 1 : 3;
+      for (int z = 0; z < nz; ++z)
+        for (int y = 0; y < ny; ++y)
+          for (int x = 0; x < nx; ++x) {
+            const std::size_t i = g.index(x, y, z);
+            if (prev[i] || base[i] != kUnknown) continue;
+            const bool n = (x > 0 && prev[i - 1]) || (x + 1 < nx && prev[i + 1]) ||
+                           (y > 0 && prev[i - static_cast<std::size_t>(nx)]) || (y + 1 < ny && prev[i + static_cast<std::size_t>(nx)]) ||
+                           (z > 0 && prev[i - static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny)]) ||
+                           (z + 1 < nz && prev[i + static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny)]);
+            if (n) near[i] = mark;
+          }
+    }
+    std::vector<std::size_t> airCands;
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      if (base[i] == kUnknown && near[i]) airCands.push_back(i);
+    }
+    near.clear();
+    near.shrink_to_fit();
+    result.stats.airCandidates = airCands.size();
+    struct Fan {
+      Eigen::Vector3d position;
+      Eigen::Matrix3d toScanner;
+      const BeamMap* map;
+    };
+    std::vector<Fan> fans;
+    for (const EvidenceStation& st : stations_) {
+      if (st.beams && !st.beams->empty()) {
+        fans.push_back({st.pose.position, st.pose.orientation.normalized().conjugate().toRotationMatrix(), st.beams.get()});
+      }
+    }
+    const double margin = g.voxelSize;
+    std::vector<std::uint8_t> inFan(airCands.size(), 0);
+    detail::parallelChunks(airCands.size(), 8192, threads_, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const Eigen::Vector3i c = g.coords(airCands[k]);
+        const Eigen::Vector3d centre = g.center(c);
+        for (const Fan& f : fans) {
+          const Eigen::Vector3d d = f.toScanner * (centre - f.position);
+          const double r = d.norm();
+          if (!(r > 0.0)) continue;
+          const BeamMap& m = *f.map;
+          const double el = std::asin(std::clamp(d.z() / r, -1.0, 1.0)) * 180.0 / kPi, az = std::atan2(d.y(), d.x()) * 180.0 / kPi;
+          const double fr = (el + 90.0) / m.elevationStepDeg, fc = (az + 180.0) / m.azimuthStepDeg;
+          const int r0 = static_cast<int>(std::lround(fr)), c0 = static_cast<int>(std::lround(fc));
+          bool ok = true;
+          int quadrants = 0;
+          for (int dr = -1; dr <= 1 && ok; ++dr) {
+            const int row = r0 + dr;
+            if (row < 0 || row >= m.rows) continue;
+            for (int dc = -1; dc <= 1 && ok; ++dc) {
+              const int col = ((c0 + dc) % m.columns + m.columns) % m.columns;
+              const float range = m.at(row, col);
+              if (std::isnan(range)) continue;
+              if (!(static_cast<double>(range) > r + margin)) {
+                ok = false;
+                break;
+              }
+              // The quadrant of the beam around the voxel's direction (a beam on an axis counts for both sides).
+              const double er = row - fr, ec = (c0 + dc) - fc;
+              quadrants |= (er <= 0 && ec <= 0 ? 1 : 0) | (er <= 0 && ec >= 0 ? 2 : 0) | (er >= 0 && ec <= 0 ? 4 : 0) |
+                           (er >= 0 && ec >= 0 ? 8 : 0);
+            }
+          }
+          if (ok && quadrants == 15) {
+            inFan[k] = 1;
+            break;
+          }
+        }
+      }
+    });
+    for (std::size_t k = 0; k < airCands.size(); ++k) {
+      if (inFan[k]) {
+        v[airCands[k]] = kInferredTransparent;
+        ++result.stats.fanAir;
+      }
+    }
+  }
+
   if (inference_) {
     const std::vector<std::uint8_t> base = v;
     const Grid B(g, base);
@@ -361,10 +480,14 @@ void EvidenceCompletion::compute(CompletedModel& out) {
       while (a < kMaxAbove && z + 1 + a < B.nz && B.at(x, y, z + 1 + a) == kUnknown) ++a;
       return z + 1 + a < B.nz && isAir(B.at(x, y, z + 1 + a));
     };
+    // A gap ends on floor at this height within one voxel: floor here, floor one voxel lower
+    // under air here, or floor one voxel higher over solid never seen here (a floor surface near a
+    // voxel face puts neighbouring hits in either layer; grazing beams carve the upper one).
     auto endsOnFloor = [&](int x, int y, int z) {
       if (!B.g.contains(x, y, z)) return false;
       if (B.floorAt(x, y, z)) return true;
-      return isAir(B.at(x, y, z)) && B.floorAt(x, y, z - 1);
+      const std::uint8_t here = B.at(x, y, z);
+      return (isAir(here) && B.floorAt(x, y, z - 1)) || (here == kUnknown && B.floorAt(x, y, z + 1));
     };
     // Distance (voxels) from the candidate's centre to the first non-candidate column along
     // `dir`, when that column is floor and within `limit`; else infinity.
@@ -417,7 +540,7 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           // The unknown voxels above may be no more than the beam over the gap leaves.
           const double allowedAbove = std::ceil((gapLen + 1.0) * h / d) + 1.0;
           if (c.above > allowedAbove) continue;
-          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + 0.5);
+          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + 0.99);  // the top of the air voxel
           if (!segmentThroughAir(B, p, target)) continue;
           mine.emplace_back(B.index(c.x, c.y, c.z), kInferredHard);
           for (int k = 1; k <= c.above; ++k) mine.emplace_back(B.index(c.x, c.y, c.z + k), kInferredTransparent);

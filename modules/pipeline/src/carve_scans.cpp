@@ -20,6 +20,7 @@ CarvedScans carveScans(const std::vector<ScanCloud>& scans, const GridGeometry& 
   completion.setStations(evidenceStations(scans));
   completion.setStationPrior(settings.stationPrior);
   completion.setFloorInference(settings.floorInference);
+  completion.setAirInference(settings.airInference);
   completion.setMargin(settings.margin);
   completion.setThreads(settings.threads);
   completion.compute(out.completed);

@@ -29,6 +29,13 @@
 ///   beam of that station would have entered them. A voxel observed transparent at floor height
 ///   (a beam went through the floor plane: an opening) ends a gap without closing it. The unknown
 ///   voxels between the inferred floor and the carved air above it become inferred transparent.
+/// - **Air inference from sparse sampling.** The same sieve exists in the air: beams one step
+///   apart are d * step apart at range d (9 cm at 10 m for 0.5 degrees), and the voxels between
+///   them stay unknown. A beam samples a cone of directions one step wide, not a line: an unknown
+///   voxel (within two voxels of carved air) whose direction from a station falls among that
+///   station's beams — every beam in the 3 x 3 cells of its BeamMap around the direction went at
+///   least one voxel farther than the voxel, and each of the four quadrants around it holds one —
+///   is inferred transparent. A beam that ended in front of it (an edge) keeps it unknown.
 ///
 /// Both are computed from the observed classes only (any inferred value in the input is first
 /// dropped), the priors of all stations from the same observed model and then merged (inferred
@@ -61,22 +68,41 @@
 
 namespace voxnav {
 
+/// A scan's beams binned by direction (scanner frame) at its angular steps: per cell the
+/// shortest range of the beams in it (m), +infinity for a beam without a return, NaN for a cell
+/// no beam fell in. Air inference reads it.
+struct BeamMap {
+  double elevationStepDeg = 0.0, azimuthStepDeg = 0.0;
+  int rows = 0, columns = 0;  ///< row 0 at elevation -90, column 0 at azimuth -180
+  std::vector<float> range;
+  [[nodiscard]] bool empty() const { return range.empty(); }
+  [[nodiscard]] float at(int row, int column) const {
+    return range[static_cast<std::size_t>(row) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(column)];
+  }
+};
+
+/// Bins `scan`'s returns and misses (BeamMap) at the steps of `sampling` (known()).
+[[nodiscard]] BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling);
+
 /// What evidence completion needs to know of one scan.
 struct EvidenceStation {
   std::string name;
   Pose pose;              ///< scanner to world
   ScanSampling sampling;  ///< its steps and blind cone (stated or estimated)
   double maxRange = 0.0;  ///< m; 0: not known (no limit on where its sampling is used)
+  std::shared_ptr<const BeamMap> beams;  ///< for air inference (null: none for this station)
 };
 
-/// A scan's station: pose, range and sampling (the scan's own, else estimated from its returns).
-[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan);
+/// A scan's station: pose, range, sampling (the scan's own, else estimated from its returns) and
+/// its beam map (when `withBeams` and the sampling is known).
+[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams = true);
 /// evidenceStation() of every scan.
 [[nodiscard]] std::vector<EvidenceStation> evidenceStations(const std::vector<ScanCloud>& scans);
 
 /// What the station prior did at one station.
 struct StationPrior {
   std::string name;
+  ScanSampling sampling;    ///< the station's sampling as used (stated or estimated)
   bool applied = false;     ///< a floor was found around the cone
   std::string why;          ///< when not applied: why not
   double floorZ = 0.0;      ///< top of the floor voxels under the station (m)
@@ -88,6 +114,8 @@ struct StationPrior {
 struct EvidenceStats {
   std::vector<StationPrior> stations;
   std::size_t priorAir = 0, priorFloor = 0;  ///< voxels the priors made inferred transparent / hard (merged)
+  std::size_t airCandidates = 0;             ///< unknown voxels within two voxels of carved air
+  std::size_t fanAir = 0;                    ///< of them inside a station's beam fan: inferred transparent
   std::size_t candidates = 0;                ///< unknown voxels at floor height under carved air
   std::size_t inferredFloor = 0;             ///< of them inferred floor
   std::size_t inferredAir = 0;               ///< unknown voxels between inferred floor and carved air made transparent
@@ -111,6 +139,9 @@ class EvidenceCompletion : public GridOperator {
   void setStationPrior(bool on) { prior_ = on; }
   /// Floor inference from sparse sampling (default on).
   void setFloorInference(bool on) { inference_ = on; }
+  /// Air inference from sparse sampling (default on): an unknown voxel inside a station's beam
+  /// fan (the beams around its direction, one angular step apart, all went farther) is air.
+  void setAirInference(bool on) { air_ = on; }
   /// Voxels added to the predicted spacing before a gap is too wide (default 1: a gap is measured
   /// in whole voxels, the spacing between points anywhere in them).
   void setMargin(double voxels) { margin_ = voxels; }
@@ -127,7 +158,7 @@ class EvidenceCompletion : public GridOperator {
 
  private:
   std::vector<EvidenceStation> stations_;
-  bool prior_ = true, inference_ = true;
+  bool prior_ = true, inference_ = true, air_ = true;
   double margin_ = 1.0;
   int threads_ = 0;
 };

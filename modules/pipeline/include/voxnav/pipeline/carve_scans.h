@@ -20,11 +20,12 @@ struct CarveSettings {
   double maxRange = 0.0;        ///< m; 0: each scan's own (CarveToMaxRange)
   bool stationPrior = true;     ///< EvidenceCompletion::setStationPrior
   bool floorInference = true;   ///< EvidenceCompletion::setFloorInference
+  bool airInference = true;     ///< EvidenceCompletion::setAirInference
   double margin = 1.0;          ///< EvidenceCompletion::setMargin (voxels)
   int threads = 0;              ///< 0: all cores
   /// The evidence steps on: the model navigation should use. Off: the paper's strict rule (only
   /// observed hard floor, unknown blocks).
-  [[nodiscard]] bool completes() const { return stationPrior || floorInference; }
+  [[nodiscard]] bool completes() const { return stationPrior || floorInference || airInference; }
 };
 
 struct CarvedScans {
