@@ -270,16 +270,19 @@ struct Candidate {
   int above;  ///< unknown voxels between it and the air above
 };
 
-/// The station sees the place: the segment from the scanner crosses air only, but for two voxels
-/// (a segment that grazes the floor passes the voxels where its neighbours' beams ended).
+/// The station sees the place: the segment from the scanner crosses no hard voxel (a wall seen
+/// from either side has a hard face), and no more than half of it is unknown (the air between
+/// beams far from a scanner is a sieve of unknown voxels; a segment mostly through unknown space
+/// goes where the station did not look).
 bool segmentThroughAir(const Grid& B, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   const std::vector<Eigen::Vector3i> cells = segmentVoxels(B.g, B.g.origin + from * B.g.voxelSize, B.g.origin + to * B.g.voxelSize);
-  int other = 0;
+  std::size_t unknown = 0;
   for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
-    if (isAir(B.at(cells[i].x(), cells[i].y(), cells[i].z()))) continue;
-    if (++other > 2) return false;
+    const std::uint8_t v = B.at(cells[i].x(), cells[i].y(), cells[i].z());
+    if (isSolid(v)) return false;
+    unknown += v == kUnknown ? 1 : 0;
   }
-  return true;
+  return 2 * unknown <= cells.size();
 }
 
 }  // namespace
@@ -491,15 +494,26 @@ void EvidenceCompletion::compute(CompletedModel& out) {
     };
     // Distance (voxels) from the candidate's centre to the first non-candidate column along
     // `dir`, when that column is floor and within `limit`; else infinity.
-    auto reach = [&](const Candidate& c, double dx, double dy, double limit) {
+    // Distance (voxels) along `dir` from the candidate to the next row of floor returns: the first
+    // step whose column, or a column within `band` voxels of it across the walk, is floor. The
+    // returns of one scan line lie `band` apart along it, so the row is found between them. A
+    // column on the walk that is neither a candidate nor floor (transparent at floor height: a
+    // beam went through the floor plane) ends the walk without floor: infinity. So does `limit`.
+    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band) {
       const double x0 = c.x + 0.5, y0 = c.y + 0.5;
       int lastX = c.x, lastY = c.y;
       for (double t = 0.5; t <= limit + 1.0; t += 0.5) {
-        const int x = static_cast<int>(std::floor(x0 + t * dx)), y = static_cast<int>(std::floor(y0 + t * dy));
+        const double px = x0 + t * dx, py = y0 + t * dy;
+        const int x = static_cast<int>(std::floor(px)), y = static_cast<int>(std::floor(py));
         if (x == lastX && y == lastY) continue;
         lastX = x, lastY = y;
-        if (isCandidate(x, y, c.z)) continue;
-        return endsOnFloor(x, y, c.z) ? t : std::numeric_limits<double>::infinity();
+        if (!isCandidate(x, y, c.z)) return endsOnFloor(x, y, c.z) ? t : std::numeric_limits<double>::infinity();
+        for (int k = 1; k <= band; ++k) {
+          for (const int side : {-1, 1}) {
+            const int bx = static_cast<int>(std::floor(px - side * k * dy)), by = static_cast<int>(std::floor(py + side * k * dx));
+            if (endsOnFloor(bx, by, c.z)) return t;
+          }
+        }
       }
       return std::numeric_limits<double>::infinity();
     };
@@ -521,26 +535,33 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           const double ux = vx / d, uy = vy / d;
           bool accepted = false;
           double gapLen = 0.0;
-          for (int dir = 0; dir < 2 && !accepted; ++dir) {
-            const double dx = dir == 0 ? ux : -uy, dy = dir == 0 ? uy : ux;
-            // The predicted spacing at horizontal distance dd; the walks go no farther than the
-            // widest gap that could be accepted (the spacing grows with the distance).
-            auto spacing = [&](double dd) { return dir == 0 ? (h * h + dd * dd) / h * el : dd * az; };
+          {
+            // Along the radial direction: the rows of returns (one per elevation step) are
+            // (h^2 + d^2) / h * step apart; along each row the returns are d * azimuth step
+            // apart, the band within which the walk looks for the row. The walks go no farther
+            // than the widest gap that could be accepted (the spacing grows with the distance).
+            auto spacing = [&](double dd) { return (h * h + dd * dd) / h * el; };
+            const int band = std::min(16, static_cast<int>(std::ceil(0.5 * (d + spacing(d)) * az)));
             const double limit = spacing(d + spacing(d) + margin_ + 1.0) + margin_ + 1.0;
-            const double a = reach(c, dx, dy, limit), b = reach(c, -dx, -dy, limit);
-            if (!std::isfinite(a) || !std::isfinite(b)) continue;
-            const double gap = a + b - 1.0;  // unknown voxels between the two floor ends
-            const double far = dir == 0 ? d + a : std::hypot(d, std::max(a, b));
-            if (gap <= spacing(far) + margin_) {
-              accepted = true;
-              gapLen = gap;
+            const double a = reach(c, ux, uy, limit, band), b = reach(c, -ux, -uy, limit, band);
+            if (std::isfinite(a) && std::isfinite(b)) {
+              const double gap = a + b - 1.0;  // unknown voxels between the two rows
+              if (gap <= spacing(d + a) + margin_) {
+                accepted = true;
+                gapLen = gap;
+              }
             }
           }
           if (!accepted) continue;
           // The unknown voxels above may be no more than the beam over the gap leaves.
           const double allowedAbove = std::ceil((gapLen + 1.0) * h / d) + 1.0;
           if (c.above > allowedAbove) continue;
-          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + 0.99);  // the top of the air voxel
+          // The station sees the place: the segment from the scanner to a point above the
+          // candidate crosses air. The point is lifted above the layer the grazing beams leave
+          // unknown between their returns (d * step high: the beam to the next row of returns
+          // passes that high over this one), so the test asks about walls, not about the sieve.
+          const double lift = std::min(std::ceil(d * el) + 1.0, std::max(0.0, h - 1.0));
+          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + lift + 0.5);
           if (!segmentThroughAir(B, p, target)) continue;
           mine.emplace_back(B.index(c.x, c.y, c.z), kInferredHard);
           for (int k = 1; k <= c.above; ++k) mine.emplace_back(B.index(c.x, c.y, c.z + k), kInferredTransparent);

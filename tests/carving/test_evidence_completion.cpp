@@ -1,0 +1,249 @@
+// EvidenceCompletion: the station prior, floor and air inference from sparse sampling, on worlds
+// whose truth is known voxel by voxel (simulated scans of hand-built models).
+
+#include <voxnav/carving/carving_evaluation.h>
+#include <voxnav/carving/evidence_completion.h>
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/sensor/scan_sampling.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
+
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+namespace voxnav {
+namespace {
+
+constexpr double kS = 0.05;  // voxel size (m)
+
+/// A room of 5 cm voxels: a floor slab (top at z = 0), walls and a ceiling 2.6 m up, `nx` x `ny`
+/// voxels inside; the grid origin sits one wall voxel and one slab voxel below the inside.
+std::shared_ptr<VoxelModel> room(int nx, int ny) {
+  const GridGeometry g(Eigen::Vector3i(nx + 2, ny + 2, 56), Eigen::Vector3d(-kS, -kS, -2 * kS), kS);
+  auto m = std::make_shared<VoxelModel>(g, kHard);
+  for (int z = 2; z < 54; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) m->at(x, y, z) = kAir;
+  return m;
+}
+
+/// The demo scanner (elevation 90 .. -60: a 30 degree blind cone) at `step` degrees (`azimuthStep`
+/// when given), no minimum range.
+ScannerModel scanner(double step, double lowest = -60.0, double azimuthStep = 0.0) {
+  ScannerModel s = ScannerModel::demo();
+  s.azimuthStepDeg = azimuthStep > 0.0 ? azimuthStep : step;
+  s.elevationStepDeg = step;
+  s.columns = static_cast<int>(std::lround(360.0 / s.azimuthStepDeg));
+  s.rows = static_cast<int>(std::floor((90.0 - lowest) / step + 1e-9)) + 1;
+  s.minRange = 0.0;
+  return s;
+}
+
+std::vector<ScanCloud> scan(const std::shared_ptr<VoxelModel>& truth, const ScannerModel& sc,
+                            const std::vector<Eigen::Vector3d>& positions) {
+  ScanSimulator sim;
+  sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
+  sim.setScanner(sc);
+  std::vector<ScanCloud> out;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    Station st;
+    st.name = "s" + std::to_string(i);
+    st.pose.position = positions[i];
+    ScanResult r;
+    sim.simulate(st, r);
+    out.push_back(scanCloudFrom(r));
+  }
+  return out;
+}
+
+CarvedModel carveAll(const GridGeometry& g, const std::vector<ScanCloud>& scans) {
+  ThreeClassCarver c;
+  c.setGeometry(g);
+  c.setMissPolicy(MissPolicy::CarveToMaxRange);
+  c.setInputScans(scans);
+  CarvedModel out;
+  c.compute(out);
+  return out;
+}
+
+CompletedModel complete(const VoxelModel& carved, const std::vector<EvidenceStation>& stations, bool prior = true,
+                        bool floor = true, bool air = true, int threads = 0) {
+  EvidenceCompletion e;
+  e.setInputGrid(carved, ClassScheme::Carved);
+  e.setStations(stations);
+  e.setStationPrior(prior);
+  e.setFloorInference(floor);
+  e.setAirInference(air);
+  e.setThreads(threads);
+  CompletedModel out;
+  e.compute(out);
+  return out;
+}
+
+TEST(EvidenceCompletion, TheStationPriorFillsTheBlindConeDownToTheFloor) {
+  // A 4 x 4 m room, one station 1.6 m above the floor in its middle: with a 30 degree blind cone
+  // the floor within 1.6 tan 30 = 0.92 m of it is unknown; the prior makes it inferred floor and
+  // the cone above it inferred air, and nothing it infers contradicts the truth.
+  auto truth = room(80, 80);
+  const std::vector<ScanCloud> scans = scan(truth, scanner(0.5), {{2.02, 2.02, 1.6}});
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  const CompletedModel done = complete(carved.model, evidenceStations(scans), true, false, false);
+  ASSERT_EQ(done.stats.stations.size(), 1u);
+  const StationPrior& p = done.stats.stations[0];
+  ASSERT_TRUE(p.applied) << p.why;
+  EXPECT_NEAR(p.floorZ, 0.0, 1e-9);
+  EXPECT_NEAR(p.coneRadius, 1.6 * std::tan(30.0 * M_PI / 180.0), 0.03);
+  // The disc of radius 0.92 m holds pi r^2 / s^2 = 1,064 floor voxels; those the beams missed are inferred.
+  const double disc = M_PI * p.coneRadius * p.coneRadius / (kS * kS);
+  EXPECT_GT(static_cast<double>(done.stats.priorFloor), 0.85 * disc);
+  EXPECT_LT(static_cast<double>(done.stats.priorFloor), 1.10 * disc);
+  // The cone above the disc: a third of the disc times the height, in voxels.
+  const double cone = disc * (1.6 / kS) / 3.0;
+  EXPECT_GT(static_cast<double>(done.stats.priorAir), 0.7 * cone);
+  EXPECT_LT(static_cast<double>(done.stats.priorAir), 1.1 * cone);
+  const CarvingEvaluation e = evaluateCarving(done.model, *truth);
+  EXPECT_EQ(e.airInferredHard, 0u);
+  EXPECT_EQ(e.hardInferredTransparent, 0u);
+  EXPECT_EQ(e.hardInferredHard, done.stats.priorFloor);
+  // Observed voxels are never changed.
+  for (std::size_t i = 0; i < carved.model.size(); ++i) {
+    if (carved.model[i] != kUnknown) {
+      ASSERT_EQ(done.model[i], carved.model[i]) << "voxel " << i;
+    }
+  }
+}
+
+TEST(EvidenceCompletion, NeverTurnsAStairwellOrAWideGapIntoFloor) {
+  // A 6 x 6 m room whose floor has a stairwell opening (1.0 x 2.0 m, starting 0.5 m from a
+  // station: inside its blind cone) and a 30 cm slot across the room 2.5 m from the stations: at
+  // that distance a 0.5 degree scanner 1.6 m up samples the floor every (1.6^2 + 2.5^2) / 1.6 *
+  // 0.0087 = 0.077 m, so the slot is four times wider than a gap the sampling can explain. The
+  // openings go down to the slab's bottom and beyond (the grid's bottom voxels are air).
+  auto truth = room(120, 120);
+  VoxelModel& m = *truth;
+  for (int z = 0; z < 2; ++z) {
+    for (int y = 1; y <= 120; ++y)
+      for (int x = 1; x <= 120; ++x) {
+        const double wx = (x + 0.5) * kS - kS, wy = (y + 0.5) * kS - kS;
+        const bool stairwell = wx >= 2.5 && wx < 3.5 && wy >= 1.0 && wy < 3.0;
+        const bool slot = wy >= 4.5 && wy < 4.8;
+        if (stairwell || slot) m.at(x, y, z) = kAir;
+      }
+  }
+  const std::vector<Eigen::Vector3d> stations = {{2.0, 2.0, 1.6}, {4.5, 1.5, 1.6}};
+  const std::vector<ScanCloud> scans = scan(truth, scanner(0.5), stations);
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  const CompletedModel done = complete(carved.model, evidenceStations(scans));
+  EXPECT_GT(done.stats.priorFloor + done.stats.inferredFloor, 0u);
+  const CarvingEvaluation e = evaluateCarving(done.model, *truth);
+  EXPECT_EQ(e.airInferredHard, 0u) << "an opening was made floor";
+  EXPECT_EQ(e.hardInferredTransparent, 0u) << "a solid was made air";
+  // Nothing inferred inside the openings at floor height.
+  std::size_t inOpenings = 0;
+  for (int y = 1; y <= 120; ++y)
+    for (int x = 1; x <= 120; ++x)
+      if (m.at(x, y, 1) == kAir && done.model.at(x, y, 1) == kInferredHard) ++inOpenings;
+  EXPECT_EQ(inOpenings, 0u);
+}
+
+TEST(EvidenceCompletion, FloorInferenceClosesTheSieveOfFarFloorAndOnlyThat) {
+  // A 12 x 3 m corridor scanned at 1 degree in elevation (0.2 in azimuth, so that the air is not
+  // a sieve too) from 1.0 m above its floor at one end: beyond a few metres the rows of floor
+  // returns are (1 + d^2) * 0.0175 m apart, wider than a voxel, and the strict model's floor is a
+  // sieve. Floor inference turns most of the unknown floor under carved air into inferred floor,
+  // and none of it where the truth is air.
+  auto truth = room(240, 60);
+  const std::vector<ScanCloud> scans = scan(truth, scanner(1.0, -60.0, 0.2), {{0.5, 1.5, 1.0}});
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  const CompletedModel floorOnly = complete(carved.model, evidenceStations(scans), false, true, false);
+  std::size_t unknownStrict = 0, unknownAfter = 0;
+  for (int y = 1; y <= 60; ++y)
+    for (int x = 1; x <= 240; ++x) {
+      const double d = (x + 0.5) * kS - kS - 0.5;
+      if (d < 3.0 || d > 8.0) continue;  // the sieve band
+      unknownStrict += carved.model.at(x, y, 1) == kUnknown ? 1 : 0;
+      unknownAfter += floorOnly.model.at(x, y, 1) == kUnknown ? 1 : 0;
+    }
+  ASSERT_GT(unknownStrict, 1000u) << "the sampling should leave the far floor a sieve";
+  EXPECT_LT(unknownAfter, unknownStrict / 3);
+  const CarvingEvaluation e = evaluateCarving(floorOnly.model, *truth);
+  EXPECT_EQ(e.airInferredHard, 0u);
+  EXPECT_EQ(e.hardInferredTransparent, 0u);
+  EXPECT_GT(e.hardInferredHard, 0u);
+}
+
+TEST(EvidenceCompletion, AirInferenceFillsTheGapsBetweenBeamsAndKeepsSolidsSolid) {
+  // The same corridor at 2 degrees: far air is a sieve of unknown voxels between the beams. Air
+  // inference makes air of those inside the beam fan; none of them is solid in the truth.
+  auto truth = room(240, 60);
+  truth->at(150, 30, 20) = kHard;  // a small solid in mid-air 7.5 m down the corridor, seen by the scan
+  const std::vector<ScanCloud> scans = scan(truth, scanner(2.0), {{0.5, 1.5, 1.0}});
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  const CompletedModel done = complete(carved.model, evidenceStations(scans), false, false, true);
+  EXPECT_GT(done.stats.fanAir, 1000u);
+  const CarvingEvaluation strict = evaluateCarving(carved.model, *truth);
+  const CarvingEvaluation e = evaluateCarving(done.model, *truth);
+  EXPECT_EQ(e.hardInferredTransparent, 0u);
+  EXPECT_GT(e.airKnownFraction(), strict.airRecoveredFraction() + 0.01);
+}
+
+TEST(EvidenceCompletion, TheResultDoesNotDependOnStationOrderOrThreads) {
+  auto truth = room(100, 80);
+  for (int z = 2; z < 17; ++z)
+    for (int y = 30; y < 50; ++y)
+      for (int x = 40; x < 70; ++x) truth->at(x, y, z) = kHard;  // a table-high block between the stations
+  const std::vector<ScanCloud> scans = scan(truth, scanner(1.0), {{1.0, 1.0, 1.5}, {4.0, 3.0, 1.5}, {1.2, 3.5, 1.2}});
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  std::vector<EvidenceStation> st = evidenceStations(scans);
+  const CompletedModel a = complete(carved.model, st, true, true, true, 1);
+  std::swap(st[0], st[2]);
+  std::swap(st[1], st[2]);
+  const CompletedModel b = complete(carved.model, st, true, true, true, 2);
+  EXPECT_EQ(a.model.values(), b.model.values());
+  EXPECT_GT(a.stats.priorFloor + a.stats.inferredFloor + a.stats.fanAir, 0u);
+  // Completing a completed model gives the same model: inferred classes are dropped first.
+  const CompletedModel c = complete(a.model, evidenceStations(scans), true, true, true, 2);
+  EXPECT_EQ(c.model.values(), a.model.values());
+}
+
+TEST(EvidenceCompletion, ParametersAreValidated) {
+  EvidenceCompletion e;
+  EXPECT_THROW(e.validate(), std::logic_error);  // no input
+  const VoxelModel m(GridGeometry(Eigen::Vector3i(4, 4, 4), Eigen::Vector3d::Zero(), kS), kUnknown);
+  e.setInputGrid(m, ClassScheme::Model);
+  EXPECT_THROW(e.validate(), std::invalid_argument);  // not a carved model
+  e.setInputGrid(m, ClassScheme::Carved);
+  e.setMargin(-1.0);
+  try {
+    e.validate();
+    FAIL();
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("EvidenceCompletion: parameter 'margin'"), std::string::npos) << ex.what();
+  }
+}
+
+TEST(ScanSampling, EstimatedFromTheReturnsMatchesTheScannerModel) {
+  // A simulated scan of a closed room: the estimate from its returns alone finds the model's steps
+  // and its lowest elevation (the blind cone) within a small fraction of a step.
+  auto truth = room(80, 60);
+  for (const double step : {0.5, 1.0}) {
+    const ScannerModel sc = scanner(step);
+    std::vector<ScanCloud> scans = scan(truth, sc, {{1.7, 1.3, 1.5}});
+    const ScanSampling stated = scans[0].sampling;
+    EXPECT_TRUE(stated.known());
+    EXPECT_FALSE(stated.estimated);
+    scans[0].sampling = ScanSampling{};
+    const ScanSampling est = samplingOrEstimate(scans[0]);
+    ASSERT_TRUE(est.known());
+    EXPECT_TRUE(est.estimated);
+    EXPECT_NEAR(est.elevationStepDeg, step, 0.05 * step);
+    EXPECT_NEAR(est.azimuthStepDeg, step, 0.05 * step);
+    EXPECT_NEAR(est.lowestElevationDeg, stated.lowestElevationDeg, step);
+    EXPECT_NEAR(est.blindConeDeg(), 30.0, step);
+  }
+}
+
+}  // namespace
+}  // namespace voxnav
