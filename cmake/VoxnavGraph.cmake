@@ -21,7 +21,10 @@ set(VOXNAV_FORBIDDEN_LINKS
   "navigation|pcl_|libpcl" "navigation|opencv" "navigation|assimp"
   "carving|pcl_|libpcl" "carving|opencv" "carving|assimp"
   # pipeline runs the workflows on values; it draws (render: OpenCV) but never ray-casts or reads files.
-  "pipeline|embree" "pipeline|pcl_|libpcl" "pipeline|assimp")
+  "pipeline|embree" "pipeline|pcl_|libpcl" "pipeline|assimp"
+  # planning chooses scanner stations on values: it may cast rays (simulation, so Embree reaches it as
+  # simulation's PRIVATE link dependency) but reads no file and draws nothing.
+  "planning|pcl_|libpcl" "planning|opencv" "planning|assimp")
 # Pairs that must hold, so the check cannot pass by matching nothing (a renamed target, say).
 set(VOXNAV_REQUIRED_LINKS "simulation|embree" "io|pcl_|libpcl")
 # Public headers (modules/*/include) must not include these, directly or through our own headers.

@@ -1,0 +1,177 @@
+// Station selection (station_planner.h): the L-shaped room, greedy against the brute-force optimum,
+// the registration overlap.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "planning_worlds.h"
+
+namespace voxnav {
+namespace {
+
+using test::PlanWorld;
+
+/// The fraction of candidate c's surface targets that the stations before it in `order` see.
+double overlapOf(const PlanTargets& t, const Visibility& v, const std::vector<std::size_t>& order, std::size_t k) {
+  std::vector<std::uint8_t> mark(t.size(), 0);
+  for (std::size_t j = 0; j < k; ++j) {
+    for (std::uint32_t x : v.seen[order[j]]) mark[x] = 1;
+  }
+  std::size_t surf = 0, shared = 0;
+  for (std::uint32_t x : v.seen[order[k]]) {
+    if (t.isFloor(x)) continue;
+    ++surf;
+    shared += mark[x];
+  }
+  return surf == 0 ? 0.0 : static_cast<double>(shared) / static_cast<double>(surf);
+}
+
+/// The requirements of station_planner.h checked for a set of candidates, from the definition.
+bool meetsRequirements(const PlanTargets& t, const Visibility& v, const std::vector<std::size_t>& set, const PlanOptions& o) {
+  std::vector<std::uint8_t> any(t.size(), 0), got(t.size(), 0);
+  for (const auto& s : v.seen) {
+    for (std::uint32_t x : s) any[x] = 1;
+  }
+  for (std::size_t c : set) {
+    for (std::uint32_t x : v.seen[c]) got[x] = 1;
+  }
+  std::vector<double> coverable(t.zones.size(), 0), covered(t.zones.size(), 0);
+  for (std::size_t c = 0; c < t.floorCells; ++c) {
+    for (int z : {t.cellZone[c], t.cellRoom[c]}) {
+      if (z < 0) continue;
+      coverable[static_cast<std::size_t>(z)] += any[c];
+      covered[static_cast<std::size_t>(z)] += got[c];
+    }
+  }
+  for (std::size_t z = 0; z < t.zones.size(); ++z) {
+    if (covered[z] < std::ceil(o.floorTarget * coverable[z] - 1e-9)) return false;
+  }
+  double sAny = 0, sGot = 0;
+  for (std::size_t x = t.floorCells; x < t.size(); ++x) {
+    sAny += any[x];
+    sGot += got[x];
+  }
+  return sGot >= std::ceil(o.surfaceTarget * sAny - 1e-9);
+}
+
+TEST(StationPlanner, LShapedRoomNeedsTwoStationsAndTwoSuffice) {
+  // Arms of 8 x 2 m, a scanner reaching 5 m: no point lies within 5 m of both arms' far ends
+  // (which are 8.4 m apart, and a scanner 1.5 m up reaches 4.77 m across the floor), and from the
+  // part of one arm that reaches its far end the walls hide the other arm's end. Two stations, one
+  // about 4 m along each arm, see both arms and the corner.
+  PlanWorld w(test::kLRoom);
+  const CandidateSet cand = w.candidates(0.5);
+  ASSERT_GT(cand.stations.size(), 30u);
+  const Visibility v = w.visibility(cand.stations, test::coarseScanner(5.0));
+  std::vector<std::uint8_t> any(w.targets.size(), 0);
+  for (const auto& s : v.seen) {
+    for (std::uint32_t x : s) any[x] = 1;
+  }
+  std::size_t coverableFloor = 0;
+  for (std::size_t c = 0; c < w.targets.floorCells; ++c) coverableFloor += any[c];
+  for (std::size_t c = 0; c < v.seen.size(); ++c) {
+    const std::size_t floorSeen = static_cast<std::size_t>(
+        std::count_if(v.seen[c].begin(), v.seen[c].end(), [&](std::uint32_t x) { return w.targets.isFloor(x); }));
+    EXPECT_LT(static_cast<double>(floorSeen), 0.98 * static_cast<double>(coverableFloor)) << "candidate " << c;
+  }
+  PlanOptions o;
+  StationPlan plan;
+  planStations(w.targets, v, o, plan);
+  EXPECT_TRUE(plan.met) << (plan.unmet.empty() ? "" : plan.unmet.front());
+  ASSERT_EQ(plan.stations.size(), 2u) << "greedy chose " << plan.greedyStations;
+  EXPECT_GE(plan.greedyStations, plan.stations.size());
+  RecordProperty("candidates", static_cast<int>(cand.stations.size()));
+  RecordProperty("greedy", static_cast<int>(plan.greedyStations));
+  RecordProperty("after_reverse_delete", static_cast<int>(plan.afterReverseDelete));
+  const std::vector<std::size_t> chosen{plan.stations[0].candidate, plan.stations[1].candidate};
+  EXPECT_TRUE(meetsRequirements(w.targets, v, chosen, o));
+  // One in each arm.
+  const Eigen::Vector3d a = cand.stations[chosen[0]].pose.position, b = cand.stations[chosen[1]].pose.position;
+  EXPECT_TRUE((a.x() > 2.5 && b.y() > 2.5) || (a.y() > 2.5 && b.x() > 2.5)) << a.transpose() << " / " << b.transpose();
+}
+
+// Two rooms of 3 x 3 m joined by a 0.9 m door, and a corridor 1.6 m wide along them; walls 0.2 m.
+const char* kTwoRooms =
+    "grid(size = (7.4, 5.6, 3), voxel = 10cm)\n"
+    "add box((0, 0, 0), (6.6, 3.4, 2.8))\n"
+    "add box((0, 3.2, 0), (7.4, 5.2, 2.8))\n"
+    "sub box((0.2, 0.2, 0.1), (3.2, 3.2, 2.8))\n"
+    "sub box((3.4, 0.2, 0.1), (6.4, 3.2, 2.8))\n"
+    "sub box((3.2, 1.2, 0.1), (3.4, 2.1, 2.2))\n"
+    "sub box((0.2, 3.4, 0.1), (7.2, 5.0, 2.8))\n"
+    "sub box((1.2, 3.2, 0.1), (2.1, 3.4, 2.2))\n";
+
+TEST(StationPlanner, GreedyEqualsTheBruteForceOptimumInASmallWorld) {
+  PlanWorld w(kTwoRooms);
+  const CandidateSet cand = w.candidates(1.2);
+  ASSERT_GE(cand.stations.size(), 6u);
+  ASSERT_LE(cand.stations.size(), 16u);
+  const Visibility v = w.visibility(cand.stations, test::coarseScanner(4.0, -60.0));
+  PlanOptions o;
+  o.overlap = 0.0;
+  o.improve = false;
+  StationPlan greedy;
+  planStations(w.targets, v, o, greedy);
+  ASSERT_TRUE(greedy.met);
+  const std::size_t n = cand.stations.size();
+  std::size_t best = n + 1;
+  for (std::uint32_t mask = 1; mask < (1u << n); ++mask) {
+    const std::size_t k = static_cast<std::size_t>(__builtin_popcount(mask));
+    if (k >= best) continue;
+    std::vector<std::size_t> set;
+    for (std::size_t c = 0; c < n; ++c) {
+      if (mask & (1u << c)) set.push_back(c);
+    }
+    if (meetsRequirements(w.targets, v, set, o)) best = k;
+  }
+  EXPECT_EQ(greedy.stations.size(), best);
+  RecordProperty("candidates", static_cast<int>(n));
+  RecordProperty("optimum", static_cast<int>(best));
+  o.improve = true;
+  StationPlan improved;
+  planStations(w.targets, v, o, improved);
+  EXPECT_EQ(improved.stations.size(), best);
+  EXPECT_EQ(w.targets.zones.size(), 4u);  // the storey and its three rooms (the corridor is one)
+}
+
+TEST(StationPlanner, OverlapConstraintHoldsForEveryChosenStation) {
+  PlanWorld w(kTwoRooms);
+  const CandidateSet cand = w.candidates(0.6);
+  const Visibility v = w.visibility(cand.stations, test::coarseScanner(4.0, -60.0));
+  for (double overlap : {0.3, 0.5}) {
+    PlanOptions o;
+    o.overlap = overlap;
+    StationPlan plan;
+    planStations(w.targets, v, o, plan);
+    ASSERT_GE(plan.stations.size(), 2u);
+    std::vector<std::size_t> order;
+    for (const PlannedStation& s : plan.stations) order.push_back(s.candidate);
+    EXPECT_TRUE(overlapHolds(w.targets, v, order, overlap));
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      const double f = overlapOf(w.targets, v, order, k);
+      EXPECT_GE(f, overlap - 1e-9) << "station " << k;
+      EXPECT_NEAR(plan.stations[k].overlap, f, 1e-12);
+    }
+  }
+}
+
+TEST(StationPlanner, BadParameterNamesClassAndParameter) {
+  PlanWorld w(kTwoRooms);
+  const Visibility v;
+  StationPlanner p;
+  EXPECT_THROW(p.validate(), std::logic_error);
+  p.setInputTargets(w.targets);
+  p.setInputVisibility(v);
+  p.setOverlap(1.5);
+  try {
+    p.validate();
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("StationPlanner: parameter 'overlap'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace voxnav
