@@ -31,6 +31,8 @@ add_executable(voxnav
   navigation_job.cpp
   cmd_render.cpp
   cmd_simulate.cpp
+  scanner_options.cpp
+  cmd_plan.cpp
   cmd_register.cpp
   cmd_carve.cpp
   carving_job.cpp
@@ -40,7 +42,7 @@ add_executable(voxnav
 target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE
   voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::simulation voxnav::registration voxnav::carving
-  voxnav::pipeline voxnav_office_dataset
+  voxnav::pipeline voxnav::planning voxnav_office_dataset
   CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)
 
 # The command files share most of what they compile (CLI11's and nlohmann-json's templates, Eigen,

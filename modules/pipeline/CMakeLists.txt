@@ -6,6 +6,7 @@
 voxnav_add_module(pipeline
   SOURCES
     src/carving_study.cpp
+    src/station_evaluation.cpp
     src/floor_census.cpp
     src/navigate.cpp
     src/panels.cpp

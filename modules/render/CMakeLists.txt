@@ -4,6 +4,7 @@
 # and imgproc; no codecs). render depends on sensor for RangeImage.
 voxnav_add_module(render
   SOURCES
+    src/chart.cpp
     src/colouring.cpp
     src/compose.cpp
     src/layout.cpp

@@ -55,13 +55,14 @@ void generateAt(const VoxelModel& model, const NavigableSpaceResult& space, cons
             ++out.droppedHeadroom;
             continue;
           }
+          const int zc = z + 1 + static_cast<int>(std::floor(o.clearanceFrom / s + 1e-9));
           bool clear = true;
           for (int dy = -rc; dy <= rc && clear; ++dy) {
             for (int dx = -rc; dx <= rc && clear; ++dx) {
               if ((dx * dx + dy * dy) * s * s > c2 + 1e-12) continue;
               const int xx = x + dx, yy = y + dy;
               if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) continue;
-              for (int zz = z + 1; zz <= std::min(zs, nz - 1); ++zz) {
+              for (int zz = zc; zz <= std::min(zs, nz - 1); ++zz) {
                 if (model.at(xx, yy, zz) != kAir) {
                   clear = false;
                   break;
@@ -93,6 +94,7 @@ void generateCandidates(const VoxelModel& model, const NavigableSpaceResult& spa
   if (model.geometry() != space.geometry) bad("the navigable space belongs to another grid");
   if (!(o.scannerHeight > 0.0) || !std::isfinite(o.scannerHeight)) bad("scanner height must be > 0 m");
   if (!(o.clearance >= 0.0) || !std::isfinite(o.clearance)) bad("clearance must be >= 0 m");
+  if (!(o.clearanceFrom >= 0.0) || !std::isfinite(o.clearanceFrom)) bad("clearance height must be >= 0 m");
   if (o.spacing > 0.0) {
     if (!std::isfinite(o.spacing)) bad("spacing must be finite");
     generateAt(model, space, o, o.spacing, out);
@@ -140,6 +142,9 @@ void CandidateGenerator::validate() const {
   }
   if (!(options_.clearance >= 0.0) || !std::isfinite(options_.clearance)) {
     badParameter("clearance", "must be >= 0 m, got " + number(options_.clearance));
+  }
+  if (!(options_.clearanceFrom >= 0.0) || !std::isfinite(options_.clearanceFrom)) {
+    badParameter("clearanceFrom", "must be >= 0 m, got " + number(options_.clearanceFrom));
   }
   if (model_->geometry() != space_->geometry) badParameter("space", "belongs to another grid than the model");
 }

@@ -11,8 +11,9 @@
 ///  - when its scanner voxel, or any voxel of the column between the floor and the scanner, is not
 ///    air (the scanner would stand in or above a ceiling);
 ///  - when anything blocking lies within `clearance` metres horizontally of the vertical line from
-///    the floor to the scanner (the tripod's legs and the operator need room; a scanner against a
-///    wall sees half the world).
+///    `clearanceFrom` metres above the floor up to the scanner (the tripod's legs and the operator
+///    need room; a scanner against a wall sees half the world). Lower things (the next stair tread,
+///    a threshold: at most the actor's step) do not count, so that candidates stand on stairs.
 /// With a target count N instead of a spacing, spacings from S0 / 2 to 2 S0, S0 = sqrt(navigable
 /// floor area / N), are tried in 33 geometric steps and the one whose count comes nearest N is
 /// kept (clearance and headroom drop some candidates, stairs and storeys add some, and the count
@@ -41,6 +42,7 @@ struct CandidateOptions {
   std::size_t count = 0;       ///< target number of candidates when spacing is 0
   double scannerHeight = 1.5;  ///< scanner above the floor voxel's top (m)
   double clearance = 0.3;      ///< free horizontal radius around the tripod's axis (m)
+  double clearanceFrom = 0.25; ///< the clearance is tested from this height above the floor (m)
 };
 
 /// The candidates and what was dropped.
@@ -87,10 +89,13 @@ class CandidateGenerator : public Operator {
   }
   void setScannerHeight(double metres) { options_.scannerHeight = metres; }
   void setClearance(double metres) { options_.clearance = metres; }
+  /// Height above the floor (m, >= 0) from which the clearance is tested (e.g. the actor's maxStep).
+  void setClearanceFrom(double metres) { options_.clearanceFrom = metres; }
   [[nodiscard]] const CandidateOptions& options() const { return options_; }
 
   /// std::logic_error without a model or a space; std::invalid_argument naming 'spacing' / 'count'
-  /// (neither set, or not positive / finite), 'scannerHeight' (> 0), 'clearance' (>= 0), and
+  /// (neither set, or not positive / finite), 'scannerHeight' (> 0), 'clearance' (>= 0),
+  /// 'clearanceFrom' (>= 0), and
   /// 'space' when the space belongs to another grid.
   void validate() const;
   /// Validates, then generateCandidates(); `out` is overwritten.
@@ -100,7 +105,7 @@ class CandidateGenerator : public Operator {
  private:
   InputPtr<VoxelModel> model_;
   InputPtr<NavigableSpaceResult> space_;
-  CandidateOptions options_{0.5, 0, 1.5, 0.3};
+  CandidateOptions options_{0.5, 0, 1.5, 0.3, 0.25};
 };
 
 }  // namespace voxnav

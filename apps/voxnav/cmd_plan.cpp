@@ -1,0 +1,465 @@
+/// \file cmd_plan.cpp
+/// \brief `voxnav plan MODEL [scanner options] [options] -o DIR`: where to put the scanner (issue
+///        11). Candidates on the navigable floor (or from a stations CSV), what each sees with the
+///        scanner that will scan, a greedy set cover with a registration constraint improved by
+///        reverse-delete and swaps; stations.csv (what `voxnav simulate --stations` reads), a plan
+///        picture per storey, coverage.png and plan.json; then (unless --no-verify) the stations
+///        simulated, carved and compared with the model (pipeline::evaluateStations).
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <voxnav/core/errors.h>
+#include <voxnav/core/format.h>
+#include <voxnav/io/atomic_file.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/nrrd.h>
+#include <voxnav/io/stations.h>
+#include <voxnav/io/text_file.h>
+#include <voxnav/navigation/navigable_space.h>
+#include <voxnav/pipeline/station_evaluation.h>
+#include <voxnav/planning/candidates.h>
+#include <voxnav/planning/station_planner.h>
+#include <voxnav/planning/visibility.h>
+#include <voxnav/render/chart.h>
+#include <voxnav/render/colouring.h>
+#include <voxnav/render/plan.h>
+#include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/simulation/scan_simulator.h>
+#include <voxnav/simulation/voxel_scene.h>
+
+#include <CLI/CLI.hpp>
+
+#include "cli.h"
+#include "scanner_options.h"
+
+namespace voxnav::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PlanArgs {
+  std::string model, outDir, candidatesFile;
+  ScannerArgs scanner;  // the same options as `voxnav simulate`
+  double spacing = NAN;
+  std::size_t candidates = 0;
+  double scannerHeight = 1.5, clearance = NAN, incidence = 80.0, floorSpacing = 0.0;
+  double floorTarget = 0.98, surfaceTarget = 0.9, overlap = 0.3;
+  std::size_t maxStations = 0;
+  double cellSize = 0.10, doorHalfWidth = 0.45;
+  int surfaceStride = 4;
+  // The actor, as `voxnav navigate` has it (its --clearance is --actor-clearance here: --clearance
+  // is the tripod's).
+  std::string actor = "pedestrian", keep = "largest", seedPoint;
+  double height = NAN, actorClearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0;
+  bool noVerify = false, noImprove = false;
+  int threads = 0;
+};
+
+Actor actorFrom(const PlanArgs& a) {
+  Actor actor = Actor::preset(a.actor);
+  if (std::isfinite(a.height)) actor.height = a.height;
+  if (std::isfinite(a.actorClearance)) actor.clearance = a.actorClearance;
+  if (std::isfinite(a.maxStep)) actor.maxStep = a.maxStep;
+  if (std::isfinite(a.layer)) actor.layerThickness = a.layer;
+  actor.validate();
+  return actor;
+}
+
+nlohmann::json scannerJson(const ScannerModel& s) {
+  return {{"name", s.name},
+          {"columns", s.columns},
+          {"rows", s.rows},
+          {"azimuth_step_deg", s.azimuthStepDeg},
+          {"elevation_max_deg", s.elevationMaxDeg},
+          {"elevation_min_deg", s.elevationMaxDeg - (s.rows - 1) * s.elevationStepDeg},
+          {"elevation_step_deg", s.elevationStepDeg},
+          {"min_range_m", s.minRange},
+          {"max_range_m", s.maxRange}};
+}
+
+/// The plan of one storey: the floor coloured by the station that first covers it, stations as
+/// numbered markers in the chosen order.
+Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const Visibility& vis, const StationPlan& plan,
+                    const std::vector<Station>& stations, std::size_t storey, double scannerHeight) {
+  std::vector<std::uint8_t> coverable(targets.floorCells, 0);
+  for (const auto& seen : vis.seen) {
+    for (std::uint32_t x : seen) {
+      if (x < targets.floorCells) coverable[x] = 1;
+    }
+  }
+  const std::size_t K = plan.stations.size();
+  const std::uint32_t notCovered = static_cast<std::uint32_t>(K + 1), unseen = static_cast<std::uint32_t>(K + 2);
+  DenseGrid<std::uint32_t> labels(model.geometry(), 0);
+  for (std::size_t c = 0; c < targets.floorCells; ++c) {
+    const std::int32_t f = plan.firstCover[c];
+    const std::uint32_t l = f >= 0 ? static_cast<std::uint32_t>(f + 1) : coverable[c] ? notCovered : unseen;
+    for (std::uint32_t k = targets.voxelStart[c]; k < targets.voxelStart[c + 1]; ++k) labels.at(targets.voxel[k]) = l;
+  }
+  VoxelColouring colours;
+  colours.labels = &labels;
+  for (std::uint32_t k = 1; k <= K; ++k) colours.labelColours[k] = paletteColour(k);
+  colours.labelColours[notCovered] = Rgb{150, 150, 150};
+  colours.labelColours[unseen] = Rgb{120, 30, 30};
+  colours.labelNames[notCovered] = "floor seen by a candidate, not by the plan";
+  colours.labelNames[unseen] = "floor no candidate sees";
+  const double z0 = targets.storeyZ[storey];
+  const double z1 = storey + 1 < targets.storeyZ.size() ? targets.storeyZ[storey + 1] : INFINITY;
+  Overlay overlay;
+  for (std::size_t k = 0; k < K; ++k) {
+    const Eigen::Vector3d p = stations[plan.stations[k].candidate].pose.position;
+    const double floorZ = p.z() - scannerHeight;
+    if (floorZ < z0 - 0.3 || floorZ >= z1 - 0.3) continue;
+    overlay.markers.push_back(p);
+    overlay.markerLabels.push_back(std::to_string(k + 1));
+    overlay.markerColours.push_back(paletteColour(static_cast<std::uint32_t>(k + 1)));
+  }
+  PlanView view;
+  view.maxZ = z0 + 1.2;
+  view.title = "Planned stations, storey " + std::to_string(storey) + " (floor at " + formatted("%.2f", z0) +
+               " m): floor coloured by the first station that sees it";
+  return renderHeightMap(model, ClassScheme::Model, view, colours, overlay);
+}
+
+void runPlan(Context& ctx, const PlanArgs& a) {
+  const ScannerModel scanner = scannerFrom(a.scanner);
+  const Actor actor = actorFrom(a);
+  if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  if (!a.candidatesFile.empty() && (std::isfinite(a.spacing) || a.candidates > 0)) {
+    throw std::invalid_argument("--candidates-file excludes --spacing and --candidates");
+  }
+  if (std::isfinite(a.spacing) && a.candidates > 0) throw std::invalid_argument("--spacing and --candidates exclude each other");
+  Stopwatch total;
+  io::ModelFile file = io::readModel(a.model);
+  if (file.scheme != ClassScheme::Model) {
+    throw InputError(a.model, "plan needs a hand-made (air/hard) model, not a carved one");
+  }
+  auto model = std::make_shared<const VoxelModel>(std::move(file.grid));
+  const GridGeometry& g = model->geometry();
+  ensureDirectory(a.outDir);
+  auto out = [&](const std::string& name) { return (fs::path(a.outDir) / name).string(); };
+  for (const char* name : {"stations.csv", "coverage.png", "plan.json"}) {
+    io::refuseToOverwriteInput(out(name), {a.model, a.candidatesFile});
+  }
+
+  // 1. The navigable floor.
+  Stopwatch sw;
+  NavigableSpace nav;
+  nav.setInputGrid(*model);
+  nav.setActor(actor);
+  if (a.keep == "seed") {
+    if (a.seedPoint.empty()) throw std::invalid_argument("--keep seed needs --seed-point X,Y,Z");
+    nav.keepContaining(parseVec3(a.seedPoint, "--seed-point"));
+  } else if (a.keep == "all") {
+    nav.keepAllAbove(a.minArea);
+  }
+  auto space = std::make_shared<NavigableSpaceResult>();
+  nav.compute(*space);
+  if (space->floorVoxels == 0) throw InputError(a.model, "the model has no navigable floor for the " + actor.name);
+  PlanTargets targets;
+  TargetOptions to;
+  to.cellSize = a.cellSize;
+  to.surfaceStride = a.surfaceStride;
+  to.doorHalfWidth = a.doorHalfWidth;
+  buildTargets(*model, *space, to, targets);
+  const double navSeconds = sw.seconds();
+
+  // 2. Candidates.
+  sw = Stopwatch();
+  std::vector<Station> candidates;
+  nlohmann::json candJson;
+  if (!a.candidatesFile.empty()) {
+    candidates = io::readStations(a.candidatesFile);
+    for (const Station& st : candidates) {
+      const Eigen::Vector3i v = g.voxelOf(st.pose.position);
+      if (g.contains(v) && model->at(v) != kAir) {
+        throw InputError(a.candidatesFile, "candidate '" + st.name + "' lies inside a hard voxel of " + a.model);
+      }
+    }
+    candJson = {{"file", a.candidatesFile}, {"count", candidates.size()}};
+  } else {
+    CandidateGenerator gen;
+    gen.setInputModel(*model);
+    gen.setInputSpace(*space);
+    if (a.candidates > 0) {
+      gen.setCount(a.candidates);
+    } else {
+      gen.setSpacing(std::isfinite(a.spacing) ? a.spacing : 0.5);
+    }
+    gen.setScannerHeight(a.scannerHeight);
+    gen.setClearance(std::isfinite(a.clearance) ? a.clearance : actor.clearance + 0.1);
+    gen.setClearanceFrom(actor.maxStep);  // a tripod stands on a stair tread; the next one does not block it
+    CandidateSet cs;
+    gen.compute(cs);
+    candidates = cs.stations;
+    candJson = {{"count", candidates.size()},
+                {"spacing_m", cs.spacing},
+                {"lattice_points", cs.latticePoints},
+                {"floor_spots", cs.floorSpots},
+                {"dropped_headroom", cs.droppedHeadroom},
+                {"dropped_clearance", cs.droppedClearance},
+                {"scanner_height_m", gen.options().scannerHeight},
+                {"clearance_m", gen.options().clearance},
+                {"clearance_from_m", gen.options().clearanceFrom}};
+  }
+  if (candidates.empty()) {
+    throw InputError(a.candidatesFile.empty() ? a.model : a.candidatesFile,
+                     "no candidate station (the navigable floor leaves none at this spacing, height and clearance)");
+  }
+  const double candSeconds = sw.seconds();
+  ctx.say(std::to_string(candidates.size()) + " candidates, " + withThousandsSeparators(targets.floorCells) + " floor cells in " +
+          std::to_string(targets.zones.size()) + " zones, " + withThousandsSeparators(targets.surfaces()) + " surface targets");
+
+  // 3. Visibility and 4. selection.
+  auto scene = std::make_shared<VoxelScene>(model, ClassScheme::Model);
+  VisibilityAnalysis va;
+  va.setScene(*scene);
+  va.setInputTargets(targets);
+  va.setInputCandidates(candidates);
+  va.setScanner(scanner);
+  va.setIncidenceLimit(a.incidence);
+  va.setMaxFloorSpacing(a.floorSpacing);
+  va.setThreads(a.threads);
+  Visibility vis;
+  va.compute(vis);
+  StationPlanner planner;
+  planner.setInputTargets(targets);
+  planner.setInputVisibility(vis);
+  planner.setFloorTarget(a.floorTarget);
+  planner.setSurfaceTarget(a.surfaceTarget);
+  planner.setOverlap(a.overlap);
+  planner.setMaxStations(a.maxStations);
+  planner.setImprove(!a.noImprove);
+  StationPlan plan;
+  planner.compute(plan);
+  if (plan.coverableFloor == 0) {
+    throw InputError(a.model, "no candidate sees any navigable floor with this scanner (range, blind cone, incidence and "
+                              "floor spacing limits): nothing to plan");
+  }
+  if (plan.stations.empty()) throw InputError(a.model, "the plan has no station: no admissible candidate sees anything");
+  const double planSeconds = total.seconds();
+
+  // Outputs: stations.csv, plan pictures, JSON.
+  std::vector<Station> chosen;
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    Station st = candidates[plan.stations[k].candidate];
+    st.name = (k + 1 < 10 ? "p0" : "p") + std::to_string(k + 1);
+    chosen.push_back(st);
+  }
+  io::writeTextFile(out("stations.csv"), "# voxnav plan of " + a.model + ": stations in the order chosen\n" + io::formatStations(chosen));
+  std::vector<std::string> files{"stations.csv"};
+  const double cell = g.voxelSize * g.voxelSize;
+  for (std::size_t k = 0; k < targets.storeyZ.size(); ++k) {
+    const std::string name = "plan_storey" + std::to_string(k) + ".png";
+    io::refuseToOverwriteInput(out(name), {a.model, a.candidatesFile});
+    io::writePng(out(name), storeyPicture(*model, targets, vis, plan, candidates, k, a.candidatesFile.empty() ? a.scannerHeight : 1.5));
+    files.push_back(name);
+  }
+
+  nlohmann::json& s = ctx.summary;
+  s["model"] = a.model;
+  s["grid"] = g.describe();
+  s["scanner"] = scannerJson(scanner);
+  s["actor"] = actor.name;
+  s["navigable_floor_m2"] = space->floorArea();
+  s["candidates"] = candJson;
+  nlohmann::json zones = nlohmann::json::array();
+  for (std::size_t z = 0; z < targets.zones.size(); ++z) {
+    const PlanZone& pz = targets.zones[z];
+    const ZoneCoverage& zc = plan.zones[z];
+    zones.push_back({{"name", pz.name},
+                     {"kind", pz.kind == PlanZone::Kind::Storey ? "storey" : pz.kind == PlanZone::Kind::Stairs ? "stairs" : "room"},
+                     {"area_m2", pz.area},
+                     {"cells", zc.cells},
+                     {"coverable_cells", zc.coverable},
+                     {"covered_cells", zc.covered},
+                     {"covered_fraction_of_coverable", zc.fraction()},
+                     {"target_met", zc.met}});
+  }
+  s["zones"] = zones;
+  s["targets"] = {{"floor_cells", targets.floorCells},
+                  {"surfaces", targets.surfaces()},
+                  {"coverable_floor_cells", plan.coverableFloor},
+                  {"coverable_surfaces", plan.coverableSurfaces}};
+  s["visibility"] = {{"tests", vis.tests},
+                     {"rays", vis.rays},
+                     {"incidence_limit_deg", a.incidence},
+                     {"max_floor_spacing_m", vis.maxFloorSpacing},
+                     {"seconds", vis.seconds}};
+  s["selection"] = {{"floor_target", a.floorTarget},
+                    {"surface_target", a.surfaceTarget},
+                    {"overlap", a.overlap},
+                    {"greedy_stations", plan.greedyStations},
+                    {"after_reverse_delete", plan.afterReverseDelete},
+                    {"after_swaps", plan.afterSwaps},
+                    {"swaps", plan.swaps},
+                    {"targets_met", plan.met},
+                    {"unmet", plan.unmet},
+                    {"seconds", plan.seconds}};
+  nlohmann::json st = nlohmann::json::array();
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    const PlannedStation& ps = plan.stations[k];
+    std::size_t newVoxels = 0;
+    for (std::size_t c = 0; c < targets.floorCells; ++c) {
+      if (plan.firstCover[c] == static_cast<std::int32_t>(k)) newVoxels += targets.cellVoxels[c];
+    }
+    const Eigen::Vector3d p = chosen[k].pose.position;
+    st.push_back({{"name", chosen[k].name},
+                  {"candidate", candidates[ps.candidate].name},
+                  {"position", {p.x(), p.y(), p.z()}},
+                  {"new_floor_cells", ps.newFloorCells},
+                  {"new_floor_m2", static_cast<double>(newVoxels) * cell},
+                  {"new_surfaces", ps.newSurfaces},
+                  {"overlap", ps.overlap},
+                  {"floor_coverage", ps.floorCoverage},
+                  {"surface_coverage", ps.surfaceCoverage}});
+  }
+  s["stations"] = st;
+  s["seconds"] = {{"navigable_space_and_targets", navSeconds}, {"candidates", candSeconds}, {"visibility", vis.seconds},
+                  {"selection", plan.seconds}, {"planning_total", planSeconds}};
+  ctx.say("visibility: " + withThousandsSeparators(vis.rays) + " rays in " + formatted("%.2f", vis.seconds) + " s; selection " +
+          formatted("%.2f", plan.seconds) + " s: greedy " + std::to_string(plan.greedyStations) + ", reverse-delete " +
+          std::to_string(plan.afterReverseDelete) + ", swaps " + std::to_string(plan.afterSwaps) + " stations");
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    const PlannedStation& ps = plan.stations[k];
+    const Eigen::Vector3d p = chosen[k].pose.position;
+    ctx.say("  " + chosen[k].name + " (" + formatted("%.2f", p.x()) + ", " + formatted("%.2f", p.y()) + ", " +
+            formatted("%.2f", p.z()) + "): +" + std::to_string(ps.newFloorCells) + " floor cells, +" +
+            std::to_string(ps.newSurfaces) + " surfaces, overlap " + formatted("%.2f", ps.overlap) + "; floor " +
+            formatted("%.3f", ps.floorCoverage) + ", surfaces " + formatted("%.3f", ps.surfaceCoverage));
+  }
+  ctx.say(plan.met ? "every zone and the surfaces reach their targets"
+                   : "targets missed: " + std::to_string(plan.unmet.size()) + " (" + plan.unmet.front() + (plan.unmet.size() > 1 ? ", ..." : "") + ")");
+
+  // 5. Verification: the planned stations simulated, carved, compared (pipeline::evaluateStations).
+  LineChart chart;
+  chart.title = "Coverage against the number of planned stations";
+  chart.xLabel = "stations";
+  chart.yLabel = "fraction";
+  ChartSeries floorCov{"planned floor coverage (of coverable)", {}, {}, Rgb{31, 119, 180}, true};
+  ChartSeries surfCov{"planned surface coverage", {}, {}, Rgb{148, 103, 189}, true};
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    floorCov.x.push_back(static_cast<double>(k + 1));
+    floorCov.y.push_back(plan.stations[k].floorCoverage);
+    surfCov.x.push_back(static_cast<double>(k + 1));
+    surfCov.y.push_back(plan.stations[k].surfaceCoverage);
+  }
+  chart.series = {floorCov, surfCov};
+  if (!a.noVerify) {
+    sw = Stopwatch();
+    ScanSimulator sim;
+    sim.setScene(scene);
+    sim.setScanner(scanner);
+    sim.setThreads(a.threads);
+    pipeline::StationEvaluationSettings es;
+    es.threads = a.threads;
+    if (a.keep == "seed") es.keepAt = parseVec3(a.seedPoint, "--seed-point");
+    const pipeline::StationEvaluation ev = pipeline::evaluateStations(*model, chosen.size(), [&](std::size_t k) {
+      ScanResult r;
+      sim.simulate(chosen[k], r);
+      return scanCloudFrom(r);
+    }, es);
+    nlohmann::json rows = nlohmann::json::array();
+    ChartSeries iou{"floor IoU after carving", {}, {}, Rgb{214, 39, 40}, false};
+    ChartSeries prec{"floor precision", {}, {}, Rgb{44, 160, 44}, false};
+    ChartSeries rec{"floor recall", {}, {}, Rgb{255, 127, 14}, false};
+    ChartSeries iouAll{"floor IoU, all components >= 1 m2", {}, {}, Rgb{140, 86, 75}, false};
+    ctx.say("verification (simulated, carved, compared with the model; kept: the " +
+            std::string(es.keepAt ? "component at the seed" : "largest component") + "):");
+    for (const pipeline::StationEvaluationRow& r : ev.rows) {
+      rows.push_back({{"stations", r.stations},
+                      {"floor_iou", r.floors.iou()},
+                      {"floor_precision", r.floors.precision()},
+                      {"floor_recall", r.floors.recall()},
+                      {"navigable_floor_m2", r.floorArea},
+                      {"truth_navigable_floor_m2", r.truthFloorArea},
+                      {"all_components", {{"floor_iou", r.allFloors.iou()},
+                                          {"floor_precision", r.allFloors.precision()},
+                                          {"floor_recall", r.allFloors.recall()},
+                                          {"navigable_floor_m2", r.allFloorArea}}},
+                      {"surface_observed", r.surfaceObserved}});
+      iou.x.push_back(static_cast<double>(r.stations));
+      iou.y.push_back(r.floors.iou());
+      prec.x.push_back(static_cast<double>(r.stations));
+      prec.y.push_back(r.floors.precision());
+      rec.x.push_back(static_cast<double>(r.stations));
+      rec.y.push_back(r.floors.recall());
+      iouAll.x.push_back(static_cast<double>(r.stations));
+      iouAll.y.push_back(r.allFloors.iou());
+      ctx.say("  " + std::to_string(r.stations) + " stations: floor IoU " + formatted("%.3f", r.floors.iou()) + ", precision " +
+              formatted("%.3f", r.floors.precision()) + ", recall " + formatted("%.3f", r.floors.recall()) + ", " +
+              formatted("%.2f", r.floorArea) + " of " + formatted("%.2f", r.truthFloorArea) + " m2 navigable; all components: IoU " +
+              formatted("%.3f", r.allFloors.iou()) + ", " + formatted("%.2f", r.allFloorArea) + " m2");
+    }
+    chart.series.push_back(iou);
+    chart.series.push_back(prec);
+    chart.series.push_back(rec);
+    chart.series.push_back(iouAll);
+    s["verification"] = {{"rows", rows},
+                         {"carving", "ThreeClassCarver, misses carved to the maximum range, the model's grid"},
+                         {"seconds", sw.seconds()}};
+  }
+  io::writePng(out("coverage.png"), renderLineChart(chart));
+  files.push_back("coverage.png");
+  files.push_back("plan.json");
+  s["files"] = files;
+  s["output_dir"] = a.outDir;
+  s["seconds"]["total"] = total.seconds();
+  io::writeTextFile(out("plan.json"), s.dump(2) + "\n");
+  ctx.say("wrote " + std::to_string(files.size()) + " files to " + a.outDir);
+}
+
+}  // namespace
+
+Command addPlanCommand(CLI::App& app) {
+  auto a = std::make_shared<PlanArgs>();
+  CLI::App* c = app.add_subcommand(
+      "plan", "Scanner stations for a model: candidates, visibility with the scanner, greedy set cover with "
+              "registration overlap; then the plan simulated, carved and compared (issue 11)");
+  c->add_option("model", a->model, "The model to plan for (.nrrd, air/hard)")->required();
+  c->add_option("-o,--output", a->outDir, "Output directory (created when missing)")->required();
+  addScannerOptions(*c, a->scanner);
+  c->add_option("--spacing", a->spacing, "Candidate lattice spacing (m; default 0.5 when --candidates is not given)");
+  c->add_option("--candidates", a->candidates, "Target number of candidates (the spacing derived from the floor area)");
+  c->add_option("--candidates-file", a->candidatesFile, "Candidate stations from a stations CSV instead of a lattice");
+  c->add_option("--scanner-height", a->scannerHeight, "Scanner above the floor (m)")->capture_default_str();
+  c->add_option("--clearance", a->clearance,
+                "Free horizontal radius around a candidate's tripod (m; default: the actor's clearance + 0.1)");
+  c->add_option("--incidence-limit", a->incidence, "Targets seen at a larger incidence angle do not count (degrees)")
+      ->capture_default_str();
+  c->add_option("--floor-spacing", a->floorSpacing,
+                "Floor seen with a sparser beam spacing than this does not count (m; 0: the voxel size)")
+      ->capture_default_str();
+  c->add_option("--floor-target", a->floorTarget, "Per zone, the fraction of its coverable floor to cover")->capture_default_str();
+  c->add_option("--surface-target", a->surfaceTarget, "The fraction of the coverable surfaces to cover")->capture_default_str();
+  c->add_option("--overlap", a->overlap,
+                "Registration: each station after the first sees at least this fraction of its surfaces among those "
+                "seen before")
+      ->capture_default_str();
+  c->add_option("--max-stations", a->maxStations, "At most this many stations (0: no limit)")->capture_default_str();
+  c->add_option("--cell-size", a->cellSize, "Floor target cells (m)")->capture_default_str();
+  c->add_option("--surface-stride", a->surfaceStride, "One surface target per stride^3 voxels")->capture_default_str();
+  c->add_option("--door-half-width", a->doorHalfWidth, "Rooms: the floor eroded by this much (m) falls apart at doors")
+      ->capture_default_str();
+  c->add_flag("--no-improve", a->noImprove, "Keep the greedy choice (no reverse-delete, no swaps)");
+  c->add_flag("--no-verify", a->noVerify, "Skip simulating, carving and comparing the planned stations");
+  c->add_option("--actor", a->actor, "Actor preset: pedestrian (1.80, 0.20, 0.25, 0.30 m), wheelchair, child")
+      ->check(CLI::IsMember(Actor::presetNames()))
+      ->capture_default_str();
+  c->add_option("--height", a->height, "Actor: air needed above the floor (m; overrides the preset)");
+  c->add_option("--actor-clearance", a->actorClearance,
+                "Actor: free radius around the vertical line (m; `navigate --clearance`)");
+  c->add_option("--max-step", a->maxStep, "Actor: highest climbable step (m)");
+  c->add_option("--layer", a->layer, "Actor: navigable layer thickness above the floor (m)");
+  c->add_option("--keep", a->keep, "Layer components planned for: largest, seed (the one at --seed-point) or all (above --min-area)")
+      ->check(CLI::IsMember({"largest", "seed", "all"}))
+      ->capture_default_str();
+  c->add_option("--seed-point", a->seedPoint, "With --keep seed: X,Y,Z (m) in the component to keep");
+  c->add_option("--min-area", a->minArea, "With --keep all: smallest floor area kept (m^2)")->capture_default_str();
+  c->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  return {c, [a](Context& ctx) { runPlan(ctx, *a); }};
+}
+
+}  // namespace voxnav::cli

@@ -1,0 +1,68 @@
+#pragma once
+/// \file station_evaluation.h
+/// \brief How good is a set of stations? Their scans carved one after the other into the truth
+///        model's grid, and after each the carved model's navigable floor compared with the
+///        truth's: floor IoU, precision, recall and recovered floor against the station count.
+///
+/// This is the one place where "scans -> carved model -> navigable floor -> comparison" happens
+/// for a plan (`voxnav plan`'s verification): a different carving (evidence completion from the
+/// station prior, floor inference, a padded grid) is swapped in here and nowhere else.
+///
+/// The scans come from a callback so that this module does not ray-cast (the module graph keeps
+/// Embree out of pipeline): the app passes one that simulates station k with the simulation module.
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <voxnav/carving/three_class_carver.h>
+#include <voxnav/core/voxel_class.h>
+#include <voxnav/navigation/navigable_space.h>
+#include <voxnav/sensor/scan_cloud.h>
+
+namespace voxnav::pipeline {
+
+/// After the first `stations` scans.
+struct StationEvaluationRow {
+  std::size_t stations = 0;
+  FloorAgreement floors;          ///< carved navigable floor against the truth's (voxels)
+  double floorArea = 0.0;         ///< carved navigable floor (m^2, the kept component)
+  double truthFloorArea = 0.0;    ///< the truth's (m^2)
+  /// Every component of at least `minArea` in both models (storeys the carving did not join count):
+  FloorAgreement allFloors;
+  double allFloorArea = 0.0;      ///< carved navigable floor in those components (m^2)
+  double surfaceObserved = 0.0;   ///< truth surface voxels observed hard (fraction)
+  double seconds = 0.0;           ///< carving and comparing this step
+};
+
+struct StationEvaluationSettings {
+  MissPolicy misses = MissPolicy::CarveToMaxRange;  ///< a simulated miss met nothing: carve it
+  /// Keep, in both models, the navigable component at this point (m); none: the largest.
+  std::optional<Eigen::Vector3d> keepAt;
+  bool everyStep = true;  ///< compare after every scan (else only after the last)
+  double minArea = 1.0;   ///< the components of allFloors (m^2)
+  int threads = 0;        ///< carving threads, 0: all cores
+};
+
+struct StationEvaluation {
+  std::vector<StationEvaluationRow> rows;  ///< one per compared step, ascending station count
+  CarvedModel carved;                      ///< every scan carved
+};
+
+/// The scan of station k (0-based), e.g. simulated.
+using ScanSource = std::function<ScanCloud(std::size_t k)>;
+
+/// Carves the scans of stations 0 .. stations-1 (ThreeClassCarver::addScans, the truth's grid)
+/// and compares each step with `truth` (compareWithTruth, carving_study.h: the component at keepAt,
+/// or the largest, in both), and, all components of at least minArea in both, with compareFloors.
+/// When keepAt lies in no component of the carved model the row has zero floor there.
+/// \param[in] truth    the model the scans were taken of (ClassScheme::Model).
+/// \param[in] stations how many scans `scan` delivers.
+/// \param[in] scan     the scan of station k.
+[[nodiscard]] StationEvaluation evaluateStations(const VoxelModel& truth, std::size_t stations, const ScanSource& scan,
+                                                 const StationEvaluationSettings& settings = {});
+
+}  // namespace voxnav::pipeline
