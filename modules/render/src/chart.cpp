@@ -57,6 +57,7 @@ Image renderLineChart(const LineChart& c) {
     drawText(img, c.title, margin, top + tb.ascent, font * 1.3, ink, true);
     top += tb.ascent + tb.descent + static_cast<int>(font);
   }
+  if (!c.yLabel.empty()) top += static_cast<int>(font * 1.6);  // the y label stands above the axis
   // Legend rows below the plot: one entry per series, wrapped.
   const int swatchW = static_cast<int>(font * 2.2);
   std::vector<int> entryWidth;
