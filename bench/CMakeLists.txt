@@ -58,3 +58,6 @@ endif()
 # peak memory (bench_office.cpp has its own main for --report-only / --no-report).
 voxnav_add_bench(bench_office NO_MAIN SOURCES bench_office.cpp DEPS voxnav::builders voxnav::io voxnav::navigation voxnav_office_dataset)
 target_compile_definitions(bench_office PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Scanner-placement planning (issue 11): candidates, visibility, selection on the apartment.
+voxnav_add_bench(bench_planning SOURCES bench_planning.cpp DEPS voxnav::planning voxnav::builders voxnav::io)
+target_compile_definitions(bench_planning PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
