@@ -80,6 +80,28 @@ nlohmann::json scannerJson(const ScannerModel& s) {
           {"max_range_m", s.maxRange}};
 }
 
+/// Station k's colour (k >= 1): hues a golden angle apart at fixed saturation and value, so that
+/// neighbours in the order differ and no station is grey (the palette's tenth colour is grey and it
+/// repeats after ten).
+Rgb stationColour(std::uint32_t k) {
+  const double h = std::fmod(0.61803398875 * static_cast<double>(k), 1.0) * 6.0;
+  const double s = 0.70, v = 0.92;
+  const int i = static_cast<int>(h) % 6;
+  const double f = h - std::floor(h);
+  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  double r = v, g = t, b = p;
+  switch (i) {
+    case 0: r = v; g = t; b = p; break;
+    case 1: r = q; g = v; b = p; break;
+    case 2: r = p; g = v; b = t; break;
+    case 3: r = p; g = q; b = v; break;
+    case 4: r = t; g = p; b = v; break;
+    default: r = v; g = p; b = q; break;
+  }
+  auto c = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * x)); };
+  return Rgb{c(r), c(g), c(b)};
+}
+
 /// The plan of one storey: the floor coloured by the station that first covers it, stations as
 /// numbered markers in the chosen order.
 Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const Visibility& vis, const StationPlan& plan,
@@ -100,8 +122,8 @@ Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const V
   }
   VoxelColouring colours;
   colours.labels = &labels;
-  for (std::uint32_t k = 1; k <= K; ++k) colours.labelColours[k] = paletteColour(k);
-  colours.labelColours[notCovered] = Rgb{150, 150, 150};
+  for (std::uint32_t k = 1; k <= K; ++k) colours.labelColours[k] = stationColour(k);
+  colours.labelColours[notCovered] = Rgb{185, 185, 185};
   colours.labelColours[unseen] = Rgb{120, 30, 30};
   colours.labelNames[notCovered] = "floor seen by a candidate, not by the plan";
   colours.labelNames[unseen] = "floor no candidate sees";
@@ -114,7 +136,7 @@ Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const V
     if (floorZ < z0 - 0.3 || floorZ >= z1 - 0.3) continue;
     overlay.markers.push_back(p);
     overlay.markerLabels.push_back(std::to_string(k + 1));
-    overlay.markerColours.push_back(paletteColour(static_cast<std::uint32_t>(k + 1)));
+    overlay.markerColours.push_back(stationColour(static_cast<std::uint32_t>(k + 1)));
   }
   PlanView view;
   view.maxZ = z0 + 1.2;
@@ -366,6 +388,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     ChartSeries prec{"floor precision", {}, {}, Rgb{44, 160, 44}, false};
     ChartSeries rec{"floor recall", {}, {}, Rgb{255, 127, 14}, false};
     ChartSeries iouAll{"floor IoU, all components >= 1 m2", {}, {}, Rgb{140, 86, 75}, false};
+    ChartSeries area{"recovered navigable floor / the model's (area)", {}, {}, Rgb{23, 190, 207}, true};
     ctx.say("verification (simulated, carved, compared with the model; kept: the " +
             std::string(es.keepAt ? "component at the seed" : "largest component") + "):");
     for (const pipeline::StationEvaluationRow& r : ev.rows) {
@@ -388,6 +411,8 @@ void runPlan(Context& ctx, const PlanArgs& a) {
       rec.y.push_back(r.floors.recall());
       iouAll.x.push_back(static_cast<double>(r.stations));
       iouAll.y.push_back(r.allFloors.iou());
+      area.x.push_back(static_cast<double>(r.stations));
+      area.y.push_back(r.truthFloorArea > 0.0 ? r.floorArea / r.truthFloorArea : 0.0);
       ctx.say("  " + std::to_string(r.stations) + " stations: floor IoU " + formatted("%.3f", r.floors.iou()) + ", precision " +
               formatted("%.3f", r.floors.precision()) + ", recall " + formatted("%.3f", r.floors.recall()) + ", " +
               formatted("%.2f", r.floorArea) + " of " + formatted("%.2f", r.truthFloorArea) + " m2 navigable; all components: IoU " +
@@ -397,6 +422,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     chart.series.push_back(prec);
     chart.series.push_back(rec);
     chart.series.push_back(iouAll);
+    chart.series.push_back(area);
     s["verification"] = {{"rows", rows},
                          {"carving", "ThreeClassCarver, misses carved to the maximum range, the model's grid"},
                          {"seconds", sw.seconds()}};
