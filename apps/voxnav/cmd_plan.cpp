@@ -45,8 +45,8 @@ struct PlanArgs {
   ScannerArgs scanner;  // the same options as `voxnav simulate`
   double spacing = NAN;
   std::size_t candidates = 0;
-  double scannerHeight = 1.5, clearance = NAN, incidence = 80.0, floorSpacing = 0.0;
-  double floorTarget = 0.98, surfaceTarget = 0.9, overlap = 0.3;
+  double scannerHeight = 1.5, clearance = NAN, incidence = 80.0, floorSpacing = NAN;
+  double floorTarget = 0.95, surfaceTarget = 0.9, overlap = 0.3;
   std::size_t maxStations = 0;
   double cellSize = 0.10, doorHalfWidth = 0.45;
   int surfaceStride = 4;
@@ -54,7 +54,7 @@ struct PlanArgs {
   // is the tripod's).
   std::string actor = "pedestrian", keep = "largest", seedPoint;
   double height = NAN, actorClearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0;
-  bool noVerify = false, noImprove = false;
+  bool noVerify = false, noImprove = false, strict = false;
   int threads = 0;
 };
 
@@ -242,7 +242,11 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   va.setInputCandidates(candidates);
   va.setScanner(scanner);
   va.setIncidenceLimit(a.incidence);
-  va.setMaxFloorSpacing(a.floorSpacing);
+  // How sparse a floor sampling still counts. Strict carving recovers only floor sampled at least
+  // once per voxel. With floor inference every gap up to the predicted spacing is closed, so the
+  // bound is the actor's: a hole narrower than its step is one it steps over, so sampling every
+  // maxStep shows every hole that matters to it.
+  va.setMaxFloorSpacing(std::isfinite(a.floorSpacing) ? a.floorSpacing : a.strict ? 0.0 : actorFrom(a).maxStep);
   va.setThreads(a.threads);
   Visibility vis;
   va.compute(vis);
@@ -377,6 +381,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     sim.setThreads(a.threads);
     pipeline::StationEvaluationSettings es;
     es.threads = a.threads;
+    if (a.strict) es.stationPrior = es.floorInference = es.airInference = false;
     if (a.keep == "seed") es.keepAt = parseVec3(a.seedPoint, "--seed-point");
     const pipeline::StationEvaluation ev = pipeline::evaluateStations(*model, chosen.size(), [&](std::size_t k) {
       ScanResult r;
@@ -456,8 +461,8 @@ Command addPlanCommand(CLI::App& app) {
   c->add_option("--incidence-limit", a->incidence, "Targets seen at a larger incidence angle do not count (degrees)")
       ->capture_default_str();
   c->add_option("--floor-spacing", a->floorSpacing,
-                "Floor seen with a sparser beam spacing than this does not count (m; 0: the voxel size)")
-      ->capture_default_str();
+                "Floor seen with a sparser beam spacing than this does not count (m; 0: the voxel size; default: "
+                "the actor's step height, or with --strict the voxel size)");
   c->add_option("--floor-target", a->floorTarget, "Per zone, the fraction of its coverable floor to cover")->capture_default_str();
   c->add_option("--surface-target", a->surfaceTarget, "The fraction of the coverable surfaces to cover")->capture_default_str();
   c->add_option("--overlap", a->overlap,
@@ -471,6 +476,9 @@ Command addPlanCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--no-improve", a->noImprove, "Keep the greedy choice (no reverse-delete, no swaps)");
   c->add_flag("--no-verify", a->noVerify, "Skip simulating, carving and comparing the planned stations");
+  c->add_flag("--strict", a->strict,
+              "Verify with the paper's strict rule (observed floor only, unknown blocks) instead of the evidence the "
+              "stations leave (station prior, floor and air inference; docs/carving.md)");
   c->add_option("--actor", a->actor, "Actor preset: pedestrian (1.80, 0.20, 0.25, 0.30 m), wheelchair, child")
       ->check(CLI::IsMember(Actor::presetNames()))
       ->capture_default_str();

@@ -36,7 +36,10 @@ TEST(EvaluateStations, StepsAgreeWithCarvingEverythingAtOnce) {
     sim.simulate(stations[k], r);
     return scanCloudFrom(r);
   };
-  const pipeline::StationEvaluation ev = pipeline::evaluateStations(*truth, stations.size(), scan);
+  pipeline::StationEvaluationSettings strict;  // the paper's rule on the truth's own grid
+  strict.stationPrior = strict.floorInference = strict.airInference = false;
+  strict.padding = 0;
+  const pipeline::StationEvaluation ev = pipeline::evaluateStations(*truth, stations.size(), scan, strict);
   ASSERT_EQ(ev.rows.size(), 2u);
   EXPECT_EQ(ev.rows[0].stations, 1u);
   EXPECT_EQ(ev.rows[1].stations, 2u);
@@ -56,4 +59,39 @@ TEST(EvaluateStations, StepsAgreeWithCarvingEverythingAtOnce) {
   EXPECT_EQ(ev.rows[1].floors.truth, cmp.floors.truth);
   EXPECT_GT(ev.rows[1].floors.iou(), 0.5);
   EXPECT_DOUBLE_EQ(ev.rows[1].floors.precision(), 1.0);
+}
+
+TEST(EvaluateStations, TheEvidenceRecoversMoreFloorAndNothingFalse) {
+  // The same room, walled, and stations with the demo scanner's blind cone (elevation 90 .. -60):
+  // strict, the floor under the first station is unknown (the second sees it: one station only);
+  // with the evidence (the default) it is inferred, on a grid padded by the doorway padding, and
+  // the navigable floor grows without a false voxel.
+  VoxelModel walled = test::room();
+  test::box(walled, {0, 0, 1}, {40, 1, 27});
+  test::box(walled, {0, 19, 1}, {40, 20, 27});
+  test::box(walled, {0, 0, 1}, {1, 20, 27});
+  test::box(walled, {39, 0, 1}, {40, 20, 27});
+  auto truth = std::make_shared<const VoxelModel>(std::move(walled));
+  VoxelScene scene(truth, ClassScheme::Model);
+  ScanSimulator sim;
+  sim.setScene(scene);
+  sim.setScanner(ScannerModel::demo());
+  std::vector<Station> stations(2);
+  stations[0].pose.position = {1.05, 1.05, 1.6};
+  stations[1].pose.position = {3.05, 0.95, 1.6};
+  auto scan = [&](std::size_t k) {
+    ScanResult r;
+    sim.simulate(stations[k], r);
+    return scanCloudFrom(r);
+  };
+  pipeline::StationEvaluationSettings strict;
+  strict.stationPrior = strict.floorInference = strict.airInference = false;
+  const pipeline::StationEvaluation a = pipeline::evaluateStations(*truth, 1, scan, strict);
+  const pipeline::StationEvaluation b = pipeline::evaluateStations(*truth, 1, scan);
+  EXPECT_EQ(a.padding, b.padding);
+  EXPECT_GT(b.padding, 0);
+  EXPECT_EQ(b.carved.model.geometry(), a.carved.model.geometry());
+  EXPECT_GT(b.rows.back().floors.common, a.rows.back().floors.common);
+  EXPECT_DOUBLE_EQ(b.rows.back().floors.precision(), 1.0);
+  EXPECT_GT(b.completed.stats.priorFloor, 0u);
 }

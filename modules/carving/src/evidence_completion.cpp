@@ -208,7 +208,28 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
     }
   }
   r.openings = openings.size();
-  const std::vector<Point2> openHull = convexHull(openings), obstacleHull = convexHull(obstacles);
+  // One hull per run of neighbouring sectors: a wall on each side of a corridor is two
+  // obstacles, not one hull across the corridor.
+  std::vector<std::vector<Point2>> hulls;
+  for (const std::vector<Point2>* set : {&openings, &obstacles}) {
+    std::vector<std::vector<Point2>> bySector(static_cast<std::size_t>(sectors));
+    for (const Point2& q : *set) {
+      bySector[static_cast<std::size_t>(sectorOf(static_cast<int>(std::floor(q.x)), static_cast<int>(std::floor(q.y))))].push_back(q);
+    }
+    int start = 0;  // a sector without points, so that runs do not wrap around it
+    while (start < sectors && !bySector[static_cast<std::size_t>(start)].empty()) ++start;
+    std::vector<Point2> run;
+    for (int k = 0; k <= sectors; ++k) {
+      const std::vector<Point2>& here = bySector[static_cast<std::size_t>((start + k) % sectors)];
+      if (!here.empty() && k < sectors) {
+        run.insert(run.end(), here.begin(), here.end());
+      } else if (!run.empty()) {
+        hulls.push_back(convexHull(run));
+        run.clear();
+      }
+    }
+    if (start == sectors && !set->empty()) hulls.push_back(convexHull(*set));  // every sector: one hull
+  }
   auto sectorClear = [&](int k) {
     const std::size_t i = static_cast<std::size_t>((k + sectors) % sectors);
     return sectorFloor[i] > 0 && sectorOther[i] == 0;
@@ -226,7 +247,9 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
         const int k = sectorOf(x, y);
         if (rho >= 1.0 && !(sectorClear(k - 1) && sectorClear(k) && sectorClear(k + 1))) continue;
         const Point2 q{x + 0.5, y + 0.5};
-        if (hullDistance(q, openHull) <= 1.0 || hullDistance(q, obstacleHull) <= 1.0) continue;
+        bool nearHull = false;
+        for (const std::vector<Point2>& hull : hulls) nearHull = nearHull || hullDistance(q, hull) <= 1.0;
+        if (nearHull) continue;
       }
       // The highest voxel of the column inside the cone (its centre at least rho / tan below the scanner).
       int zTop = tanCone > 1e-3 ? static_cast<int>(std::floor(p.z() - rho / tanCone - 0.5)) : floorZ;

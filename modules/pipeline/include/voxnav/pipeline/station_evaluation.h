@@ -5,8 +5,10 @@
 ///        truth's: floor IoU, precision, recall and recovered floor against the station count.
 ///
 /// This is the one place where "scans -> carved model -> navigable floor -> comparison" happens
-/// for a plan (`voxnav plan`'s verification): a different carving (evidence completion from the
-/// station prior, floor inference, a padded grid) is swapped in here and nowhere else.
+/// for a plan (`voxnav plan`'s verification and the station study): the scans are carved into the
+/// truth's grid padded by the doorway padding (carve_scans.h), and after each step the evidence
+/// the stations leave is added (EvidenceCompletion: station prior, floor and air inference) unless
+/// the settings ask for the paper's strict rule.
 ///
 /// The scans come from a callback so that this module does not ray-cast (the module graph keeps
 /// Embree out of pipeline): the app passes one that simulates station k with the simulation module.
@@ -18,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <voxnav/carving/evidence_completion.h>
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/core/voxel_class.h>
 #include <voxnav/navigation/navigable_space.h>
@@ -45,18 +48,25 @@ struct StationEvaluationSettings {
   bool everyStep = true;  ///< compare after every scan (else only after the last)
   double minArea = 1.0;   ///< the components of allFloors (m^2)
   int threads = 0;        ///< carving threads, 0: all cores
+  bool stationPrior = true, floorInference = true, airInference = true;  ///< EvidenceCompletion's steps
+  int padding = -1;       ///< voxels around the truth's grid in x and y; -1: doorwayPadding(pedestrian)
+  /// The evidence steps on (else the paper's strict rule: observed classes only).
+  [[nodiscard]] bool completes() const { return stationPrior || floorInference || airInference; }
 };
 
 struct StationEvaluation {
   std::vector<StationEvaluationRow> rows;  ///< one per compared step, ascending station count
-  CarvedModel carved;                      ///< every scan carved
+  CarvedModel carved;                      ///< every scan carved (observed classes, the padded grid)
+  CompletedModel completed;                ///< with the evidence of every station (when settings.completes())
+  int padding = 0;                         ///< voxels the truth's grid was padded by in x and y
 };
 
 /// The scan of station k (0-based), e.g. simulated.
 using ScanSource = std::function<ScanCloud(std::size_t k)>;
 
-/// Carves the scans of stations 0 .. stations-1 (ThreeClassCarver::addScans, the truth's grid)
-/// and compares each step with `truth` (compareWithTruth, carving_study.h: the component at keepAt,
+/// Carves the scans of stations 0 .. stations-1 (ThreeClassCarver::addScans, the truth's grid
+/// padded), completes the evidence of the stations so far, and compares each step with `truth`
+/// (padded with air) (compareWithTruth, carving_study.h: the component at keepAt,
 /// or the largest, in both), and, all components of at least minArea in both, with compareFloors.
 /// When keepAt lies in no component of the carved model the row has zero floor there.
 /// \param[in] truth    the model the scans were taken of (ClassScheme::Model).
