@@ -33,6 +33,7 @@ add_executable(voxnav
   cmd_simulate.cpp
   scanner_options.cpp
   cmd_plan.cpp
+  cmd_study.cpp
   cmd_register.cpp
   cmd_carve.cpp
   carving_job.cpp

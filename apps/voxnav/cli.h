@@ -64,6 +64,7 @@ Command addFloorplanCommand(CLI::App& app);
 Command addRegisterCommand(CLI::App& app);
 Command addCarveCommand(CLI::App& app);
 Command addPlanCommand(CLI::App& app);
+Command addStudyCommand(CLI::App& app);
 
 /// The lines of a Markdown report (report.md), written atomically at the end.
 class MarkdownReport {

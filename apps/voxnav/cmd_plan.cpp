@@ -33,6 +33,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "plan_job.h"
 #include "scanner_options.h"
 
 namespace voxnav::cli {
@@ -40,33 +41,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct PlanArgs {
-  std::string model, outDir, candidatesFile;
-  ScannerArgs scanner;  // the same options as `voxnav simulate`
-  double spacing = NAN;
-  std::size_t candidates = 0;
-  double scannerHeight = 1.5, clearance = NAN, incidence = 80.0, floorSpacing = NAN;
-  double floorTarget = 0.95, surfaceTarget = 0.9, overlap = 0.3;
-  std::size_t maxStations = 0;
-  double cellSize = 0.10, doorHalfWidth = 0.45;
-  int surfaceStride = 4;
-  // The actor, as `voxnav navigate` has it (its --clearance is --actor-clearance here: --clearance
-  // is the tripod's).
-  std::string actor = "pedestrian", keep = "largest", seedPoint;
-  double height = NAN, actorClearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0;
-  bool noVerify = false, noImprove = false, strict = false;
-  int threads = 0;
-};
 
-Actor actorFrom(const PlanArgs& a) {
-  Actor actor = Actor::preset(a.actor);
-  if (std::isfinite(a.height)) actor.height = a.height;
-  if (std::isfinite(a.actorClearance)) actor.clearance = a.actorClearance;
-  if (std::isfinite(a.maxStep)) actor.maxStep = a.maxStep;
-  if (std::isfinite(a.layer)) actor.layerThickness = a.layer;
-  actor.validate();
-  return actor;
-}
 
 nlohmann::json scannerJson(const ScannerModel& s) {
   return {{"name", s.name},
@@ -145,27 +120,24 @@ Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const V
   return renderHeightMap(model, ClassScheme::Model, view, colours, overlay);
 }
 
-void runPlan(Context& ctx, const PlanArgs& a) {
-  const ScannerModel scanner = scannerFrom(a.scanner);
-  const Actor actor = actorFrom(a);
-  if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
-  if (!a.candidatesFile.empty() && (std::isfinite(a.spacing) || a.candidates > 0)) {
-    throw std::invalid_argument("--candidates-file excludes --spacing and --candidates");
-  }
-  if (std::isfinite(a.spacing) && a.candidates > 0) throw std::invalid_argument("--spacing and --candidates exclude each other");
-  Stopwatch total;
-  io::ModelFile file = io::readModel(a.model);
-  if (file.scheme != ClassScheme::Model) {
-    throw InputError(a.model, "plan needs a hand-made (air/hard) model, not a carved one");
-  }
-  auto model = std::make_shared<const VoxelModel>(std::move(file.grid));
-  const GridGeometry& g = model->geometry();
-  ensureDirectory(a.outDir);
-  auto out = [&](const std::string& name) { return (fs::path(a.outDir) / name).string(); };
-  for (const char* name : {"stations.csv", "coverage.png", "plan.json"}) {
-    io::refuseToOverwriteInput(out(name), {a.model, a.candidatesFile});
-  }
+}  // namespace
 
+Actor actorFrom(const PlanArgs& a) {
+  Actor actor = Actor::preset(a.actor);
+  if (std::isfinite(a.height)) actor.height = a.height;
+  if (std::isfinite(a.actorClearance)) actor.clearance = a.actorClearance;
+  if (std::isfinite(a.maxStep)) actor.maxStep = a.maxStep;
+  if (std::isfinite(a.layer)) actor.layerThickness = a.layer;
+  actor.validate();
+  return actor;
+}
+
+PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanArgs& a, const ScannerModel& scanner,
+                     const std::string& modelName) {
+  Stopwatch total;
+  const GridGeometry& g = model->geometry();
+  const Actor actor = actorFrom(a);
+  PlanOutcome o;
   // 1. The navigable floor.
   Stopwatch sw;
   NavigableSpace nav;
@@ -177,27 +149,28 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   } else if (a.keep == "all") {
     nav.keepAllAbove(a.minArea);
   }
-  auto space = std::make_shared<NavigableSpaceResult>();
+  auto& space = o.space;
+  space = std::make_shared<NavigableSpaceResult>();
   nav.compute(*space);
-  if (space->floorVoxels == 0) throw InputError(a.model, "the model has no navigable floor for the " + actor.name);
-  PlanTargets targets;
+  if (space->floorVoxels == 0) throw InputError(modelName, "the model has no navigable floor for the " + actor.name);
+  PlanTargets& targets = o.targets;
   TargetOptions to;
   to.cellSize = a.cellSize;
   to.surfaceStride = a.surfaceStride;
   to.doorHalfWidth = a.doorHalfWidth;
   buildTargets(*model, *space, to, targets);
-  const double navSeconds = sw.seconds();
+  o.navSeconds = sw.seconds();
 
   // 2. Candidates.
   sw = Stopwatch();
-  std::vector<Station> candidates;
-  nlohmann::json candJson;
+  std::vector<Station>& candidates = o.candidates;
+  nlohmann::json& candJson = o.candidatesJson;
   if (!a.candidatesFile.empty()) {
     candidates = io::readStations(a.candidatesFile);
     for (const Station& st : candidates) {
       const Eigen::Vector3i v = g.voxelOf(st.pose.position);
       if (g.contains(v) && model->at(v) != kAir) {
-        throw InputError(a.candidatesFile, "candidate '" + st.name + "' lies inside a hard voxel of " + a.model);
+        throw InputError(a.candidatesFile, "candidate '" + st.name + "' lies inside a hard voxel of " + modelName);
       }
     }
     candJson = {{"file", a.candidatesFile}, {"count", candidates.size()}};
@@ -227,15 +200,16 @@ void runPlan(Context& ctx, const PlanArgs& a) {
                 {"clearance_from_m", gen.options().clearanceFrom}};
   }
   if (candidates.empty()) {
-    throw InputError(a.candidatesFile.empty() ? a.model : a.candidatesFile,
+    throw InputError(a.candidatesFile.empty() ? modelName : a.candidatesFile,
                      "no candidate station (the navigable floor leaves none at this spacing, height and clearance)");
   }
-  const double candSeconds = sw.seconds();
-  ctx.say(std::to_string(candidates.size()) + " candidates, " + withThousandsSeparators(targets.floorCells) + " floor cells in " +
+  o.candSeconds = sw.seconds();
+  o.summary = (std::to_string(candidates.size()) + " candidates, " + withThousandsSeparators(targets.floorCells) + " floor cells in " +
           std::to_string(targets.zones.size()) + " zones, " + withThousandsSeparators(targets.surfaces()) + " surface targets");
 
   // 3. Visibility and 4. selection.
-  auto scene = std::make_shared<VoxelScene>(model, ClassScheme::Model);
+  auto& scene = o.scene;
+  scene = std::make_shared<VoxelScene>(model, ClassScheme::Model);
   VisibilityAnalysis va;
   va.setScene(*scene);
   va.setInputTargets(targets);
@@ -248,7 +222,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   // maxStep shows every hole that matters to it.
   va.setMaxFloorSpacing(std::isfinite(a.floorSpacing) ? a.floorSpacing : a.strict ? 0.0 : actorFrom(a).maxStep);
   va.setThreads(a.threads);
-  Visibility vis;
+  Visibility& vis = o.vis;
   va.compute(vis);
   StationPlanner planner;
   planner.setInputTargets(targets);
@@ -258,22 +232,58 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   planner.setOverlap(a.overlap);
   planner.setMaxStations(a.maxStations);
   planner.setImprove(!a.noImprove);
-  StationPlan plan;
+  StationPlan& plan = o.plan;
   planner.compute(plan);
   if (plan.coverableFloor == 0) {
-    throw InputError(a.model, "no candidate sees any navigable floor with this scanner (range, blind cone, incidence and "
+    throw InputError(modelName, "no candidate sees any navigable floor with this scanner (range, blind cone, incidence and "
                               "floor spacing limits): nothing to plan");
   }
-  if (plan.stations.empty()) throw InputError(a.model, "the plan has no station: no admissible candidate sees anything");
-  const double planSeconds = total.seconds();
+  if (plan.stations.empty()) throw InputError(modelName, "the plan has no station: no admissible candidate sees anything");
+  o.planSeconds = total.seconds();
 
-  // Outputs: stations.csv, plan pictures, JSON.
-  std::vector<Station> chosen;
   for (std::size_t k = 0; k < plan.stations.size(); ++k) {
     Station st = candidates[plan.stations[k].candidate];
     st.name = (k + 1 < 10 ? "p0" : "p") + std::to_string(k + 1);
-    chosen.push_back(st);
+    o.chosen.push_back(st);
   }
+  return o;
+}
+
+namespace {
+
+void runPlan(Context& ctx, const PlanArgs& a) {
+  const ScannerModel scanner = scannerFrom(a.scanner);
+  const Actor actor = actorFrom(a);
+  if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  if (!a.candidatesFile.empty() && (std::isfinite(a.spacing) || a.candidates > 0)) {
+    throw std::invalid_argument("--candidates-file excludes --spacing and --candidates");
+  }
+  if (std::isfinite(a.spacing) && a.candidates > 0) throw std::invalid_argument("--spacing and --candidates exclude each other");
+  Stopwatch total;
+  io::ModelFile file = io::readModel(a.model);
+  if (file.scheme != ClassScheme::Model) {
+    throw InputError(a.model, "plan needs a hand-made (air/hard) model, not a carved one");
+  }
+  auto model = std::make_shared<const VoxelModel>(std::move(file.grid));
+  const GridGeometry& g = model->geometry();
+  ensureDirectory(a.outDir);
+  auto out = [&](const std::string& name) { return (fs::path(a.outDir) / name).string(); };
+  for (const char* name : {"stations.csv", "coverage.png", "plan.json"}) {
+    io::refuseToOverwriteInput(out(name), {a.model, a.candidatesFile});
+  }
+
+  const PlanOutcome po = makePlan(model, a, scanner, a.model);
+  ctx.say(po.summary);
+  const auto& space = po.space;
+  const PlanTargets& targets = po.targets;
+  const std::vector<Station>& candidates = po.candidates;
+  const nlohmann::json& candJson = po.candidatesJson;
+  const auto& scene = po.scene;
+  const Visibility& vis = po.vis;
+  const StationPlan& plan = po.plan;
+  const double navSeconds = po.navSeconds, candSeconds = po.candSeconds, planSeconds = po.planSeconds;
+  // Outputs: stations.csv, plan pictures, JSON.
+  const std::vector<Station>& chosen = po.chosen;
   io::writeTextFile(out("stations.csv"), "# voxnav plan of " + a.model + ": stations in the order chosen\n" + io::formatStations(chosen));
   std::vector<std::string> files{"stations.csv"};
   const double cell = g.voxelSize * g.voxelSize;
@@ -374,7 +384,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   }
   chart.series = {floorCov, surfCov};
   if (!a.noVerify) {
-    sw = Stopwatch();
+    Stopwatch sw;
     ScanSimulator sim;
     sim.setScene(scene);
     sim.setScanner(scanner);

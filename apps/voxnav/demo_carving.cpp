@@ -275,6 +275,7 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   io::writeModel(out("carved_strict.nrrd"), carved.model, ClassScheme::Carved, {{"voxnav_source", source}});
   summary["carving"] = carvingJson(carved);
   summary["evidence"] = evidenceJson(s.completed.stats);
+  summary["padding_voxels"] = s.padding;
   s.classes = countClasses(s.completed.model);
   const ClassCounts& n = s.classes;
   ctx.say("carved " + std::to_string(clouds.size()) + " scans: " + std::to_string(n.hard) + " hard, " +

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
       voxnav::cli::addDemoCommand(app), voxnav::cli::addBuildCommand(app),
       voxnav::cli::addNavigateCommand(app), voxnav::cli::addSimulateCommand(app), voxnav::cli::addRenderCommand(app),
       voxnav::cli::addInfoCommand(app), voxnav::cli::addFloorplanCommand(app), voxnav::cli::addRegisterCommand(app),
-      voxnav::cli::addCarveCommand(app), voxnav::cli::addPlanCommand(app)};
+      voxnav::cli::addCarveCommand(app), voxnav::cli::addPlanCommand(app),
+      voxnav::cli::addStudyCommand(app)};
 
   try {
     app.parse(argc, argv);

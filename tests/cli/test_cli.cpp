@@ -315,9 +315,14 @@ TEST_F(Cli, DemoSimulatesTheSevenStations) {
   // Section 4's carving: every beam accounted for, three classes, the stations study grows.
   const auto& carving = j["carving"];
   EXPECT_EQ(carving["carving"]["beams"], sim["beams"]);
+  // The hand-made model's grid padded in x and y for the doorway at its east face (by the
+  // pedestrian's clearance disk plus one: 5 voxels at 5 cm).
+  const std::size_t pad = carving["padding_voxels"].get<std::size_t>();
+  EXPECT_EQ(pad, 5u);
   EXPECT_EQ(carving["carving"]["voxels"]["unknown"].get<std::size_t>() + carving["carving"]["voxels"]["transparent"].get<std::size_t>() +
                 carving["carving"]["voxels"]["hard"].get<std::size_t>(),
-            208u * 240u * 98u);
+            (208u + 2 * pad) * (240u + 2 * pad) * 98u);
+  EXPECT_GT(carving["evidence"]["prior_floor_voxels"].get<std::size_t>(), 0u) << "the blind cones under the stations";
   ASSERT_EQ(carving["stations_study"].size(), 7u);
   for (std::size_t k = 1; k < 7; ++k) {
     const auto& a = carving["stations_study"][k - 1];
