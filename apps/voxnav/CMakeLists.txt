@@ -34,6 +34,7 @@ add_executable(voxnav
   scanner_options.cpp
   cmd_plan.cpp
   cmd_study.cpp
+  study_job.cpp
   cmd_register.cpp
   cmd_carve.cpp
   carving_job.cpp

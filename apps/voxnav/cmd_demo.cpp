@@ -322,8 +322,12 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   carvingIn.truthNavigation = &navOut;
   carvingIn.navigation = nav;
   for (const Storey& st : ds.storeys) carvingIn.storeyFloorZ.push_back(st.floorZ);
-  const nlohmann::json carving = runCarvingDemo(ctx, report, carvingIn, o.outDir, pictures);
+  carvingIn.scanner = scanner;
+  nlohmann::json carving = runCarvingDemo(ctx, report, carvingIn, o.outDir, pictures);
   steps["carving_section"] = sw.seconds();
+  sw = Stopwatch();
+  carving["planned"] = runPlannedDemo(ctx, report, carvingIn, o.outDir, pictures);
+  steps["planned_section"] = sw.seconds();
   report.write(out("report.md"));
 
   ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh, scans and report.md to " +

@@ -36,6 +36,7 @@
 #include "embedded_datasets.h"
 #include "plan_job.h"
 #include "scanner_options.h"
+#include "study_job.h"
 
 namespace voxnav::cli {
 namespace {
@@ -50,84 +51,6 @@ struct StudyArgs {
   std::uint64_t seed = 1;
   int threads = 0;
 };
-
-/// One station set of the study, measured.
-struct SetResult {
-  std::string name;
-  std::size_t stations = 0;
-  double surfaceObserved = 0.0;
-  FloorAgreement floors;  ///< at the exit, after all stations
-  bool storeysJoined = false;
-  std::size_t routable = 0;
-  std::size_t forIou90 = 0, forIou95 = 0;  ///< first station count with IoU >= 0.9 / 0.95 (0: never)
-  std::vector<double> iou;                 ///< after 1, 2, ... stations
-  double seconds = 0.0;
-};
-
-/// Simulates, carves (with the evidence), navigates and compares one station set.
-SetResult measure(const std::string& name, const std::vector<Station>& stations, const std::shared_ptr<const VoxelModel>& model,
-                  const VoxelScene& scene, const ScannerModel& scanner, const Eigen::Vector3d& exit,
-                  const std::vector<Eigen::Vector3d>& sources, const std::vector<double>& storeyZ, int threads) {
-  Stopwatch sw;
-  SetResult r;
-  r.name = name;
-  r.stations = stations.size();
-  ScanSimulator sim;
-  sim.setScene(scene);
-  sim.setScanner(scanner);
-  sim.setThreads(threads);
-  pipeline::StationEvaluationSettings es;
-  es.keepAt = exit;
-  es.threads = threads;
-  const pipeline::StationEvaluation ev = pipeline::evaluateStations(*model, stations.size(), [&](std::size_t k) {
-    ScanResult s;
-    sim.simulate(stations[k], s);
-    return scanCloudFrom(s);
-  }, es);
-  for (const pipeline::StationEvaluationRow& row : ev.rows) {
-    r.iou.push_back(row.floors.iou());
-    if (r.forIou90 == 0 && row.floors.iou() >= 0.9) r.forIou90 = row.stations;
-    if (r.forIou95 == 0 && row.floors.iou() >= 0.95) r.forIou95 = row.stations;
-  }
-  if (!ev.rows.empty()) {
-    r.floors = ev.rows.back().floors;
-    r.surfaceObserved = ev.rows.back().surfaceObserved;
-  }
-  // Routes from the sources to the exit, and whether the component at the exit holds every storey.
-  const VoxelModel& carved = ev.completed.model.empty() ? ev.carved.model : ev.completed.model;
-  NavigableSpace ns;
-  ns.setInputGrid(carved, ClassScheme::Carved);
-  ns.keepContaining(exit);
-  auto space = std::make_shared<NavigableSpaceResult>();
-  try {
-    ns.compute(*space);
-  } catch (const std::invalid_argument&) {
-    r.seconds = sw.seconds();
-    return r;  // nothing navigable at the exit
-  }
-  const double s = space->geometry.voxelSize;
-  r.storeysJoined = true;
-  for (const double z : storeyZ) {
-    std::size_t at = 0;
-    for (const StoreyArea& sa : space->storeys(0.0)) at += std::isfinite(sa.floorZ) && std::abs(sa.floorZ - z) < 1.5 * s ? sa.voxels : 0;
-    r.storeysJoined = r.storeysJoined && at > 0;
-  }
-  DistanceField df;
-  df.setInputSpace(space);
-  df.addExit(exit, "exit");
-  auto field = std::make_shared<DistanceFieldResult>();
-  try {
-    df.compute(*field);
-    RoutePlanner rp;
-    rp.setInputField(field);
-    for (const Route& route : rp.routes(sources)) r.routable += route.reached ? 1 : 0;
-  } catch (const std::invalid_argument&) {
-  }
-  r.seconds = sw.seconds();
-  return r;
-}
-
-std::string countOrNever(std::size_t n) { return n == 0 ? std::string("not reached") : std::to_string(n); }
 
 void runStudy(Context& ctx, const StudyArgs& a) {
   Stopwatch total;
@@ -200,12 +123,12 @@ void runStudy(Context& ctx, const StudyArgs& a) {
       sources = randomRouteSources(f, a.sources, a.seed);
     }
     std::vector<SetResult> sets;
-    sets.push_back(measure("planned", po.chosen, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
+    sets.push_back(measureStations("planned", po.chosen, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
     if (!hand.empty()) {
-      sets.push_back(measure("hand-placed", hand, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
+      sets.push_back(measureStations("hand-placed", hand, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
       if (hand.size() < n) {
         const std::vector<Station> prefix(po.chosen.begin(), po.chosen.begin() + static_cast<std::ptrdiff_t>(hand.size()));
-        sets.push_back(measure("planned, first " + std::to_string(hand.size()), prefix, model, *po.scene, scanner, exit, sources,
+        sets.push_back(measureStations("planned, first " + std::to_string(hand.size()), prefix, model, *po.scene, scanner, exit, sources,
                                storeyZ, a.threads));
       }
     }
@@ -220,7 +143,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
         st.name = "r" + std::to_string(i + 1);
         random.push_back(st);
       }
-      sets.push_back(measure("random " + std::to_string(d + 1), random, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
+      sets.push_back(measureStations("random " + std::to_string(d + 1), random, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
     }
     for (const SetResult& r : sets) ctx.say("  " + r.name + ": " + std::to_string(r.stations) + " stations, IoU " + formatted("%.3f", r.floors.iou()));
 
@@ -253,7 +176,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
     report.line();
     // IoU against the station count, every set.
     LineChart chart;
-    chart.title = "Floor IoU at the exit against the number of stations (lowest beam " + formatted("%.1f", lowest) + " deg)";
+    chart.title = "Floor IoU at the exit, lowest beam " + formatted("%.1f", lowest) + " deg";
     chart.xLabel = "stations";
     chart.yLabel = "floor IoU";
     const Rgb palette[] = {{214, 39, 40}, {31, 119, 180}, {44, 160, 44}, {148, 103, 189}, {140, 86, 75}, {127, 127, 127}, {188, 189, 34}};

@@ -10,12 +10,18 @@
 #include <voxnav/carving/carving_evaluation.h>
 #include <voxnav/carving/evidence_completion.h>
 #include <voxnav/carving/three_class_carver.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/io/nrrd.h>
+#include <voxnav/io/stations.h>
+#include <voxnav/io/text_file.h>
+#include <voxnav/render/chart.h>
 #include <voxnav/pipeline/carve_scans.h>
 #include <voxnav/pipeline/carving_study.h>
 #include <voxnav/sensor/scan_cloud.h>
 
 #include "carving_job.h"
+#include "plan_job.h"
+#include "study_job.h"
 
 namespace voxnav::cli {
 namespace {
@@ -350,6 +356,86 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
 
   reportCarving(report, s, *in.truthNavigation);
   return summary;
+}
+
+}  // namespace voxnav::cli
+
+namespace voxnav::cli {
+
+nlohmann::json runPlannedDemo(Context& ctx, MarkdownReport& report, const CarvingDemoInputs& in, const std::string& outDir,
+                              std::vector<std::string>& pictures) {
+  namespace fs = std::filesystem;
+  auto out = [&](const std::string& name) { return (fs::path(outDir) / name).string(); };
+  const Eigen::Vector3d exit = in.navigation.exits.front().position;
+  auto model = std::make_shared<const VoxelModel>(in.truth->clone());
+  PlanArgs pa;
+  pa.keep = "seed";
+  pa.seedPoint = formatted("%.6f", exit.x()) + "," + formatted("%.6f", exit.y()) + "," + formatted("%.6f", exit.z());
+  const PlanOutcome po = makePlan(model, pa, in.scanner, "the apartment");
+  io::writeTextFile(out("planned_stations.csv"), "# voxnav plan of the apartment for the demo scanner, in the order chosen\n" +
+                                                     io::formatStations(po.chosen));
+  std::vector<double> storeyZ(in.storeyFloorZ);
+  std::vector<Eigen::Vector3d> sources;
+  for (const Route& r : in.truthNavigation->routes) sources.push_back(r.from);
+  const SetResult planned =
+      measureStations("planned", po.chosen, model, *po.scene, in.scanner, exit, sources, storeyZ, 0);
+  const std::vector<Station> hand = [&] {
+    std::vector<Station> h;
+    for (const ScanResult& s : *in.scans) h.push_back(s.station);
+    return h;
+  }();
+  const SetResult handSet = measureStations("hand-placed", hand, model, *po.scene, in.scanner, exit, sources, storeyZ, 0);
+  ctx.say("planned " + std::to_string(po.chosen.size()) + " stations: floor IoU at the exit " + formatted("%.3f", planned.floors.iou()) +
+          " (the " + std::to_string(hand.size()) + " hand-placed: " + formatted("%.3f", handSet.floors.iou()) + ")");
+
+  LineChart chart;
+  chart.title = "Floor IoU at the exit: planned and hand-placed stations";
+  chart.xLabel = "stations";
+  chart.yLabel = "floor IoU";
+  for (const SetResult* r : {&planned, &handSet}) {
+    ChartSeries cs{r->name, {}, {}, r == &planned ? Rgb{214, 39, 40} : Rgb{31, 119, 180}, false};
+    for (std::size_t i = 0; i < r->iou.size(); ++i) {
+      cs.x.push_back(static_cast<double>(i + 1));
+      cs.y.push_back(r->iou[i]);
+    }
+    chart.series.push_back(cs);
+  }
+  io::writePng(out("planned_iou.png"), renderLineChart(chart));
+  pictures.push_back("planned_iou.png");
+
+  report.line("### Planned stations beside the hand-placed ones");
+  report.line();
+  report.line("`voxnav plan` on the hand-made model for the same scanner: " + std::to_string(po.candidates.size()) +
+              " candidate stations on the navigable floor, what each sees (line of sight within range, outside the blind "
+              "cone, incidence below 80 degrees, floor sampled at least every step height), greedy weighted set cover of "
+              "every storey, the stairs and every room to 95 % of the coverable floor with a registration overlap of 30 %, "
+              "then reverse-delete and swaps (docs/planning.md). Planning took " + formatted("%.2f", po.planSeconds) +
+              " s. Both sets simulated, carved with the evidence and compared at the exit (the same 20 route sources):");
+  report.line();
+  report.line("| stations | count | surface observed | floor IoU at the exit | precision | storeys joined | routable (of " +
+              std::to_string(sources.size()) + ") | stations for IoU 0.9 | for IoU 0.95 |");
+  report.line("|---|---|---|---|---|---|---|---|---|");
+  for (const SetResult* r : {&handSet, &planned}) {
+    report.line("| " + r->name + " | " + std::to_string(r->stations) + " | " + formatted("%.1f", 100.0 * r->surfaceObserved) + "% | " +
+                formatted("%.3f", r->floors.iou()) + " | " + formatted("%.4f", r->floors.precision()) + " | " +
+                (r->storeysJoined ? "yes" : "no") + " | " + std::to_string(r->routable) + " | " + countOrNever(r->forIou90) + " | " +
+                countOrNever(r->forIou95) + " |");
+  }
+  report.line();
+  report.line("![planned_iou.png](planned_iou.png)");
+  report.line();
+  report.line("Files: `planned_stations.csv` (what `voxnav simulate --stations` reads). `voxnav study` compares plans, "
+              "hand-placed and random stations at two scanners (docs/station_study.md).");
+  report.line();
+  nlohmann::json j;
+  for (const SetResult* r : {&handSet, &planned}) {
+    j[r->name] = {{"stations", r->stations},         {"surface_observed", r->surfaceObserved}, {"floor_iou", r->floors.iou()},
+                  {"floor_precision", r->floors.precision()}, {"storeys_joined", r->storeysJoined}, {"routable_sources", r->routable},
+                  {"stations_for_iou_0_9", r->forIou90},      {"stations_for_iou_0_95", r->forIou95}};
+  }
+  j["planning_seconds"] = po.planSeconds;
+  j["candidates"] = po.candidates.size();
+  return j;
 }
 
 }  // namespace voxnav::cli

@@ -22,11 +22,18 @@ struct CarvingDemoInputs {
   const NavigationOutcome* truthNavigation = nullptr;  ///< navigation on the hand-made model
   NavigationOptions navigation;                   ///< the settings it used (exits, actor)
   std::vector<double> storeyFloorZ;               ///< top of each storey's floor (m), for cut-aways
+  ScannerModel scanner;                           ///< the scanner of the simulated scans (for the plan)
 };
 
 /// Runs the section, writes its files and pictures into outDir, appends to `report` and `pictures`,
 /// and returns its JSON summary.
 nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const CarvingDemoInputs& in,
                               const std::string& outDir, std::vector<std::string>& pictures);
+
+/// The section's second half: stations planned for the same scanner (voxnav plan) simulated,
+/// carved with the evidence and compared, beside the hand-placed ones. Writes
+/// planned_stations.csv and planned_iou.png.
+nlohmann::json runPlannedDemo(Context& ctx, MarkdownReport& report, const CarvingDemoInputs& in, const std::string& outDir,
+                              std::vector<std::string>& pictures);
 
 }  // namespace voxnav::cli
