@@ -509,32 +509,47 @@ void EvidenceCompletion::compute(CompletedModel& out) {
     // A gap ends on floor at this height within one voxel: floor here, floor one voxel lower
     // under air here, or floor one voxel higher over solid never seen here (a floor surface near a
     // voxel face puts neighbouring hits in either layer; grazing beams carve the upper one).
-    auto endsOnFloor = [&](int x, int y, int z) {
-      if (!B.g.contains(x, y, z)) return false;
-      if (B.floorAt(x, y, z)) return true;
-      const std::uint8_t here = B.at(x, y, z);
-      return (isAir(here) && B.floorAt(x, y, z - 1)) || (here == kUnknown && B.floorAt(x, y, z + 1));
+    // The floor a gap ends on, within two voxel layers of the candidate's height (a floor slopes
+    // or is noisy by a voxel or two over a gap): its height, or kNoFloor. Above the candidate's
+    // height the column must be unseen solid up to it, below it air down to it.
+    constexpr int kNoFloor = std::numeric_limits<int>::min();
+    auto floorHeight = [&](int x, int y, int z) {
+      if (!B.g.contains(x, y, z)) return kNoFloor;
+      if (B.floorAt(x, y, z)) return z;
+      for (int dz = 1; dz <= 2; ++dz) {
+        bool air = true, solid = true;
+        for (int k = 0; k < dz; ++k) {
+          air = air && isAir(B.at(x, y, z - k));
+          solid = solid && B.at(x, y, z + k) == kUnknown;
+        }
+        if (air && B.floorAt(x, y, z - dz)) return z - dz;
+        if (solid && B.floorAt(x, y, z + dz)) return z + dz;
+      }
+      return kNoFloor;
     };
-    // Distance (voxels) from the candidate's centre to the first non-candidate column along
-    // `dir`, when that column is floor and within `limit`; else infinity.
     // Distance (voxels) along `dir` from the candidate to the next row of floor returns: the first
     // step whose column, or a column within `band` voxels of it across the walk, is floor. The
     // returns of one scan line lie `band` apart along it, so the row is found between them. A
     // column on the walk that is neither a candidate nor floor (transparent at floor height: a
     // beam went through the floor plane) ends the walk without floor: infinity. So does `limit`.
-    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band) {
+    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band, int& level) {
       const double x0 = c.x + 0.5, y0 = c.y + 0.5;
+      level = kNoFloor;
       int lastX = c.x, lastY = c.y;
       for (double t = 0.5; t <= limit + 1.0; t += 0.5) {
         const double px = x0 + t * dx, py = y0 + t * dy;
         const int x = static_cast<int>(std::floor(px)), y = static_cast<int>(std::floor(py));
         if (x == lastX && y == lastY) continue;
         lastX = x, lastY = y;
-        if (!isCandidate(x, y, c.z)) return endsOnFloor(x, y, c.z) ? t : std::numeric_limits<double>::infinity();
+        if (!isCandidate(x, y, c.z)) {
+          level = floorHeight(x, y, c.z);
+          return level != kNoFloor ? t : std::numeric_limits<double>::infinity();
+        }
         for (int k = 1; k <= band; ++k) {
           for (const int side : {-1, 1}) {
             const int bx = static_cast<int>(std::floor(px - side * k * dy)), by = static_cast<int>(std::floor(py + side * k * dx));
-            if (endsOnFloor(bx, by, c.z)) return t;
+            level = floorHeight(bx, by, c.z);
+            if (level != kNoFloor) return t;
           }
         }
       }
@@ -566,8 +581,12 @@ void EvidenceCompletion::compute(CompletedModel& out) {
             auto spacing = [&](double dd) { return (h * h + dd * dd) / h * el; };
             const int band = std::min(16, static_cast<int>(std::ceil(0.5 * (d + spacing(d)) * az)));
             const double limit = spacing(d + spacing(d) + margin_ + 1.0) + margin_ + 1.0;
-            const double a = reach(c, ux, uy, limit, band), b = reach(c, -ux, -uy, limit, band);
-            if (std::isfinite(a) && std::isfinite(b)) {
+            int la = 0, lb = 0;
+            const double a = reach(c, ux, uy, limit, band, la), b = reach(c, -ux, -uy, limit, band, lb);
+            // The candidate's height lies between the two ends' floors (or one voxel below both:
+            // grazing beams carve the layer a floor surface lies in, between its returns).
+            const bool between = c.z >= std::min(la, lb) - 1 && c.z <= std::max(la, lb);
+            if (std::isfinite(a) && std::isfinite(b) && between) {
               const double gap = a + b - 1.0;  // unknown voxels between the two rows
               if (gap <= spacing(d + a) + margin_) {
                 accepted = true;
