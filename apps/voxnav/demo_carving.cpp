@@ -125,6 +125,8 @@ void reportCarving(MarkdownReport& report, const CarvingSection& s, const Naviga
               formatted("%.2f", applied ? coneSum / static_cast<double>(applied) : 0.0) + " m on average: " +
               std::to_string(s.completed.stats.priorAir) + " voxels inferred air, " + std::to_string(s.completed.stats.priorFloor) +
               " inferred floor |");
+  report.line("| air inference | " + std::to_string(s.completed.stats.fanAir) + " of " + std::to_string(s.completed.stats.airCandidates) +
+              " unknown voxels near carved air lie inside a station's beam fan: inferred air |");
   report.line("| floor inference | " + std::to_string(s.completed.stats.inferredFloor) + " of " +
               std::to_string(s.completed.stats.candidates) + " candidate voxels (unknown, at floor height, under carved air) inferred floor, " +
               std::to_string(s.completed.stats.inferredAir) + " voxels above them inferred air |");
