@@ -114,26 +114,36 @@ TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
                               dir.file("reg"),
                           true);
   ASSERT_EQ(reg.exitCode, 0) << reg.output;
-  const auto carve = runCli("--json carve " + dir.file("reg/scan000.pcd") + " " + dir.file("reg/scan001.pcd") + " " +
-                                dir.file("reg/scan002.pcd") + " --voxel-size 0.05 --no-pictures -o " + dir.file("corridor.nrrd"),
+  // The scans' frame is tilted: registration levels the floor below the scanners (3 degrees).
+  const auto r = nlohmann::json::parse(reg.output);
+  EXPECT_NEAR(r["levelling"]["all_scans_tilt_deg"].get<double>(), 3.0, 1.0) << r["levelling"].dump();
+  // The original files at the registered poses, with their no-return beams carved (docs/carving.md).
+  const auto carve = runCli("--json carve " + data + "/scan000.3d " + data + "/scan001.3d " + data + "/scan002.3d --poses " +
+                                dir.file("reg/poses.csv") + " --misses carve --voxel-size 0.05 --no-pictures -o " +
+                                dir.file("corridor.nrrd"),
                             true);
   ASSERT_EQ(carve.exitCode, 0) << carve.output;
   const auto c = nlohmann::json::parse(carve.output);
   EXPECT_EQ(c["scans"], 3);
   EXPECT_GT(c["voxels"]["hard"].get<std::size_t>(), 10000u);
-  // The corridor floor lies about 0.40 m below the first scanner (at the origin; the raw floor is
-  // tilted by 4-5 degrees, docs/scans.md): a navigable floor is found there. The scans are sparse
-  // (81,359 points from a tilting 2D scanner), so at 5 cm most of the floor stays unobserved and
-  // blocks: only a small patch near the scanner is navigable (the closing note says so).
-  const auto nav = runCli("--json navigate " + dir.file("corridor.nrrd") + " --exit 0,0,-0.4 --snap 3.0 --no-pictures -o " +
-                              dir.file("nav"),
+  // The sampling is measured from the returns: a tilting 2D scanner at 0.5 degrees, nothing below
+  // about -48 degrees.
+  for (const auto& st : c["evidence"]["station_prior"]) {
+    EXPECT_NEAR(st["sampling"]["azimuth_step_deg"].get<double>(), 0.5, 0.1) << st.dump();
+    EXPECT_NEAR(st["sampling"]["lowest_elevation_deg"].get<double>(), -48.0, 2.0) << st.dump();
+  }
+  // The corridor floor lies about 0.33 m below the first scanner (at the origin). The scans are
+  // sparse (81,359 points each), and from 6 m on only the third scan sees the floor (docs/carving.md):
+  // about 5 m^2 of the corridor are navigable at the exit.
+  const auto nav = runCli("--json navigate " + dir.file("corridor.nrrd") +
+                              " --exit 0.5,0.3,-0.3 --no-pictures -o " + dir.file("nav"),
                           true);
   ASSERT_EQ(nav.exitCode, 0) << nav.output;
   const auto n = nlohmann::json::parse(nav.output);
-  EXPECT_GT(n["navigable_floor_voxels"].get<std::size_t>(), 100u);
+  EXPECT_GT(n["navigable_floor_voxels"].get<std::size_t>(), 1600u);  // 4 m^2
   for (const auto& s : n["storeys"]) {
     if (s["floor_z_m"].is_number()) {
-      EXPECT_NEAR(s["floor_z_m"].get<double>(), -0.4, 0.25) << s.dump();
+      EXPECT_NEAR(s["floor_z_m"].get<double>(), -0.35, 0.25) << s.dump();
     }
   }
 }
