@@ -56,6 +56,7 @@ struct DemoOptions {
   /// apartment's rooms closer than one 5 cm voxel apart, so a carved floor has no unobserved holes
   /// (at the preset's 0.5 degrees the far floor is a sieve, and unknown voxels block).
   double scanStep = 0.2;
+  bool plan = true;  ///< section 4's planned stations beside the hand-placed ones
 };
 
 /// The built model (the demo's step 1).
@@ -325,9 +326,11 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   carvingIn.scanner = scanner;
   nlohmann::json carving = runCarvingDemo(ctx, report, carvingIn, o.outDir, pictures);
   steps["carving_section"] = sw.seconds();
-  sw = Stopwatch();
-  carving["planned"] = runPlannedDemo(ctx, report, carvingIn, o.outDir, pictures);
-  steps["planned_section"] = sw.seconds();
+  if (o.plan) {
+    sw = Stopwatch();
+    carving["planned"] = runPlannedDemo(ctx, report, carvingIn, o.outDir, pictures);
+    steps["planned_section"] = sw.seconds();
+  }
   report.write(out("report.md"));
 
   ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh, scans and report.md to " +
@@ -355,6 +358,7 @@ Command addDemoCommand(CLI::App& app) {
   c->add_option("--scan-step", o->scanStep, "apartment: the simulated scanner's angular step (degrees; elevation 90 to -60)")
       ->check(CLI::Range(0.05, 5.0))
       ->capture_default_str();
+  c->add_flag("!--no-plan", o->plan, "apartment: skip the stations planned for the scanner beside the seven hand-placed ones");
   // --dataset office: the floor plan case (demo_office.cpp, datasets/office/README.md).
   auto dataset = std::make_shared<std::string>("apartment");
   auto downscale = std::make_shared<int>(0);

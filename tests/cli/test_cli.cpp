@@ -144,7 +144,8 @@ TEST_F(Cli, EveryCommandHasHelp) {
 }
 
 TEST_F(Cli, DemoWritesTheModelPicturesAndReport) {
-  const RunResult r = runVoxnav("--json demo --scan-step 1 -o " + path("demo"), false);
+  // The planned stations are DemoSimulatesTheSevenStations's; here the pictures and the report.
+  const RunResult r = runVoxnav("--json demo --scan-step 1 --no-plan -o " + path("demo"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
   EXPECT_EQ(j["dims"], nlohmann::json({208, 240, 98}));
@@ -323,6 +324,16 @@ TEST_F(Cli, DemoSimulatesTheSevenStations) {
                 carving["carving"]["voxels"]["hard"].get<std::size_t>(),
             (208u + 2 * pad) * (240u + 2 * pad) * 98u);
   EXPECT_GT(carving["evidence"]["prior_floor_voxels"].get<std::size_t>(), 0u) << "the blind cones under the stations";
+  // Section 4's planned stations, simulated and carved beside the hand-placed ones: more stations,
+  // and on every figure at least as good.
+  const auto& planned = carving["planned"]["planned"];
+  const auto& hand = carving["planned"]["hand-placed"];
+  EXPECT_EQ(hand["stations"], 7);
+  EXPECT_GT(planned["stations"].get<int>(), 7);
+  EXPECT_GT(planned["floor_iou"].get<double>(), hand["floor_iou"].get<double>());
+  EXPECT_GT(planned["surface_observed"].get<double>(), hand["surface_observed"].get<double>());
+  EXPECT_GE(planned["routable_sources"].get<int>(), hand["routable_sources"].get<int>());
+  EXPECT_TRUE(fs::exists(path("demo/planned_stations.csv")));
   ASSERT_EQ(carving["stations_study"].size(), 7u);
   for (std::size_t k = 1; k < 7; ++k) {
     const auto& a = carving["stations_study"][k - 1];

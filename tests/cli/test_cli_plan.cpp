@@ -68,3 +68,36 @@ TEST(CliPlan, BadInputAndBadOptions) {
   r = runCli("plan " + dir.file("l.nrrd") + kScanner + " --overlap 1.5 -o " + dir.file("p3"));
   EXPECT_EQ(r.exitCode, 2) << r.output;
 }
+
+TEST(CliStudy, PlannedStationsAgainstHandPlacedAndRandomOnes) {
+  // The L-shaped room: one hand-placed station at the end of one arm cannot see the other arm; the
+  // plan's stations see both; a random pair of candidates does no better than the plan.
+  TempDir dir;
+  std::ofstream(dir.file("l.boxes")) << kLRoom;
+  ASSERT_EQ(runCli("-q build boxes " + dir.file("l.boxes") + " -o " + dir.file("l.nrrd")).exitCode, 0);
+  std::ofstream(dir.file("hand.csv")) << "name,x,y,z\nend,7.5,1.5,1.6\n";
+  const auto r = runCli("--json study " + dir.file("l.nrrd") + " --exit 1.5,1.5,0.1 --stations " + dir.file("hand.csv") +
+                            " --scanners -60 --step 2 --random-draws 1 --sources 5 -o " + dir.file("study"),
+                        true);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["scanners"].size(), 1u);
+  const auto& sets = j["scanners"][0]["sets"];
+  ASSERT_EQ(sets.size(), 4u);  // planned, hand-placed, the plan's first as many as hand-placed, random 1
+  const auto& planned = sets[0];
+  const auto& hand = sets[1];
+  const auto& random = sets[3];
+  EXPECT_EQ(sets[2]["stations"], 1);
+  EXPECT_EQ(planned["name"], "planned");
+  EXPECT_EQ(hand["stations"], 1);
+  EXPECT_EQ(random["stations"], planned["stations"]);
+  EXPECT_GT(planned["floor_iou"].get<double>(), hand["floor_iou"].get<double>());
+  EXPECT_GE(planned["floor_iou"].get<double>(), random["floor_iou"].get<double>());
+  EXPECT_GE(planned["floor_precision"].get<double>(), 0.999);
+  EXPECT_EQ(planned["routable_sources"], 5);
+  for (const char* f : {"study.md", "study.json", "study_iou_60.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("study/") + f))) << f;
+  }
+  // A model file needs an exit.
+  EXPECT_EQ(runCli("study " + dir.file("l.nrrd") + " -o " + dir.file("s2")).exitCode, 2);
+}

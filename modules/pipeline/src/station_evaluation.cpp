@@ -1,7 +1,9 @@
 // Stations evaluated against a truth model (station_evaluation.h): incremental carving
-// (ThreeClassCarver::addScans: after k scans the model of the first k) and compareWithTruth per
-// step. Cost per step: the scan's beams walked through the grid, plus two NavigableSpace runs and
-// one class comparison over the grid (compareWithTruth).
+// (ThreeClassCarver::addScans: after k scans the model of the first k) into the truth's padded grid,
+// evidence completion of the stations so far, and per step a class comparison and the carved
+// model's navigable space against the truth's (computed once). Cost per step: the scan's beams
+// walked through the grid, the completion, two NavigableSpace runs and one class comparison over
+// the grid.
 
 #include <voxnav/pipeline/station_evaluation.h>
 
@@ -29,6 +31,12 @@ StationEvaluation evaluateStations(const VoxelModel& truth, std::size_t stations
   NavigableSpaceResult truthAll;
   all.setInputGrid(padded, ClassScheme::Model);
   all.compute(truthAll);
+  // The truth's navigable space at keepAt (or its largest), once: compared with every step.
+  NavigableSpace kept;
+  if (settings.keepAt) kept.keepContaining(*settings.keepAt);
+  kept.setInputGrid(padded, ClassScheme::Model);
+  NavigableSpaceResult truthKept;
+  kept.compute(truthKept);
   std::vector<EvidenceStation> evidence;
   EvidenceCompletion completion;
   completion.setStationPrior(settings.stationPrior);
@@ -52,12 +60,15 @@ StationEvaluation evaluateStations(const VoxelModel& truth, std::size_t stations
     StationEvaluationRow row;
     row.stations = k + 1;
     TruthComparison cmp;
+    cmp.classes = evaluateCarving(*model, padded);
+    kept.setInputGrid(*model, ClassScheme::Carved);
+    cmp.carvedSpace = std::make_shared<NavigableSpaceResult>();
     try {
-      cmp = compareWithTruth(*model, padded, settings.keepAt);
+      kept.compute(*cmp.carvedSpace);
+      cmp.floors = compareFloors(*cmp.carvedSpace, truthKept);
     } catch (const std::invalid_argument&) {
       // keepAt lies in no component of the carved model: nothing navigable there yet.
-      cmp = compareWithTruth(*model, padded);
-      cmp.floors = FloorAgreement{0, cmp.truthSpace ? cmp.truthSpace->floorVoxels : 0, 0};
+      cmp.floors = FloorAgreement{0, truthKept.floorVoxels, 0};
       cmp.carvedSpace.reset();
     }
     row.floors = cmp.floors;
