@@ -588,15 +588,22 @@ void EvidenceCompletion::compute(CompletedModel& out) {
             const bool between = c.z >= std::min(la, lb) - 1 && c.z <= std::max(la, lb);
             if (std::isfinite(a) && std::isfinite(b) && between) {
               const double gap = a + b - 1.0;  // unknown voxels between the two rows
-              if (gap <= spacing(d + a) + margin_) {
+              // A step down away from the station (the near floor higher than the far one) hides
+              // the floor behind its edge: the shadow of a step of dz voxels seen from h above the
+              // edge at distance e is dz * e / h long, and no beam of this station enters it.
+              double shadow = 0.0;
+              const double hEdge = p.z() - (lb + 1);
+              if (lb > la && hEdge > 0.5) shadow = static_cast<double>(lb - la) * (d - b) / hEdge;
+              if (gap <= spacing(d + a) + shadow + margin_) {
                 accepted = true;
                 gapLen = gap;
               }
             }
           }
           if (!accepted) continue;
-          // The unknown voxels above may be no more than the beam over the gap leaves.
-          const double allowedAbove = std::ceil((gapLen + 1.0) * h / d) + 1.0;
+          // The unknown voxels above may be no more than the beam over the gap leaves (or the
+          // step whose shadow it is).
+          const double allowedAbove = std::ceil((gapLen + 1.0) * h / d) + 3.0;
           if (c.above > allowedAbove) continue;
           // The station sees the place: the segment from the scanner to a point above the
           // candidate crosses air. The point is lifted above the layer the grazing beams leave
