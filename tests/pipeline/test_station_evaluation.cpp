@@ -17,25 +17,38 @@
 
 using namespace voxnav;
 
+namespace {
+
+/// Two stations 1.6 m up in `truth`, simulated with `scanner` on demand (a pipeline::ScanSource).
+struct TwoStations {
+  VoxelScene scene;
+  ScanSimulator sim;
+  std::vector<Station> stations{2};
+  TwoStations(std::shared_ptr<const VoxelModel> truth, const ScannerModel& scanner) : scene(std::move(truth), ClassScheme::Model) {
+    sim.setScene(scene);
+    sim.setScanner(scanner);
+    stations[0].pose.position = {1.05, 1.05, 1.6};
+    stations[1].pose.position = {3.05, 0.95, 1.6};
+  }
+  ScanCloud operator()(std::size_t k) const {
+    ScanResult r;
+    sim.simulate(stations[k], r);
+    return scanCloudFrom(r);
+  }
+};
+
+}  // namespace
+
 TEST(EvaluateStations, StepsAgreeWithCarvingEverythingAtOnce) {
   auto truth = std::make_shared<const VoxelModel>(test::room());
-  VoxelScene scene(truth, ClassScheme::Model);
   ScannerModel sc = ScannerModel::demo();
   sc.azimuthStepDeg = 1.0;
   sc.columns = 360;
   sc.elevationStepDeg = 1.0;
   sc.rows = 181;  // 90 .. -90
-  ScanSimulator sim;
-  sim.setScene(scene);
-  sim.setScanner(sc);
-  std::vector<Station> stations(2);
-  stations[0].pose.position = {1.05, 1.05, 1.6};
-  stations[1].pose.position = {3.05, 0.95, 1.6};
-  auto scan = [&](std::size_t k) {
-    ScanResult r;
-    sim.simulate(stations[k], r);
-    return scanCloudFrom(r);
-  };
+  const TwoStations two(truth, sc);
+  const std::vector<Station>& stations = two.stations;
+  auto scan = [&](std::size_t k) { return two(k); };
   pipeline::StationEvaluationSettings strict;  // the paper's rule on the truth's own grid
   strict.stationPrior = strict.floorInference = strict.airInference = false;
   strict.padding = 0;
@@ -72,18 +85,8 @@ TEST(EvaluateStations, TheEvidenceRecoversMoreFloorAndNothingFalse) {
   test::box(walled, {0, 0, 1}, {1, 20, 27});
   test::box(walled, {39, 0, 1}, {40, 20, 27});
   auto truth = std::make_shared<const VoxelModel>(std::move(walled));
-  VoxelScene scene(truth, ClassScheme::Model);
-  ScanSimulator sim;
-  sim.setScene(scene);
-  sim.setScanner(ScannerModel::demo());
-  std::vector<Station> stations(2);
-  stations[0].pose.position = {1.05, 1.05, 1.6};
-  stations[1].pose.position = {3.05, 0.95, 1.6};
-  auto scan = [&](std::size_t k) {
-    ScanResult r;
-    sim.simulate(stations[k], r);
-    return scanCloudFrom(r);
-  };
+  const TwoStations two(truth, ScannerModel::demo());
+  auto scan = [&](std::size_t k) { return two(k); };
   pipeline::StationEvaluationSettings strict;
   strict.stationPrior = strict.floorInference = strict.airInference = false;
   const pipeline::StationEvaluation a = pipeline::evaluateStations(*truth, 1, scan, strict);
