@@ -47,6 +47,7 @@ struct StudyArgs {
   std::string model, outDir, stations, exit;
   std::vector<double> lowest{-60.0, -89.9};  ///< scanners: the lowest beam elevation of each
   double step = 0.2;                          ///< their angular step (degrees)
+  double spacing = 0.5;                       ///< the planner's candidate spacing (m)
   std::size_t draws = 3, sources = 20;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -102,6 +103,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
     PlanArgs pa;
     pa.scanner = sa;
     pa.threads = a.threads;
+    pa.spacing = a.spacing;
     pa.keep = "seed";
     pa.seedPoint = formatted("%.6f", exit.x()) + "," + formatted("%.6f", exit.y()) + "," + formatted("%.6f", exit.z());
     const PlanOutcome po = makePlan(model, pa, scanner, modelName);
@@ -224,6 +226,7 @@ Command addStudyCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--step", a->step, "The scanners' angular step (degrees)")->capture_default_str();
   c->add_option("--random-draws", a->draws, "Random station sets per scanner")->capture_default_str();
+  c->add_option("--spacing", a->spacing, "The planner's candidate spacing (m; voxnav plan --spacing)")->capture_default_str();
   c->add_option("--sources", a->sources, "Random route sources on the model's floor")->capture_default_str();
   c->add_option("--seed", a->seed, "Seed of the random stations and sources")->capture_default_str();
   c->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
