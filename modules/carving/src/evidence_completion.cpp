@@ -585,8 +585,8 @@ void EvidenceCompletion::compute(CompletedModel& out) {
             const double a = reach(c, ux, uy, limit, band, la), b = reach(c, -ux, -uy, limit, band, lb);
             // The candidate's height lies between the two ends' floors (or one voxel below both:
             // grazing beams carve the layer a floor surface lies in, between its returns).
-            const bool between = c.z >= std::min(la, lb) - 1 && c.z <= std::max(la, lb);
-            if (std::isfinite(a) && std::isfinite(b) && between) {
+            const bool ends = std::isfinite(a) && std::isfinite(b);  // la and lb are heights only then
+            if (ends && c.z >= std::min(la, lb) - 1 && c.z <= std::max(la, lb)) {
               const double gap = a + b - 1.0;  // unknown voxels between the two rows
               // A step down away from the station (the near floor higher than the far one) hides
               // the floor behind its edge: the shadow of a step of dz voxels seen from h above the
