@@ -184,7 +184,7 @@ Command addCarveCommand(CLI::App& app) {
   c->add_option("scans", a->scans, "Scan files (.pcd .ply .3d .ptx .e57), each with its pose")
       ->required()
       ->check(CLI::ExistingFile);
-  c->add_option("-o,--output", a->output, "The carved model (.nrrd, voxnav_classes unknown/transparent/hard)")->required();
+  c->add_option("-o,--output", a->output, "The carved model (.nrrd, voxnav_classes unknown/transparent/hard/inferred-transparent/inferred-hard)")->required();
   c->add_option("--poses", a->poses,
                 "Stations CSV (name,x,y,z,yaw,pitch,roll; e.g. voxnav register's poses.csv): each scan is moved "
                 "rigidly to the pose of its name before carving")
