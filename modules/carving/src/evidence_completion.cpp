@@ -1,4 +1,4 @@
-// EvidenceCompletion: the station prior and floor inference from sparse sampling
+// EvidenceCompletion: the station prior, air and floor inference from sparse sampling
 // (evidence_completion.h has the what and why; this file the how).
 //
 // Everything works in voxel units: u = (p - origin) / size, so a voxel (x, y, z) spans
@@ -10,28 +10,34 @@
 //     surface. Those at the cone's edge (horizontal distance within [-1, w] voxels of the cone
 //     radius at their depth, w = max(3 voxels, 0.15 m)) vote for the floor height; the most
 //     voted height wins if at least a quarter of the ring's circumference (and 4 columns) voted.
-//  2. The ring [r, r + w] at that floor: columns whose walk goes below the floor (transparent at
-//     floor height) are openings; their convex hull, grown by one voxel, is not completed.
-//  3. Every column of the cone's footprint (distance <= r + 0.5) outside the openings: the voxel
-//     just above the cone's part of the column must be transparent (else something stands in it,
-//     seen above the cone: left alone); the column is walked down from there to the floor,
-//     unknown -> inferred transparent, until a hard voxel (then no floor) or the floor voxel,
-//     which becomes inferred hard when unknown.
+//  2. The ring [r, r + w] at that floor, by azimuth sector: floor columns; openings (the walk goes
+//     below the floor); obstacles (it stops on something higher than a voxel above the floor).
+//     One convex hull per run of neighbouring sectors holding openings or obstacles.
+//  3. Every column of the cone's footprint (distance <= r + 0.5) whose sector and both neighbours
+//     show only floor and which lies more than a voxel from every hull: the voxel just above the
+//     cone's part of the column must be transparent (else something stands in it, seen above the
+//     cone: left alone); the column is walked down from there to the floor, unknown -> inferred
+//     transparent, until a hard voxel (then no floor) or the floor voxel, which becomes inferred
+//     hard when unknown.
 // The stations' changes are merged by maximum (inferred hard over inferred transparent), on
 // unknown voxels only.
 //
-// Floor inference reads B' = B + priors. Floor voxels F: hard (observed or inferred) under air
-// (transparent or inferred transparent). Candidates: unknown voxels at a height holding F, whose
-// first non-unknown voxel above (within 8) is air. For each candidate and station (in any order:
-// the first that accepts decides nothing that another would decide differently, acceptance is a
-// property of the pair), with h the scanner's height above the candidate's top and d the
-// horizontal distance: along the radial and the tangential direction the columns at the
-// candidate's height are stepped through in half-voxel steps from the candidate, both ways, until
-// a column that is not a candidate; it must be floor (F at this height, or a transparent voxel
-// right above F one voxel lower: noisy floors straddle two voxel layers). The gap is the unknown
-// run between the two ends; it is accepted when no longer than the station's predicted spacing at
-// the far end plus the margin, and when the segment from the scanner to the air voxel above the
-// candidate crosses only air (one unknown voxel tolerated: the segment grazes the floor). The
+// Air inference reads B + priors: the unknown voxels within two 6-neighbour steps of air, each
+// tested against every station's BeamMap (3 x 3 cells around its direction: every beam there went
+// a voxel farther, and the four quadrants each hold one).
+//
+// Floor inference reads B' = B + priors + air. Floor voxels F: hard (observed or inferred) under
+// air (transparent or inferred transparent). Candidates: unknown voxels at a height holding F,
+// whose first non-unknown voxel above (within 8) is air. For each candidate and station (in any
+// order: acceptance is a property of the pair), with h the scanner's height above the candidate's
+// top and d the horizontal distance: along the radial direction the columns at the candidate's
+// height are stepped through in half-voxel steps, both ways, until the walk's column or one within
+// half the azimuth spacing across it is floor within two voxel layers (a sloping or noisy floor),
+// or the walk's column is neither a candidate nor floor (an opening: no floor). The gap between the
+// two ends is accepted when the candidate's height lies between theirs (or one below both) and the
+// gap is no longer than the predicted spacing at the far end, plus the shadow of a step down, plus
+// the margin; and when the segment from the scanner to a point above the candidate (lifted over the
+// layer grazing beams leave unknown) crosses no hard voxel and is at most half unknown. The
 // decisions are collected per chunk and applied afterwards, so threads never race.
 
 #include <voxnav/carving/evidence_completion.h>
