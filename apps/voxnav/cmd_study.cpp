@@ -51,6 +51,7 @@ struct StudyArgs {
   std::size_t draws = 3, sources = 20;
   std::uint64_t seed = 1;
   int threads = 0;
+  bool finalOnly = false;
 };
 
 void runStudy(Context& ctx, const StudyArgs& a) {
@@ -125,13 +126,13 @@ void runStudy(Context& ctx, const StudyArgs& a) {
       sources = randomRouteSources(f, a.sources, a.seed);
     }
     std::vector<SetResult> sets;
-    sets.push_back(measureStations("planned", po.chosen, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
+    sets.push_back(measureStations("planned", po.chosen, model, *po.scene, scanner, exit, sources, storeyZ, a.threads, !a.finalOnly));
     if (!hand.empty()) {
-      sets.push_back(measureStations("hand-placed", hand, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
+      sets.push_back(measureStations("hand-placed", hand, model, *po.scene, scanner, exit, sources, storeyZ, a.threads, !a.finalOnly));
       if (hand.size() < n) {
         const std::vector<Station> prefix(po.chosen.begin(), po.chosen.begin() + static_cast<std::ptrdiff_t>(hand.size()));
         sets.push_back(measureStations("planned, first " + std::to_string(hand.size()), prefix, model, *po.scene, scanner, exit, sources,
-                               storeyZ, a.threads));
+                               storeyZ, a.threads, !a.finalOnly));
       }
     }
     std::mt19937_64 rng(a.seed);
@@ -145,7 +146,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
         st.name = "r" + std::to_string(i + 1);
         random.push_back(st);
       }
-      sets.push_back(measureStations("random " + std::to_string(d + 1), random, model, *po.scene, scanner, exit, sources, storeyZ, a.threads));
+      sets.push_back(measureStations("random " + std::to_string(d + 1), random, model, *po.scene, scanner, exit, sources, storeyZ, a.threads, !a.finalOnly));
     }
     for (const SetResult& r : sets) ctx.say("  " + r.name + ": " + std::to_string(r.stations) + " stations, IoU " + formatted("%.3f", r.floors.iou()));
 
@@ -185,7 +186,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
     for (std::size_t k = 0; k < sets.size(); ++k) {
       ChartSeries cs{sets[k].name, {}, {}, palette[k % 7], false};
       for (std::size_t i = 0; i < sets[k].iou.size(); ++i) {
-        cs.x.push_back(static_cast<double>(i + 1));
+        cs.x.push_back(static_cast<double>(sets[k].iouAt[i]));
         cs.y.push_back(sets[k].iou[i]);
       }
       chart.series.push_back(cs);
@@ -230,6 +231,9 @@ Command addStudyCommand(CLI::App& app) {
   c->add_option("--sources", a->sources, "Random route sources on the model's floor")->capture_default_str();
   c->add_option("--seed", a->seed, "Seed of the random stations and sources")->capture_default_str();
   c->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  c->add_flag("--final-only", a->finalOnly,
+              "Compare each set only after its last station (for large buildings: the IoU curve and the stations for "
+              "IoU 0.9 / 0.95 are then not measured)");
   return {c, [a](Context& ctx) { runStudy(ctx, *a); }};
 }
 

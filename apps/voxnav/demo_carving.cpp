@@ -397,7 +397,7 @@ nlohmann::json runPlannedDemo(Context& ctx, MarkdownReport& report, const Carvin
   for (const SetResult* r : {&planned, &handSet}) {
     ChartSeries cs{r->name, {}, {}, r == &planned ? Rgb{214, 39, 40} : Rgb{31, 119, 180}, false};
     for (std::size_t i = 0; i < r->iou.size(); ++i) {
-      cs.x.push_back(static_cast<double>(i + 1));
+      cs.x.push_back(static_cast<double>(r->iouAt[i]));
       cs.y.push_back(r->iou[i]);
     }
     chart.series.push_back(cs);

@@ -17,7 +17,8 @@ namespace voxnav::cli {
 
 SetResult measureStations(const std::string& name, const std::vector<Station>& stations, const std::shared_ptr<const VoxelModel>& model,
                   const VoxelScene& scene, const ScannerModel& scanner, const Eigen::Vector3d& exit,
-                  const std::vector<Eigen::Vector3d>& sources, const std::vector<double>& storeyZ, int threads) {
+                  const std::vector<Eigen::Vector3d>& sources, const std::vector<double>& storeyZ, int threads,
+                          bool everyStep) {
   Stopwatch sw;
   SetResult r;
   r.name = name;
@@ -28,6 +29,7 @@ SetResult measureStations(const std::string& name, const std::vector<Station>& s
   sim.setThreads(threads);
   pipeline::StationEvaluationSettings es;
   es.keepAt = exit;
+  es.everyStep = everyStep;
   es.threads = threads;
   const pipeline::StationEvaluation ev = pipeline::evaluateStations(*model, stations.size(), [&](std::size_t k) {
     ScanResult s;
@@ -36,6 +38,7 @@ SetResult measureStations(const std::string& name, const std::vector<Station>& s
   }, es);
   for (const pipeline::StationEvaluationRow& row : ev.rows) {
     r.iou.push_back(row.floors.iou());
+    r.iouAt.push_back(row.stations);
     if (r.forIou90 == 0 && row.floors.iou() >= 0.9) r.forIou90 = row.stations;
     if (r.forIou95 == 0 && row.floors.iou() >= 0.95) r.forIou95 = row.stations;
   }
