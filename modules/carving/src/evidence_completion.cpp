@@ -293,7 +293,7 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
   return r;
 }
 
-/// Floor inference: the decisions (index, value) for the candidates in [begin, end) of `cands`.
+/// A floor inference candidate: an unknown voxel at floor height under carved air.
 struct Candidate {
   int x, y, z;
   int above;  ///< unknown voxels between it and the air above
@@ -491,30 +491,26 @@ void EvidenceCompletion::compute(CompletedModel& out) {
             break;
           }
     }
+    // The unknown voxel at (x, y, z) is a candidate when its first non-unknown voxel above
+    // (within 8) is air: the number of unknown voxels between, or -1 when it is no candidate.
     constexpr int kMaxAbove = 8;
+    auto unknownAbove = [&](int x, int y, int z) {
+      if (B.at(x, y, z) != kUnknown) return -1;
+      int a = 0;
+      while (a < kMaxAbove && z + 1 + a < B.nz && B.at(x, y, z + 1 + a) == kUnknown) ++a;
+      return z + 1 + a < B.nz && isAir(B.at(x, y, z + 1 + a)) ? a : -1;
+    };
+    auto isCandidate = [&](int x, int y, int z) { return unknownAbove(x, y, z) >= 0; };
     std::vector<Candidate> cands;
     for (int z = 0; z + 1 < B.nz; ++z) {
       if (!floorLevel[static_cast<std::size_t>(z)]) continue;
       for (int y = 0; y < B.ny; ++y)
         for (int x = 0; x < B.nx; ++x) {
-          if (B.at(x, y, z) != kUnknown) continue;
-          int a = 0;
-          while (a < kMaxAbove && z + 1 + a < B.nz && B.at(x, y, z + 1 + a) == kUnknown) ++a;
-          if (z + 1 + a < B.nz && isAir(B.at(x, y, z + 1 + a))) cands.push_back({x, y, z, a});
+          const int a = unknownAbove(x, y, z);
+          if (a >= 0) cands.push_back({x, y, z, a});
         }
     }
     result.stats.candidates = cands.size();
-    // Candidate lookup for the walks: the unknown voxel at (x, y, z) is a candidate when the
-    // first non-unknown voxel above it is air (the same test as above, recomputed per step).
-    auto isCandidate = [&](int x, int y, int z) {
-      if (B.at(x, y, z) != kUnknown) return false;
-      int a = 0;
-      while (a < kMaxAbove && z + 1 + a < B.nz && B.at(x, y, z + 1 + a) == kUnknown) ++a;
-      return z + 1 + a < B.nz && isAir(B.at(x, y, z + 1 + a));
-    };
-    // A gap ends on floor at this height within one voxel: floor here, floor one voxel lower
-    // under air here, or floor one voxel higher over solid never seen here (a floor surface near a
-    // voxel face puts neighbouring hits in either layer; grazing beams carve the upper one).
     // The floor a gap ends on, within two voxel layers of the candidate's height (a floor slopes
     // or is noisy by a voxel or two over a gap): its height, or kNoFloor. Above the candidate's
     // height the column must be unseen solid up to it, below it air down to it.
