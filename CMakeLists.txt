@@ -19,6 +19,11 @@ endif()
 option(VOXNAV_BUILD_TESTS "Build the gtest suites" ON)
 option(VOXNAV_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(VOXNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Unity batches: each library's and test executable's sources compiled a few to a translation
+# unit, so that Eigen, gtest and our headers are parsed once a batch (CI builds twice from
+# scratch). Off for file-by-file builds while editing one file of a large batch.
+option(VOXNAV_UNITY "Compile modules and tests in unity batches" ON)
+set(VOXNAV_UNITY_BATCH 4 CACHE STRING "Sources per unity batch")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/text_files.h"
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -17,18 +19,14 @@
 #include "office_plans.h"
 
 using namespace voxnav;
+using voxnav::test::readText;
 using voxnav::test::TempDir;
+using voxnav::test::writeText;
 
 namespace {
 
 const std::string kDir = std::string(VOXNAV_SOURCE_DIR) + "/datasets/office/";
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Number of pixels where two images differ (all of them when the sizes differ).
 std::size_t differingPixels(const office::PlanImage& a, const office::PlanImage& b) {

@@ -19,19 +19,19 @@ using voxnav::test::TempDir;
 namespace {
 
 // A closed room of 10 cm voxels: 2.8 x 2.8 x 2.3 m of air inside one-voxel walls, floor top at 0.1 m.
-const char* kRoom =
+const char* kCarveRoom =
     "grid(size = (3, 3, 2.5), voxel = 0.1)\n"
     "add box((0, 0, 0), (3, 3, 2.5))\n"
     "sub box((0.1, 0.1, 0.1), (2.9, 2.9, 2.4))\n";
 
-const char* kStations =
+const char* kCarveStations =
     "name,x,y,z\n"
     "a,1.03,1.52,1.47\n"
     "b,2.02,0.96,1.21\n";
 
 void simulate(TempDir& dir) {
-  std::ofstream(dir.file("room.boxes")) << kRoom;
-  std::ofstream(dir.file("stations.csv")) << kStations;
+  std::ofstream(dir.file("room.boxes")) << kCarveRoom;
+  std::ofstream(dir.file("stations.csv")) << kCarveStations;
   ASSERT_EQ(runCli("-q build boxes " + dir.file("room.boxes") + " -o " + dir.file("room.nrrd")).exitCode, 0);
   // 1-degree steps over the whole sphere: at most 3 m away, beams are 5 cm apart, finer than a voxel.
   const auto r = runCli("-q simulate " + dir.file("room.nrrd") + " --stations " + dir.file("stations.csv") +

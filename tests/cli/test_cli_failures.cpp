@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kRoom =
+const char* kFailuresRoom =
     "grid(size = (3, 2, 2), voxel = 0.1)\n"
     "add box((0, 0, 0), (3, 2, 0.1))\n"
     "add box((0, 0, 0), (0.1, 2, 2))\n";
@@ -41,7 +41,7 @@ class CliFailures : public ::testing::Test {
   }
   /// in/room.nrrd, built by the program.
   std::string room() const {
-    const std::string script = write("room.boxes", kRoom);
+    const std::string script = write("room.boxes", kFailuresRoom);
     const CliRun r = runCli("-q build boxes " + script + " -o " + in("room.nrrd"));
     EXPECT_EQ(r.exitCode, 0) << r.output;
     return in("room.nrrd");

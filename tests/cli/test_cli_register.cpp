@@ -23,7 +23,7 @@ using voxnav::test::TempDir;
 namespace {
 
 // An L-shaped room (6.4 x 4.4 x 2.9 m at 5 cm) with a window, a table, a cabinet, a sofa and a pillar.
-const char* kRoom =
+const char* kRegisterRoom =
     "grid(size = (6.4, 4.4, 2.9), voxel = 5cm)\n"
     "add box((0, 0, 0), (6.4, 4.4, 0.2))\n"
     "add box((0, 0, 2.7), (6.4, 4.4, 2.9))\n"
@@ -37,7 +37,7 @@ const char* kRoom =
     "add box((0.2, 2.8, 0.2), (0.7, 4.0, 2.0))\n"
     "add box((3.0, 0.2, 0.2), (5.0, 1.1, 0.65))\n"
     "add box((2.8, 2.6, 0.2), (3.1, 2.9, 2.7))\n";
-const char* kStations = "name,x,y,z,yaw_deg,pitch_deg,roll_deg\na,1.5,2.2,1.5,0,0,0\nb,4.0,1.9,1.3,40,0,0\n";
+const char* kRegisterStations = "name,x,y,z,yaw_deg,pitch_deg,roll_deg\na,1.5,2.2,1.5,0,0,0\nb,4.0,1.9,1.3,40,0,0\n";
 
 Eigen::Isometry3d iso(const voxnav::Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -49,8 +49,8 @@ Eigen::Isometry3d iso(const voxnav::Pose& p) {
 /// Simulates the room's two stations (1 degree scanner, 2 mm noise) into dir/sim and writes
 /// dir/given/{a,b}.pcd: a as simulated, b with its points and VIEWPOINT moved by `error`.
 void makeScans(const TempDir& dir, const Eigen::Isometry3d& error) {
-  std::ofstream(dir.file("room.boxes")) << kRoom;
-  std::ofstream(dir.file("stations.csv")) << kStations;
+  std::ofstream(dir.file("room.boxes")) << kRegisterRoom;
+  std::ofstream(dir.file("stations.csv")) << kRegisterStations;
   ASSERT_EQ(runCli("-q build boxes " + dir.file("room.boxes") + " -o " + dir.file("room.nrrd")).exitCode, 0);
   const auto sim = runCli("-q simulate " + dir.file("room.nrrd") + " --stations " + dir.file("stations.csv") +
                           " --scanner demo --h-res 1 --v-res 1 --noise 0.002 --no-pictures --no-ply -o " + dir.file("sim"));

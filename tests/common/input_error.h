@@ -1,5 +1,5 @@
 #pragma once
-// Helpers for bad-input tests: write a file's text, and catch the InputError a call throws.
+// Helpers for bad-input tests: catch the InputError a call throws (and text_files.h's writeText).
 
 #include <fstream>
 #include <string>
@@ -8,13 +8,10 @@
 
 #include <voxnav/core/errors.h>
 
+#include "text_files.h"
+
 namespace voxnav::test {
 
-/// Writes `text` to `path` as it is (binary).
-inline void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 /// The message of the InputError that `f` throws (fails the test when it throws none).
 template <typename F>

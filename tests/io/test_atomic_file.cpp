@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../common/text_files.h"
+
 #include "../common/temp_dir.h"
 
 #include <unistd.h>
@@ -15,19 +17,14 @@
 using namespace voxnav::io;
 namespace fs = std::filesystem;
 
+using voxnav::test::readText;
 using voxnav::test::TempDir;
+using voxnav::test::writeText;
 
 namespace {
 
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
-void writeText(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 }  // namespace
 

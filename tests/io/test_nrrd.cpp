@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../common/text_files.h"
+
 #include "../common/temp_dir.h"
 
 #include <unistd.h>
@@ -22,7 +24,9 @@ using namespace voxnav;
 using namespace voxnav::io;
 namespace fs = std::filesystem;
 
+using voxnav::test::readText;
 using voxnav::test::TempDir;
+using voxnav::test::writeText;
 
 namespace {
 
@@ -32,17 +36,7 @@ struct LimitGuard {
   ~LimitGuard() { setMemoryLimit(0); }
 };
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
-void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 std::string headerOf(const std::string& path) {
   const std::string all = readText(path);

@@ -3,14 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include "boxes.h"
+
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/navigation/routes.h>
 
 using namespace voxnav;
+using voxnav::test::box;
+using voxnav::test::kS;
 
 namespace {
 
-constexpr double kS = 0.05;
 
 /// A carved corridor 40 x 12 voxels: a hard floor at z = 0 with transparent air above it up to
 /// z = 49, unknown elsewhere; `unknownFrom` marks columns x >= unknownFrom at y <= 1 unknown in the

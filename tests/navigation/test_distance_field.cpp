@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "boxes.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -11,17 +13,12 @@
 #include "reference.h"
 
 using namespace voxnav;
+using voxnav::test::box;
+using voxnav::test::kS;
 
 namespace {
 
-constexpr double kS = 0.05;  // voxel size (m)
 
-void box(VoxelModel& m, Eigen::Vector3i lo, Eigen::Vector3i hi, std::uint8_t v = kHard) {
-  for (int z = lo.z(); z < hi.z(); ++z)
-    for (int y = lo.y(); y < hi.y(); ++y)
-      for (int x = lo.x(); x < hi.x(); ++x)
-        if (m.geometry().contains(x, y, z)) m.at(x, y, z) = v;
-}
 
 /// The paper's office variant (a layer of air above every hard voxel, no headroom test) keeps
 /// the worlds small while giving the field walls, holes and levels to go around.

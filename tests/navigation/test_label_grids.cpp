@@ -1,18 +1,16 @@
 #include <gtest/gtest.h>
 
+#include "boxes.h"
+
 #include <voxnav/navigation/label_grids.h>
 
 using namespace voxnav;
+using voxnav::test::box;
+using voxnav::test::kS;
 
 namespace {
 
-constexpr double kS = 0.05;  // voxel size (m)
 
-void box(VoxelModel& m, Eigen::Vector3i lo, Eigen::Vector3i hi) {
-  for (int z = lo.z(); z < hi.z(); ++z)
-    for (int y = lo.y(); y < hi.y(); ++y)
-      for (int x = lo.x(); x < hi.x(); ++x) m.at(x, y, z) = kHard;
-}
 
 /// A 20 x 10 voxel slab; with `wall`, a wall up to the grid's top at x = 10 splits it into a
 /// room of 10 x 10 floor voxels (west) and one of 9 x 10 (east).

@@ -1,21 +1,18 @@
 #include <gtest/gtest.h>
 
+#include "boxes.h"
+
 #include <random>
 
 #include <voxnav/navigation/routes.h>
 
 using namespace voxnav;
+using voxnav::test::box;
+using voxnav::test::kS;
 
 namespace {
 
-constexpr double kS = 0.05;
 
-void box(VoxelModel& m, Eigen::Vector3i lo, Eigen::Vector3i hi) {
-  for (int z = lo.z(); z < hi.z(); ++z)
-    for (int y = lo.y(); y < hi.y(); ++y)
-      for (int x = lo.x(); x < hi.x(); ++x)
-        if (m.geometry().contains(x, y, z)) m.at(x, y, z) = kHard;
-}
 
 /// Two rooms joined by a door, a raised platform with a 4-voxel step, an exit in each room.
 std::shared_ptr<DistanceFieldResult> field(DistanceMetric metric, const VoxelModel& m) {

@@ -18,7 +18,7 @@
 namespace voxnav {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNoHit = std::numeric_limits<float>::infinity();
 
 /// The reference: the walk of voxel_scene.h, one cell at a time, from the cell of the origin
 /// (outside cells included) until the ray has passed tFar or left the grid for good.
@@ -29,13 +29,13 @@ VoxelHit referenceWalk(const VoxelModel& model, ClassScheme scheme, bool unknown
   int step[3], c[3], np[3];
   for (int a = 0; a < 3; ++a) {
     ol[a] = static_cast<float>((static_cast<double>(o[a]) - g.origin[a]) / g.voxelSize);
-    m[a] = d[a] == 0.0f ? kInf : static_cast<float>(g.voxelSize / static_cast<double>(d[a]));
+    m[a] = d[a] == 0.0f ? kNoHit : static_cast<float>(g.voxelSize / static_cast<double>(d[a]));
     // The walk starts before every crossing at t >= 0, so that those at t = 0 (an origin on a
     // lattice plane) are taken in walk order too: the cell below an integer ol when moving up.
     c[a] = d[a] > 0 && std::isfinite(m[a]) ? static_cast<int>(std::ceil(ol[a])) - 1 : static_cast<int>(std::floor(ol[a]));
     if (!std::isfinite(m[a])) {
       step[a] = 0;
-      tn[a] = kInf;
+      tn[a] = kNoHit;
       np[a] = 0;
     } else {
       step[a] = d[a] > 0 ? 1 : -1;
@@ -51,7 +51,7 @@ VoxelHit referenceWalk(const VoxelModel& model, ClassScheme scheme, bool unknown
   if (step[0] == 0 && step[1] == 0 && step[2] == 0) return VoxelHit{};  // a zero direction hits nothing
   // The origin's cell was entered through the last of its entry planes (behind the origin, or
   // at it when the origin lies on that plane).
-  float entry = -kInf;
+  float entry = -kNoHit;
   int entryAxis = -1;
   for (int a = 0; a < 3; ++a) {
     if (step[a] == 0) continue;
@@ -82,7 +82,7 @@ VoxelHit referenceWalk(const VoxelModel& model, ClassScheme scheme, bool unknown
     for (int a = 0; a < 3; ++a) {
       if ((c[a] < 0 && step[a] <= 0) || (c[a] >= g.dims[a] && step[a] >= 0)) return miss;  // gone for good
     }
-    if (exit == kInf) return miss;
+    if (exit == kNoHit) return miss;
     c[e] += step[e];
     entry = exit;
     entryAxis = e;
@@ -153,7 +153,7 @@ TEST(VoxelScene, EqualsThePlainWalkOnRandomWorlds) {
       if (kind == 3) d = Eigen::Vector3f(1, (i / 10) % 2 ? 1.0f : -1.0f, 0).normalized();      // diagonal in z = const
       if (kind == 4) d = Eigen::Vector3f((i / 10) % 2 ? 1.0f : -1.0f, 1, 1).normalized();      // space diagonal
       float tNear = static_cast<float>(u(rng) * (i % 4 == 0 ? 0.0 : g.extent().maxCoeff() * 0.5));
-      float tFar = i % 5 == 0 ? kInf : tNear + static_cast<float>(u(rng) * g.extent().maxCoeff() * 2.0);
+      float tFar = i % 5 == 0 ? kNoHit : tNear + static_cast<float>(u(rng) * g.extent().maxCoeff() * 2.0);
       const VoxelHit fast = scene.castRay(o, d, tNear, tFar);
       const VoxelHit ref = referenceWalk(*model, carved ? ClassScheme::Carved : ClassScheme::Model, unknownBlocks, o, d, tNear, tFar);
       ++rays;
@@ -240,7 +240,7 @@ TEST(VoxelScene, BoxRoomDistancesAreTheEntryDistancesOfTheWalls) {
     double worst = 0.0;
     for (int i = 0; i < 20000; ++i) {
       const Eigen::Vector3f d = randomUnit(rng);
-      const VoxelHit h = scene.castRay(p.cast<float>(), d, 0.0f, kInf);
+      const VoxelHit h = scene.castRay(p.cast<float>(), d, 0.0f, kNoHit);
       ASSERT_TRUE(h.hit);
       const double expected = test::roomDistance(p.cast<float>().cast<double>(), d.cast<double>());
       worst = std::max(worst, std::abs(h.distance - expected));
@@ -261,15 +261,15 @@ TEST(VoxelScene, NormalsAreTheFacesOfTheEnteredVoxels) {
   auto model = test::boxRoomModel();
   const VoxelScene scene(model, ClassScheme::Model);
   const Eigen::Vector3f p(3.0f, 2.0f, 1.5f);
-  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(0, 0, -1), 0, kInf).normal, Eigen::Vector3f(0, 0, 1));   // floor
-  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(0, 0, 1), 0, kInf).normal, Eigen::Vector3f(0, 0, -1));   // ceiling
-  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(1, 0, 0), 0, kInf).normal, Eigen::Vector3f(-1, 0, 0));   // east wall
-  const VoxelHit west = scene.castRay(p, Eigen::Vector3f(-1, 0, 0), 0, kInf);
+  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(0, 0, -1), 0, kNoHit).normal, Eigen::Vector3f(0, 0, 1));   // floor
+  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(0, 0, 1), 0, kNoHit).normal, Eigen::Vector3f(0, 0, -1));   // ceiling
+  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(1, 0, 0), 0, kNoHit).normal, Eigen::Vector3f(-1, 0, 0));   // east wall
+  const VoxelHit west = scene.castRay(p, Eigen::Vector3f(-1, 0, 0), 0, kNoHit);
   EXPECT_EQ(west.normal, Eigen::Vector3f(1, 0, 0));
   EXPECT_FLOAT_EQ(west.distance, 3.0f);
   EXPECT_EQ(west.voxel, Eigen::Vector3i(1, 42, 32));
   // A steep beam to the floor enters through the floor's top face.
-  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(0.3f, 0.2f, -0.9f).normalized(), 0, kInf).normal, Eigen::Vector3f(0, 0, 1));
+  EXPECT_EQ(scene.castRay(p, Eigen::Vector3f(0.3f, 0.2f, -0.9f).normalized(), 0, kNoHit).normal, Eigen::Vector3f(0, 0, 1));
 }
 
 TEST(VoxelScene, RangeLimitsAndStartingInsideAWall) {
@@ -279,18 +279,18 @@ TEST(VoxelScene, RangeLimitsAndStartingInsideAWall) {
   EXPECT_FLOAT_EQ(scene.castRay(p, east, 0.0f, 3.0f).distance, 3.0f);  // entered exactly at tFar: a hit
   EXPECT_FALSE(scene.castRay(p, east, 0.0f, 2.99f).hit);
   // From inside the east wall (x = 6.02): the beam hits at tNear; the normal is -d there.
-  const VoxelHit inside = scene.castRay(Eigen::Vector3f(6.02f, 2.0f, 1.5f), -east, 0.0f, kInf);
+  const VoxelHit inside = scene.castRay(Eigen::Vector3f(6.02f, 2.0f, 1.5f), -east, 0.0f, kNoHit);
   EXPECT_TRUE(inside.hit);
   EXPECT_EQ(inside.distance, 0.0f);
   EXPECT_EQ(inside.normal, east);
   // tNear past the inner face, inside the wall: hit at tNear.
-  const VoxelHit late = scene.castRay(p, east, 3.04f, kInf);
+  const VoxelHit late = scene.castRay(p, east, 3.04f, kNoHit);
   EXPECT_EQ(late.distance, 3.04f);
   EXPECT_EQ(late.voxel, Eigen::Vector3i(122, 42, 32));
   // tNear beyond the wall and the grid: nothing.
-  EXPECT_FALSE(scene.castRay(p, east, 3.2f, kInf).hit);
+  EXPECT_FALSE(scene.castRay(p, east, 3.2f, kNoHit).hit);
   // From outside the grid the outer face is hit where the beam enters the grid.
-  const VoxelHit outside = scene.castRay(Eigen::Vector3f(10.0f, 2.0f, 1.5f), -east, 0.0f, kInf);
+  const VoxelHit outside = scene.castRay(Eigen::Vector3f(10.0f, 2.0f, 1.5f), -east, 0.0f, kNoHit);
   EXPECT_TRUE(outside.hit);
   EXPECT_NEAR(outside.distance, 10.0f - 6.1f, 1e-5f);
   EXPECT_EQ(outside.voxel, Eigen::Vector3i(123, 42, 32));
@@ -303,10 +303,10 @@ TEST(VoxelScene, CarvedModelsBlockOnUnknownUnlessTold) {
   m->at(10, 2, 2) = kUnknown;
   m->at(30, 2, 2) = kCarvedHard;
   const Eigen::Vector3f o(0.05f, 0.25f, 0.25f), d(1, 0, 0);
-  EXPECT_NEAR(VoxelScene(m, ClassScheme::Carved, true).castRay(o, d, 0, kInf).distance, 0.95f, 1e-6f);
-  EXPECT_NEAR(VoxelScene(m, ClassScheme::Carved, false).castRay(o, d, 0, kInf).distance, 2.95f, 1e-6f);
+  EXPECT_NEAR(VoxelScene(m, ClassScheme::Carved, true).castRay(o, d, 0, kNoHit).distance, 0.95f, 1e-6f);
+  EXPECT_NEAR(VoxelScene(m, ClassScheme::Carved, false).castRay(o, d, 0, kNoHit).distance, 2.95f, 1e-6f);
   // Read as a model (0 air, 1 hard), transparent (1) is hard: the beam starts in a hard voxel.
-  EXPECT_EQ(VoxelScene(m, ClassScheme::Model).castRay(o, d, 0, kInf).distance, 0.0f);
+  EXPECT_EQ(VoxelScene(m, ClassScheme::Model).castRay(o, d, 0, kNoHit).distance, 0.0f);
 }
 
 TEST(VoxelScene, EmptyRadiusIsTheChessboardDistanceToTheNearestBlockingVoxel) {

@@ -45,6 +45,8 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 
+#include "text_numbers.h"
+
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "voxnav's NRRD code assumes a little-endian host");
 #endif
@@ -86,12 +88,7 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
 // ---------------------------------------------------------------- text helpers
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
+using detail::trim;
 
 std::vector<std::string> splitWords(const std::string& s) {
   std::vector<std::string> out;

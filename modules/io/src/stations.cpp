@@ -18,16 +18,13 @@
 
 #include <voxnav/core/errors.h>
 
+#include "text_numbers.h"
+
 namespace voxnav::io {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const std::size_t a = s.find_first_not_of(" \t");
-  if (a == std::string::npos) return "";
-  const std::size_t b = s.find_last_not_of(" \t");
-  return s.substr(a, b - a + 1);
-}
+using detail::trim;
 
 std::vector<std::string> splitFields(const std::string& line) {
   std::vector<std::string> fields;

@@ -1,5 +1,6 @@
 #pragma once
-// Whitespace-separated numbers on one line of text, for io's ASCII scan readers (3DTK, PTX).
+// Text-line helpers for io's readers: trimming, and whitespace-separated numbers on one line
+// (the ASCII scan readers: 3DTK, PTX).
 // Internal to the io module.
 
 #include <algorithm>
@@ -10,6 +11,14 @@
 #include <vector>
 
 namespace voxnav::io::detail {
+
+/// `s` without leading and trailing blanks (space, tab, carriage return).
+inline std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
 
 inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || c == ','; }
 

@@ -15,7 +15,7 @@
 namespace voxnav {
 namespace {
 
-[[noreturn]] void bad(const std::string& m) { throw std::invalid_argument("generateCandidates: " + m); }
+[[noreturn]] void badCandidates(const std::string& m) { throw std::invalid_argument("generateCandidates: " + m); }
 
 void generateAt(const VoxelModel& model, const NavigableSpaceResult& space, const CandidateOptions& o, double spacing,
                 CandidateSet& out) {
@@ -91,16 +91,16 @@ void generateAt(const VoxelModel& model, const NavigableSpaceResult& space, cons
 
 void generateCandidates(const VoxelModel& model, const NavigableSpaceResult& space, const CandidateOptions& o,
                         CandidateSet& out) {
-  if (model.geometry() != space.geometry) bad("the navigable space belongs to another grid");
-  if (!(o.scannerHeight > 0.0) || !std::isfinite(o.scannerHeight)) bad("scanner height must be > 0 m");
-  if (!(o.clearance >= 0.0) || !std::isfinite(o.clearance)) bad("clearance must be >= 0 m");
-  if (!(o.clearanceFrom >= 0.0) || !std::isfinite(o.clearanceFrom)) bad("clearance height must be >= 0 m");
+  if (model.geometry() != space.geometry) badCandidates("the navigable space belongs to another grid");
+  if (!(o.scannerHeight > 0.0) || !std::isfinite(o.scannerHeight)) badCandidates("scanner height must be > 0 m");
+  if (!(o.clearance >= 0.0) || !std::isfinite(o.clearance)) badCandidates("clearance must be >= 0 m");
+  if (!(o.clearanceFrom >= 0.0) || !std::isfinite(o.clearanceFrom)) badCandidates("clearance height must be >= 0 m");
   if (o.spacing > 0.0) {
-    if (!std::isfinite(o.spacing)) bad("spacing must be finite");
+    if (!std::isfinite(o.spacing)) badCandidates("spacing must be finite");
     generateAt(model, space, o, o.spacing, out);
     return;
   }
-  if (o.count == 0) bad("set a spacing or a count");
+  if (o.count == 0) badCandidates("set a spacing or a count");
   const double area = space.floorArea();
   if (area <= 0.0) {
     out = CandidateSet{};

@@ -24,7 +24,7 @@
 namespace voxnav {
 namespace {
 
-[[noreturn]] void bad(const std::string& m) { throw std::invalid_argument("planStations: " + m); }
+[[noreturn]] void badPlan(const std::string& m) { throw std::invalid_argument("planStations: " + m); }
 
 class Planner {
  public:
@@ -385,11 +385,11 @@ class Planner {
 };
 
 void checkOptions(const PlanOptions& o) {
-  if (!(o.floorTarget > 0.0 && o.floorTarget <= 1.0)) bad("floor target must lie in (0, 1]");
-  if (!(o.surfaceTarget >= 0.0 && o.surfaceTarget <= 1.0)) bad("surface target must lie in [0, 1]");
-  if (!(o.overlap >= 0.0 && o.overlap < 1.0)) bad("overlap must lie in [0, 1)");
-  if (!(o.floorWeight > 0.0) || !std::isfinite(o.floorWeight)) bad("floor weight must be > 0");
-  if (!(o.surfaceWeight >= 0.0) || !std::isfinite(o.surfaceWeight)) bad("surface weight must be >= 0");
+  if (!(o.floorTarget > 0.0 && o.floorTarget <= 1.0)) badPlan("floor target must lie in (0, 1]");
+  if (!(o.surfaceTarget >= 0.0 && o.surfaceTarget <= 1.0)) badPlan("surface target must lie in [0, 1]");
+  if (!(o.overlap >= 0.0 && o.overlap < 1.0)) badPlan("overlap must lie in [0, 1)");
+  if (!(o.floorWeight > 0.0) || !std::isfinite(o.floorWeight)) badPlan("floor weight must be > 0");
+  if (!(o.surfaceWeight >= 0.0) || !std::isfinite(o.surfaceWeight)) badPlan("surface weight must be >= 0");
 }
 
 bool visibilityFits(const PlanTargets& t, const Visibility& v) {
@@ -425,7 +425,7 @@ bool overlapHolds(const PlanTargets& targets, const Visibility& visibility, cons
 
 void planStations(const PlanTargets& targets, const Visibility& visibility, const PlanOptions& options, StationPlan& out) {
   checkOptions(options);
-  if (!visibilityFits(targets, visibility)) bad("the visibility refers to targets that do not exist");
+  if (!visibilityFits(targets, visibility)) badPlan("the visibility refers to targets that do not exist");
   const auto start = std::chrono::steady_clock::now();
   out = StationPlan{};
   Planner p(targets, visibility, options);

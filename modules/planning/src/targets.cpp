@@ -22,7 +22,7 @@
 namespace voxnav {
 namespace {
 
-[[noreturn]] void bad(const std::string& m) { throw std::invalid_argument("buildTargets: " + m); }
+[[noreturn]] void badTargets(const std::string& m) { throw std::invalid_argument("buildTargets: " + m); }
 
 bool isAirAt(const VoxelModel& m, int x, int y, int z) {
   if (!m.geometry().contains(x, y, z)) return true;
@@ -127,10 +127,10 @@ std::vector<int> roomsOf(const std::vector<std::uint8_t>& mask, int nx, int ny, 
 }  // namespace
 
 void buildTargets(const VoxelModel& model, const NavigableSpaceResult& space, const TargetOptions& o, PlanTargets& out) {
-  if (model.geometry() != space.geometry) bad("the navigable space belongs to another grid");
-  if (!(o.cellSize > 0.0) || !std::isfinite(o.cellSize)) bad("cell size must be > 0 m");
-  if (o.surfaceStride < 1) bad("surface stride must be >= 1");
-  if (!(o.doorHalfWidth >= 0.0) || !(o.minRoomArea >= 0.0)) bad("door half-width and minimum room area must be >= 0");
+  if (model.geometry() != space.geometry) badTargets("the navigable space belongs to another grid");
+  if (!(o.cellSize > 0.0) || !std::isfinite(o.cellSize)) badTargets("cell size must be > 0 m");
+  if (o.surfaceStride < 1) badTargets("surface stride must be >= 1");
+  if (!(o.doorHalfWidth >= 0.0) || !(o.minRoomArea >= 0.0)) badTargets("door half-width and minimum room area must be >= 0");
   out = PlanTargets{};
   const GridGeometry& g = model.geometry();
   out.geometry = g;

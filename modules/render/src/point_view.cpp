@@ -1,6 +1,6 @@
 // Oblique pictures of point clouds: orthographic splatting with a z-buffer and eye-dome lighting.
 //
-// Camera. The one of renderOblique() (oblique.cpp): toCamera = (cos e cos a, cos e sin a, sin e),
+// The camera (ViewCamera) is the one of renderOblique() (oblique.cpp): toCamera = (cos e cos a, cos e sin a, sin e),
 // right = (-sin a, cos a, 0), up = right x forward; a world point p lands at pixel
 // offset + ppm * (p . right, -p . up) with depth -p . toCamera (metres, nearer is smaller). The
 // framing is the projected extent of view.frame (or of the drawn points) plus the margins, so a
@@ -42,19 +42,19 @@
 namespace voxnav {
 namespace {
 
-constexpr Rgb kBackground{248, 248, 245};
+constexpr Rgb kViewBackground{248, 248, 245};
 constexpr Rgb kUnlabelled{200, 200, 196};
 /// A marker this far (m) behind the drawn points at its pixel counts as hidden.
 constexpr double kMarkerTolerance = 0.25;
 
-struct Camera {
+struct ViewCamera {
   Eigen::Vector3d toCamera, right, up;
 };
 
-Camera makeCamera(double azimuthDeg, double elevationDeg) {
+ViewCamera makeCamera(double azimuthDeg, double elevationDeg) {
   const double kPi = 3.14159265358979323846;
   const double a = azimuthDeg * kPi / 180.0, e = elevationDeg * kPi / 180.0;
-  Camera c;
+  ViewCamera c;
   c.toCamera = Eigen::Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
   c.right = Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0);
   c.up = c.right.cross(-c.toCamera).normalized();
@@ -84,7 +84,7 @@ void validate(const PointSet& points, const PointView& v, const PointColouring& 
 Image renderPoints(const PointSet& points, const PointView& view, const PointColouring& colouring,
                    const Overlay& overlay) {
   validate(points, view, colouring);
-  const Camera cam = makeCamera(view.azimuthDeg, view.elevationDeg);
+  const ViewCamera cam = makeCamera(view.azimuthDeg, view.elevationDeg);
   auto drawn = [&](const Eigen::Vector3f& p) { return p.allFinite() && static_cast<double>(p.z()) <= view.maxZ; };
 
   // Framing: screen extent (metres along right and up) of the frame box or the drawn points.
@@ -115,7 +115,7 @@ Image renderPoints(const PointSet& points, const PointView& view, const PointCol
   if (!(minR <= maxR)) minR = maxR = minU = maxU = 0.0;  // nothing to frame
   const double spanR = std::max(maxR - minR, 1e-3), spanU = std::max(maxU - minU, 1e-3);
 
-  const detail::Style style = detail::styleForWidth(view.width, kBackground);
+  const detail::Style style = detail::styleForWidth(view.width, kViewBackground);
   const double ppm = (view.width - 2.0 * style.margin) / spanR;
   const double sceneH = std::ceil(spanU * ppm);
   if (sceneH > 20000.0) throw std::invalid_argument("renderPoints: the picture would be taller than 20000 pixels");
@@ -150,7 +150,7 @@ Image renderPoints(const PointSet& points, const PointView& view, const PointCol
   requireMemory(checkedBytes(npx, 2 * sizeof(float) + 2 * sizeof(Rgb), "renderPoints"), "renderPoints: the z-buffer");
   std::vector<float> depth(npx, std::numeric_limits<float>::infinity());  // with the sphere: visibility
   std::vector<float> centre(npx, std::numeric_limits<float>::infinity());  // the winner's centre: shading
-  std::vector<Rgb> colour(npx, kBackground);
+  std::vector<Rgb> colour(npx, kViewBackground);
   const int sceneBottom = std::min(H, sceneTop + sceneHeight + style.margin);
 
   // Splats.
@@ -193,7 +193,7 @@ Image renderPoints(const PointSet& points, const PointView& view, const PointCol
     }
   }
 
-  Image image(W, H, kBackground);
+  Image image(W, H, kViewBackground);
   const double scale = 3.0 / ppm;  // metres: a depth step of ~3 pixels' worth darkens by 1/e
   static const int kDir[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
   for (int y = sceneTop; y < sceneBottom; ++y) {

@@ -69,7 +69,7 @@ namespace voxnav {
 
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNoHit = std::numeric_limits<float>::infinity();
 constexpr std::uint8_t kFar = 255;
 
 inline std::uint8_t satInc(std::uint8_t a) { return static_cast<std::uint8_t>(a + (a != kFar)); }
@@ -88,8 +88,8 @@ struct AxisWalk {
   int c = 0;        ///< the cell index
   int np = 0;       ///< the next plane to cross
   int step = 0;     ///< +1, -1, or 0 for an axis that is never crossed
-  float tn = kInf;  ///< crossing time of np
-  float ol = 0, m = kInf, inv = 0;
+  float tn = kNoHit;  ///< crossing time of np
+  float ol = 0, m = kNoHit, inv = 0;
   int n = 0;
 };
 
@@ -261,21 +261,21 @@ template <bool kDetail>
 float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, float tNear, float tFar,
                              Eigen::Vector3f* normal, Eigen::Vector3i* voxel) const {
   const float* ol = org.ol;
-  if (!(tNear <= tFar)) return kInf;
+  if (!(tNear <= tFar)) return kNoHit;
   float m[3], inv[3], tn[3];
   int step[3], c[3], np[3];
   bool moving = false;
   for (int a = 0; a < 3; ++a) {
     const float da = d[a];
-    if (!(std::abs(da) <= std::numeric_limits<float>::max())) return kInf;  // NaN or infinite
-    m[a] = da == 0.0f ? kInf : static_cast<float>(size / static_cast<double>(da));
-    if (!(std::abs(m[a]) < kInf)) {  // never crosses a plane of this axis
+    if (!(std::abs(da) <= std::numeric_limits<float>::max())) return kNoHit;  // NaN or infinite
+    m[a] = da == 0.0f ? kNoHit : static_cast<float>(size / static_cast<double>(da));
+    if (!(std::abs(m[a]) < kNoHit)) {  // never crosses a plane of this axis
       step[a] = 0;
       inv[a] = 0.0f;
-      tn[a] = kInf;
+      tn[a] = kNoHit;
       np[a] = 0;
       const float f = std::floor(ol[a]);
-      if (!(f >= 0.0f && f < static_cast<float>(n[a]))) return kInf;  // beside the grid, parallel to it
+      if (!(f >= 0.0f && f < static_cast<float>(n[a]))) return kNoHit;  // beside the grid, parallel to it
       c[a] = static_cast<int>(f);
       continue;
     }
@@ -283,7 +283,7 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     inv[a] = 1.0f / m[a];
     moving = true;
   }
-  if (!moving) return kInf;  // a zero direction
+  if (!moving) return kNoHit;  // a zero direction
 
   float tEntry;       // when the walk entered the current cell
   int lastAxis = -1;  // the axis of that crossing; -1 when the cell holds the origin
@@ -299,7 +299,7 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     tEntry = 0.0f;
   } else {
     // From outside (or the boundary of) the grid: the ray is in the grid for t in [tIn, tOut).
-    float tIn = -kInf, tOut = kInf;
+    float tIn = -kNoHit, tOut = kNoHit;
     int eIn = -1;  // the axis whose grid entry is the last crossing before the ray is in the grid
     for (int a = 0; a < 3; ++a) {
       if (step[a] == 0) continue;
@@ -314,8 +314,8 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     // every crossing up to tNear. Both: every crossing (t, a) with t < t0, or t == t0 and a <= e0.
     const float t0 = std::max(tNear, tIn);
     const int e0 = tIn > tNear ? eIn : 2;
-    if (!(t0 < tOut) || t0 > tFar) return kInf;
-    float lastT = -kInf;
+    if (!(t0 < tOut) || t0 > tFar) return kNoHit;
+    float lastT = -kNoHit;
     for (int a = 0; a < 3; ++a) {
       if (step[a] == 0) continue;
       const int s = step[a];
@@ -334,7 +334,7 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
       if (tl >= lastT) lastT = tl, lastAxis = a;  // at a tie the later axis was crossed last
     }
     for (int a = 0; a < 3; ++a) {
-      if (static_cast<unsigned>(c[a]) >= static_cast<unsigned>(n[a])) return kInf;
+      if (static_cast<unsigned>(c[a]) >= static_cast<unsigned>(n[a])) return kNoHit;
     }
     if (lastT < 0.0f) lastAxis = -1;  // the origin lies in the start cell
     tEntry = t0;
@@ -362,9 +362,9 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
       const float te = std::min(std::min(w[0].tn, w[1].tn), w[2].tn);
       if (r == 0 && te > tNear) break;  // a blocking cell that the ray is in after tNear
       tEntry = te;
-      if (te > tFar) return kInf;
+      if (te > tFar) return kNoHit;
       const bool inside = e == 0 ? stepAxis<0>(w, idx, 1) : (e == 1 ? stepAxis<1>(w, idx, sy) : stepAxis<2>(w, idx, sz));
-      if (!inside) return kInf;
+      if (!inside) return kNoHit;
       lastAxis = e;
       continue;
     }
@@ -373,18 +373,18 @@ float VoxelScene::Impl::cast(const GridOrigin& org, const Eigen::Vector3f& d, fl
     float T[3];
     for (int a = 0; a < 3; ++a) {
       P[a] = w[a].step > 0 ? w[a].c + r : w[a].c - r + 1;
-      T[a] = w[a].step == 0 ? kInf : crossing(P[a], w[a].ol, w[a].m);
+      T[a] = w[a].step == 0 ? kNoHit : crossing(P[a], w[a].ol, w[a].m);
     }
     const int e = argmin3(T[0], T[1], T[2]);
     tEntry = std::min(std::min(T[0], T[1]), T[2]);
-    if (tEntry > tFar) return kInf;
+    if (tEntry > tFar) return kNoHit;
     jumpAxis(w[0], 0, e, P[0], tEntry);
     jumpAxis(w[1], 1, e, P[1], tEntry);
     jumpAxis(w[2], 2, e, P[2], tEntry);
     const bool inside = (static_cast<unsigned>(w[0].c) < static_cast<unsigned>(w[0].n)) &
                         (static_cast<unsigned>(w[1].c) < static_cast<unsigned>(w[1].n)) &
                         (static_cast<unsigned>(w[2].c) < static_cast<unsigned>(w[2].n));
-    if (!inside) return kInf;
+    if (!inside) return kNoHit;
     idx = w[0].c + sy * w[1].c + sz * w[2].c;
     lastAxis = e;
   }
@@ -446,7 +446,7 @@ VoxelHit VoxelScene::castRay(const Eigen::Vector3f& origin, const Eigen::Vector3
   if (!origin.allFinite()) throw std::invalid_argument("VoxelScene: the ray origin is not finite");
   VoxelHit hit;
   hit.distance = impl_->cast<true>(impl_->gridOrigin(origin), direction, tNear, tFar, &hit.normal, &hit.voxel);
-  hit.hit = hit.distance < kInf;
+  hit.hit = hit.distance < kNoHit;
   return hit;
 }
 
