@@ -1,10 +1,14 @@
 /// \file bench_carving.cpp
-/// \brief Three-class carving of the apartment's seven simulated scans, side by side with OctoMap.
+/// \brief Three-class carving of the apartment's seven simulated scans, side by side with OctoMap,
+///        at the demo's density and at a terrestrial scanner's.
 ///
 /// Input: the apartment (datasets/apartment/apartment.boxes, 5 cm), scanned from its seven stations
-/// (datasets/apartment/stations.csv) with the demo scanner (720 x 301 beams, 0.3-30 m) through a
-/// VoxelScene, so every beam ends on a voxel face. The same returns and scanner positions go to
-///  - voxnav::ThreeClassCarver (a dense grid, misses ignored), on 1 and 2 threads, and
+/// (datasets/apartment/stations.csv) through a VoxelScene, with the demo scanner (720 x 301 beams,
+/// 0.5 degrees, 0.3-30 m: every beam ends on a voxel face; benchmark argument density 0) or the
+/// terrestrial one (3600 x 1800 beams, 0.1 degrees, 0.5-120 m, 2 mm range noise: 45.4 M beams;
+/// density 1). The same returns and scanner positions go to
+///  - voxnav::ThreeClassCarver (a dense grid, misses ignored) with the walk (method 0) and with the
+///    projection (method 1), on 1 and 2 threads, and
 ///  - octomap::OcTree(0.05)::insertPointCloud(cloud, origin) (OctoMap 1.9.7 from Debian's
 ///    liboctomap-dev, its defaults: no maximum range, no lazy evaluation, no discretization),
 ///    single-threaded as Debian builds it (no OpenMP).
@@ -54,32 +58,38 @@ struct Input {
   std::size_t beams = 0, returns = 0;
 };
 
-const Input& input() {
-  static const Input in = [] {
-    Input r;
-    const std::string dir = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/";
-    r.model = std::make_shared<const voxnav::VoxelModel>(
-        voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(dir + "apartment.boxes", voxnav::io::tryReadTextFile)));
-    voxnav::ScanSimulator sim;
-    sim.setScene(std::make_shared<voxnav::VoxelScene>(r.model, voxnav::ClassScheme::Model));
-    sim.setScanner(voxnav::ScannerModel::demo());
-    for (const voxnav::Station& st : voxnav::io::readStations(dir + "stations.csv")) {
-      voxnav::ScanResult res;
-      sim.simulate(st, res);
-      auto cloud = std::make_shared<ScanCloud>(voxnav::scanCloudFrom(res));
-      r.beams += cloud->beams();
-      r.returns += cloud->points.size();
-      r.scans.push_back(std::move(cloud));
-    }
-    return r;
-  }();
-  return in;
+Input makeInput(int density) {
+  Input r;
+  const std::string dir = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/";
+  r.model = std::make_shared<const voxnav::VoxelModel>(
+      voxnav::rasterizeBoxes(voxnav::evaluateBoxScriptFile(dir + "apartment.boxes", voxnav::io::tryReadTextFile)));
+  voxnav::ScanSimulator sim;
+  sim.setScene(std::make_shared<voxnav::VoxelScene>(r.model, voxnav::ClassScheme::Model));
+  sim.setScanner(density == 0 ? voxnav::ScannerModel::demo() : voxnav::ScannerModel::terrestrial());
+  for (const voxnav::Station& st : voxnav::io::readStations(dir + "stations.csv")) {
+    voxnav::ScanResult res;
+    sim.simulate(st, res);
+    auto cloud = std::make_shared<ScanCloud>(voxnav::scanCloudFrom(res));
+    r.beams += cloud->beams();
+    r.returns += cloud->points.size();
+    r.scans.push_back(std::move(cloud));
+  }
+  return r;
 }
 
-CarvedModel carveAll(const Input& in, int threads, std::size_t count) {
+/// The seven scans with the demo scanner (density 0) or the terrestrial one (density 1), made once.
+const Input& input(int density = 0) {
+  static std::unique_ptr<Input> made[2];
+  if (!made[density]) made[density] = std::make_unique<Input>(makeInput(density));
+  return *made[density];
+}
+
+CarvedModel carveAll(const Input& in, int threads, std::size_t count,
+                     voxnav::CarvingMethod method = voxnav::CarvingMethod::Walk) {
   voxnav::ThreeClassCarver carver;
   carver.setGeometry(in.model->geometry());
   carver.setThreads(threads);
+  carver.setMethod(method);
   carver.setInputScans(std::vector<ScanCloudConstPtr>(in.scans.begin(), in.scans.begin() + static_cast<long>(count)));
   CarvedModel out;
   carver.compute(out);
@@ -98,20 +108,34 @@ std::unique_ptr<octomap::OcTree> octomapAll(const Input& in, std::size_t count) 
   return tree;
 }
 
+/// Arguments: method (0 walk, 1 projection), threads, density (0 demo, 1 terrestrial).
 void BM_CarveSevenScans(benchmark::State& state) {
-  const Input& in = input();
-  const int threads = static_cast<int>(state.range(0));
+  const Input& in = input(static_cast<int>(state.range(2)));
+  const auto method = state.range(0) == 0 ? voxnav::CarvingMethod::Walk : voxnav::CarvingMethod::Projection;
+  const int threads = static_cast<int>(state.range(1));
   for (auto _ : state) {
-    CarvedModel c = carveAll(in, threads, in.scans.size());
+    CarvedModel c = carveAll(in, threads, in.scans.size(), method);
     benchmark::DoNotOptimize(c.model.data());
   }
   state.counters["beams/s"] =
       benchmark::Counter(static_cast<double>(in.returns) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_CarveSevenScans)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CarveSevenScans)
+    ->ArgNames({"method", "threads", "density"})
+    ->ArgsProduct({{0, 1}, {1, 2}, {0}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_CarveSevenScans)
+    ->ArgNames({"method", "threads", "density"})
+    ->ArgsProduct({{0, 1}, {2}, {1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
 
+/// Argument: density (0 demo, 1 terrestrial).
 void BM_OctoMapSevenScans(benchmark::State& state) {
-  const Input& in = input();
+  const Input& in = input(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     auto tree = octomapAll(in, in.scans.size());
     benchmark::DoNotOptimize(tree.get());
@@ -119,7 +143,7 @@ void BM_OctoMapSevenScans(benchmark::State& state) {
   state.counters["beams/s"] =
       benchmark::Counter(static_cast<double>(in.returns) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_OctoMapSevenScans)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_OctoMapSevenScans)->ArgName("density")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
 
 /// The agreement report of the file comment, on scan `index`.
 void agreementReport(const Input& in, std::size_t index) {
@@ -178,6 +202,28 @@ void agreementReport(const Input& in, std::size_t index) {
               bothHard, oursOnly, octoOnly, hardVsFree, freeVsHard, outsideGrid);
 }
 
+/// The walk against the projection on the same scans: the voxels in which they differ (docs/carving.md).
+void methodReport(int density) {
+  const Input& in = input(density);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CarvedModel walk = carveAll(in, 2, in.scans.size(), voxnav::CarvingMethod::Walk);
+  const auto t1 = std::chrono::steady_clock::now();
+  const CarvedModel projected = carveAll(in, 2, in.scans.size(), voxnav::CarvingMethod::Projection);
+  const auto t2 = std::chrono::steady_clock::now();
+  std::size_t differ = 0, walkOnly = 0;
+  for (std::size_t i = 0; i < walk.model.size(); ++i) {
+    if (walk.model[i] == projected.model[i]) continue;
+    ++differ;
+    walkOnly += walk.model[i] > projected.model[i] ? 1 : 0;
+  }
+  const voxnav::ClassCounts n = voxnav::countClasses(walk.model);
+  std::printf("%s scanner, %zu beams: walk %.3f s (%zu voxel visits), projection %.3f s (%zu voxels asked, %zu "
+              "tests); %zu of %zu transparent voxels differ (%zu transparent in the walk only)\n",
+              density == 0 ? "demo" : "terrestrial", in.beams, std::chrono::duration<double>(t1 - t0).count(),
+              walk.stats.voxelSteps, std::chrono::duration<double>(t2 - t1).count(), projected.stats.voxelsAsked,
+              projected.stats.voxelTests, differ, n.transparent, walkOnly);
+}
+
 void memoryReport(const Input& in) {
   std::printf("Peak memory, carving all %zu scans (%zu returns; each line a forked child):\n", in.scans.size(), in.returns);
   using voxnav::bench::inChild;
@@ -221,6 +267,8 @@ int main(int argc, char** argv) {
   if (report) {
     agreementReport(in, 1);
     memoryReport(in);
+    methodReport(0);
+    methodReport(1);
   }
   if (!benchmarks) return 0;
   int n = static_cast<int>(rest.size());

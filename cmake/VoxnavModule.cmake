@@ -38,6 +38,8 @@ function(voxnav_add_test NAME)
   add_executable(${NAME} ${ARG_SOURCES})
   if(VOXNAV_UNITY)
     set_target_properties(${NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${VOXNAV_UNITY_BATCH})
+    # A fixture in an anonymous namespace, included into a batch, is "not in the main file" to GCC.
+    target_compile_options(${NAME} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
   endif()
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} GTest::gtest_main voxnav_warnings voxnav_sanitize)
   target_compile_definitions(${NAME} PRIVATE

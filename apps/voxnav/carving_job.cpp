@@ -31,6 +31,8 @@ nlohmann::json carvingJson(const CarvedModel& c) {
           {"misses", s.misses},
           {"misses_carved", s.missesCarved},
           {"voxel_visits", s.voxelSteps},
+          {"voxels_asked", s.voxelsAsked},
+          {"voxel_tests", s.voxelTests},
           {"seconds", s.seconds},
           {"beams_per_second", s.seconds > 0.0 ? static_cast<double>(s.beams()) / s.seconds : 0.0}};
 }

@@ -34,6 +34,7 @@ struct CarveArgs {
   int padding = -1, threads = 0;
   double margin = 1.0;
   bool noPictures = false, noStationPrior = false, noFloorInference = false, noAirInference = false;
+  std::string method = "walk";
 };
 
 void runCarve(Context& ctx, const CarveArgs& a) {
@@ -48,73 +49,93 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   }
   Stopwatch total;
 
-  // The grid: --like, else the truth's, else the scans' bounds at --voxel-size.
-  ThreeClassCarver carver;
-  carver.setThreads(a.threads);
-  carver.setMissPolicy(a.misses == "carve" ? MissPolicy::CarveToMaxRange : MissPolicy::Ignore, a.maxRange);
-  std::optional<io::ModelFile> truth;
-  if (!a.truth.empty()) truth = io::readModel(a.truth);
-  if (!a.like.empty()) {
-    carver.setGeometry(io::readNrrdInfo(a.like).geometry);
-  } else if (std::isfinite(a.voxelSize)) {
-    // Room for the clearance disk of an actor in a doorway at the scans' edge.
-    const int padding = a.padding >= 0 ? a.padding : pipeline::doorwayPadding(Actor::pedestrian(), a.voxelSize);
-    carver.setVoxelSize(a.voxelSize, padding);
-  } else if (truth) {
-    carver.setGeometry(truth->grid.geometry());
-  } else {
-    throw std::invalid_argument("carve needs the grid: --like MODEL, --voxel-size M or --truth MODEL");
-  }
+  pipeline::CarveSettings settings;
+  settings.method = a.method == "projection" ? CarvingMethod::Projection : CarvingMethod::Walk;
+  settings.misses = a.misses == "carve" ? MissPolicy::CarveToMaxRange : MissPolicy::Ignore;
+  settings.maxRange = a.maxRange;
+  settings.stationPrior = !a.noStationPrior;
+  settings.floorInference = !a.noFloorInference;
+  settings.airInference = !a.noAirInference;
+  settings.margin = a.margin;
+  settings.threads = a.threads;
 
-  // Read every scan first (a bad file fails before any work), then carve them in one pass.
-  Stopwatch sw;
-  std::vector<ScanCloudConstPtr> scans;
-  nlohmann::json perScan = nlohmann::json::array();
   // --poses: each scan moved rigidly from the pose it came with to the one the file gives it
   // (e.g. `voxnav register`'s poses.csv), so that the original files, with their beams without a
   // return, are carved where registration put them.
   std::vector<Station> poses;
   if (!a.poses.empty()) poses = io::readStations(a.poses);
-  for (const std::string& path : a.scans) {
-    for (ScanCloud& s : io::readScans(path)) {
-      if (!a.poses.empty()) {
-        const auto it = std::find_if(poses.begin(), poses.end(), [&](const Station& st) { return st.name == s.name; });
-        if (it == poses.end()) throw InputError(a.poses, "no pose for scan '" + s.name + "' (from " + path + ")");
-        applyCorrection(s, toIsometry(it->pose) * toIsometry(s.pose).inverse());
+  Stopwatch readClock;
+  double readSeconds = 0.0;
+  // Scans stream: each file is read, its scans carved and dropped (one file's scans in memory).
+  auto forEachScan = [&](auto&& fn) {
+    for (const std::string& path : a.scans) {
+      readClock = Stopwatch();
+      std::vector<ScanCloud> scans = io::readScans(path);
+      for (ScanCloud& s : scans) {
+        if (!a.poses.empty()) {
+          const auto it = std::find_if(poses.begin(), poses.end(), [&](const Station& st) { return st.name == s.name; });
+          if (it == poses.end()) throw InputError(a.poses, "no pose for scan '" + s.name + "' (from " + path + ")");
+          applyCorrection(s, toIsometry(it->pose) * toIsometry(s.pose).inverse());
+        }
       }
-      perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
-                         {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}}});
-      scans.push_back(std::make_shared<const ScanCloud>(std::move(s)));
+      readSeconds += readClock.seconds();
+      for (ScanCloud& s : scans) {
+        fn(path, s);
+        s = ScanCloud{};  // its memory goes before the next file's
+      }
     }
+  };
+
+  // The grid: --like, else the truth's, else the scans' bounds at --voxel-size (a first pass over
+  // the files, so that no two scans are in memory at once).
+  std::optional<io::ModelFile> truth;
+  if (!a.truth.empty()) truth = io::readModel(a.truth);
+  GridGeometry geometry;
+  if (!a.like.empty()) {
+    geometry = io::readNrrdInfo(a.like).geometry;
+  } else if (std::isfinite(a.voxelSize)) {
+    if (!(a.voxelSize > 0.0)) throw std::invalid_argument("--voxel-size must be > 0 m, got " + formatted("%g", a.voxelSize));
+    // Room for the clearance disk of an actor in a doorway at the scans' edge.
+    const int padding = a.padding >= 0 ? a.padding : pipeline::doorwayPadding(Actor::pedestrian(), a.voxelSize);
+    PointSet corners;
+    forEachScan([&](const std::string&, const ScanCloud& s) {
+      PointSet b = s.points;
+      b.push_back(s.origin());
+      Eigen::Vector3f lo = b[0], hi = b[0];
+      for (const Eigen::Vector3f& p : b) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      corners.push_back(lo);
+      corners.push_back(hi);
+    });
+    if (corners.empty()) throw std::invalid_argument("the scan files hold no scans");
+    geometry = boundingGeometry(corners, a.voxelSize, padding);
+  } else if (truth) {
+    geometry = truth->grid.geometry();
+  } else {
+    throw std::invalid_argument("carve needs the grid: --like MODEL, --voxel-size M or --truth MODEL");
   }
-  if (scans.empty()) throw std::invalid_argument("the scan files hold no scans");
-  const double readSeconds = sw.seconds();
-  carver.setInputScans(scans);
-  CarvedModel carved;
-  carver.compute(carved);
-  if (truth && !(carved.model.geometry() == truth->grid.geometry())) {
+  if (truth && !(geometry == truth->grid.geometry())) {
     throw std::invalid_argument("--truth " + a.truth + " has the grid " + truth->grid.geometry().describe() +
-                                ", the carved model " + carved.model.geometry().describe() +
+                                ", the carved model " + geometry.describe() +
                                 ": carve --like the truth (or leave --like and --voxel-size out)");
   }
-  // The evidence the scanners leave (unless both steps are off: the paper's strict rule).
-  CompletedModel completed;
-  const bool complete = !a.noStationPrior || !a.noFloorInference || !a.noAirInference;
-  if (complete) {
-    EvidenceCompletion completion;
-    completion.setInputGrid(carved.model, ClassScheme::Carved);
-    std::vector<EvidenceStation> stations;
-    for (const auto& sc : scans) stations.push_back(evidenceStation(*sc));
-    completion.setStations(stations);
-    completion.setStationPrior(!a.noStationPrior);
-    completion.setFloorInference(!a.noFloorInference);
-    completion.setAirInference(!a.noAirInference);
-    completion.setMargin(a.margin);
-    completion.setThreads(a.threads);
-    completion.compute(completed);
-  }
-  const VoxelModel& model = complete ? completed.model : carved.model;
-  sw = Stopwatch();
+
+  pipeline::ScanCarving carving(geometry, settings);
+  nlohmann::json perScan = nlohmann::json::array();
+  forEachScan([&](const std::string& path, ScanCloud& s) {
+    perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
+                       {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}}});
+    carving.add(s);
+  });
+  if (carving.scans() == 0) throw std::invalid_argument("the scan files hold no scans");
+  const pipeline::CarvedScans result = std::move(carving).finish();
+  const CarvedModel& carved = result.carved;
+  const CompletedModel& completed = result.completed;
+  const bool complete = settings.completes();
+  const VoxelModel& model = result.model();
+  Stopwatch sw;
   io::writeModel(a.output, model, ClassScheme::Carved,
                  {{"voxnav_source", std::to_string(carved.stats.scans) + " scans carved" +
                                         (complete ? std::string(", with the evidence of the stations") : std::string())}});
@@ -135,7 +156,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   if (complete) {
     std::size_t applied = 0;
     for (const StationPrior& p : completed.stats.stations) applied += p.applied ? 1 : 0;
-    ctx.say("evidence: the station prior at " + std::to_string(applied) + " of " + std::to_string(scans.size()) +
+    ctx.say("evidence: the station prior at " + std::to_string(applied) + " of " + std::to_string(carved.stats.scans) +
             " stations, " + std::to_string(n.inferredHard) + " voxels inferred floor and " + std::to_string(n.inferredTransparent) +
             " inferred air (" + formatted("%.2f", completed.stats.seconds) + " s)");
     for (const StationPrior& p : completed.stats.stations) {
@@ -216,6 +237,13 @@ Command addCarveCommand(CLI::App& app) {
       ->check(CLI::IsMember({"ignore", "carve"}))
       ->capture_default_str();
   c->add_option("--max-range", a->maxRange, "With --misses carve: range (m) of a beam without a return (0: the scan's own)")
+      ->capture_default_str();
+  c->add_option("--carving", a->method,
+                "How beams become voxels: walk (every beam through the voxels it crosses, the paper's method) or "
+                "projection (every unknown voxel asked whether a beam meets it: faster than the walk at a terrestrial "
+                "scanner's 0.1 degrees, slower at coarse steps; differs from the walk only beside voxel edges a beam "
+                "passes exactly; docs/carving.md)")
+      ->check(CLI::IsMember({"walk", "projection"}))
       ->capture_default_str();
   c->add_option("--threads", a->threads, "Threads (0: all cores); the result does not depend on it")->capture_default_str();
   c->add_option("--cut-z", a->cutZ, "Pictures: cut the oblique views at this height (m)");

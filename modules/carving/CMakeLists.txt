@@ -3,6 +3,7 @@
 voxnav_add_module(carving
   SOURCES
     src/three_class_carver.cpp
+    src/projection_carving.cpp
     src/carving_evaluation.cpp
     src/evidence_completion.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor

@@ -41,6 +41,27 @@ void simulate(TempDir& dir) {
 
 }  // namespace
 
+TEST(CliCarve, TheProjectionCarvesTheWalksModelAndBadMethodsAreRefused) {
+  TempDir dir;
+  simulate(dir);
+  const std::string scans = dir.file("scans/a.pcd") + " " + dir.file("scans/b.pcd");
+  for (const char* method : {"walk", "projection"}) {
+    const auto r = runCli("--json carve " + scans + " --voxel-size 0.1 --no-pictures --carving " + method + " -o " +
+                              dir.file(std::string(method) + ".nrrd"),
+                          true);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_EQ(nlohmann::json::parse(r.output)["scans"], 2);
+  }
+  const auto walk = voxnav::io::readModel(dir.file("walk.nrrd")), projected = voxnav::io::readModel(dir.file("projection.nrrd"));
+  ASSERT_TRUE(walk.grid.geometry() == projected.grid.geometry());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < walk.grid.size(); ++i) differ += walk.grid[i] != projected.grid[i] ? 1 : 0;
+  EXPECT_EQ(differ, 0u) << "stations off the voxel lattice: no beam passes a voxel edge exactly";
+  const auto bad = runCli("carve " + scans + " --voxel-size 0.1 --carving octree -o " + dir.file("x.nrrd"));
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.nrrd")));
+}
+
 TEST(CliCarve, TwoScansOfAClosedRoomRecoverItsAirAndWalls) {
   TempDir dir;
   simulate(dir);

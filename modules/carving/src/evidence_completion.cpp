@@ -49,12 +49,12 @@
 #include <map>
 
 #include <voxnav/carving/three_class_carver.h>
+#include <voxnav/core/fast_math.h>
 #include <voxnav/core/parallel.h>
 
 namespace voxnav {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool isAir(std::uint8_t v) { return v == kTransparent || v == kInferredTransparent; }
 bool isSolid(std::uint8_t v) { return v == kCarvedHard || v == kInferredHard; }

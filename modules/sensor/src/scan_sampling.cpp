@@ -1,7 +1,8 @@
 // ScanSampling: a scanner model's angular sampling, or the one measured from a scan's returns.
 //
 // The measurement (estimateSampling): every return becomes a unit direction in the scanner frame,
-// put in a hash of cubic cells on the unit sphere. For up to 4,000 returns spread evenly through
+// put in a hash of cubic cells on the unit sphere (only the cells around the sampled returns are
+// kept, found with a bit mask). For up to 4,000 returns spread evenly through
 // the scan, the nearest other direction is searched in the 27 cells around it, twice: among the
 // neighbours whose offset is mostly in elevation (|d elevation| >= |d azimuth| * cos(elevation))
 // and among those mostly in azimuth. The medians of the two nearest angles are the steps. On a
@@ -42,22 +43,56 @@ struct CellKey {
   }
 };
 
+/// The cells of size `cell` on [-1, 1]^3 as bits: which cells hold a sampled direction or touch one.
+class CellMask {
+ public:
+  explicit CellMask(double cell) : cell_(cell), n_(static_cast<int>(std::ceil(2.0 / cell)) + 2) {
+    bits_.assign((static_cast<std::size_t>(n_) * n_ * n_ + 63) / 64, 0);
+  }
+  void cellOf(const Eigen::Vector3d& d, int& x, int& y, int& z) const {
+    x = static_cast<int>(std::floor(d.x() / cell_));
+    y = static_cast<int>(std::floor(d.y() / cell_));
+    z = static_cast<int>(std::floor(d.z() / cell_));
+  }
+  void set(int x, int y, int z) {
+    const std::size_t i = index(x, y, z);
+    bits_[i / 64] |= std::uint64_t{1} << (i % 64);
+  }
+  [[nodiscard]] bool test(int x, int y, int z) const {
+    const std::size_t i = index(x, y, z);
+    return (bits_[i / 64] >> (i % 64)) & 1u;
+  }
+
+ private:
+  double cell_;
+  int n_;
+  std::vector<std::uint64_t> bits_;
+  [[nodiscard]] std::size_t index(int x, int y, int z) const {
+    const int h = n_ / 2;
+    auto c = [&](int v) { return static_cast<std::size_t>(std::clamp(v + h, 0, n_ - 1)); };
+    return (c(z) * static_cast<std::size_t>(n_) + c(y)) * static_cast<std::size_t>(n_) + c(x);
+  }
+};
+
 /// The median nearest-neighbour angles (elevation-wise, azimuth-wise; radians) of `sample` among
 /// `dirs`, with cells of size `cell`; NaN where fewer than a quarter of the samples found one.
+/// Only the directions in the 27 cells around a sampled one are hashed (a bit mask finds them).
 std::pair<double, double> nearestSteps(const std::vector<Eigen::Vector3d>& dirs, const std::vector<std::size_t>& sample,
                                        double cell) {
+  CellMask mask(cell);
+  int x, y, z;
+  for (const std::size_t i : sample) {
+    mask.cellOf(dirs[i], x, y, z);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) mask.set(x + dx, y + dy, z + dz);
+  }
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
-  cells.reserve(dirs.size());
+  cells.reserve(sample.size() * 27);
   const CellKey key;
-  auto cellOf = [&](const Eigen::Vector3d& d, int& x, int& y, int& z) {
-    x = static_cast<int>(std::floor(d.x() / cell));
-    y = static_cast<int>(std::floor(d.y() / cell));
-    z = static_cast<int>(std::floor(d.z() / cell));
-  };
   for (std::size_t i = 0; i < dirs.size(); ++i) {
-    int x, y, z;
-    cellOf(dirs[i], x, y, z);
-    cells[key(x, y, z)].push_back(static_cast<std::uint32_t>(i));
+    mask.cellOf(dirs[i], x, y, z);
+    if (mask.test(x, y, z)) cells[key(x, y, z)].push_back(static_cast<std::uint32_t>(i));
   }
   std::vector<double> el, az;
   for (const std::size_t i : sample) {
@@ -66,7 +101,7 @@ std::pair<double, double> nearestSteps(const std::vector<Eigen::Vector3d>& dirs,
     const double cphi = std::cos(phi);
     double bestEl = std::numeric_limits<double>::infinity(), bestAz = bestEl;
     int cx, cy, cz;
-    cellOf(d, cx, cy, cz);
+    mask.cellOf(d, cx, cy, cz);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -117,17 +152,19 @@ ScanSampling estimateSampling(const ScanCloud& scan) {
     if (n > 0.0 && std::isfinite(n)) dirs.push_back(d / n);
   }
   if (dirs.size() < 16) return s;
-  std::vector<double> elevations(dirs.size());
-  for (std::size_t i = 0; i < dirs.size(); ++i) elevations[i] = std::asin(std::clamp(dirs[i].z(), -1.0, 1.0)) * kDeg;
-  s.lowestElevationDeg = quantile(elevations, 0.001);
-  s.highestElevationDeg = quantile(elevations, 0.999);
+  // Quantiles of the elevations as quantiles of z (asin is increasing).
+  std::vector<double> heights(dirs.size());
+  for (std::size_t i = 0; i < dirs.size(); ++i) heights[i] = dirs[i].z();
+  s.lowestElevationDeg = std::asin(std::clamp(quantile(heights, 0.001), -1.0, 1.0)) * kDeg;
+  s.highestElevationDeg = std::asin(std::clamp(quantile(heights, 0.999), -1.0, 1.0)) * kDeg;
 
   const std::size_t want = std::min<std::size_t>(4000, dirs.size());
   std::vector<std::size_t> sample(want);
   for (std::size_t k = 0; k < want; ++k) sample[k] = k * dirs.size() / want;
   // Solid angle of the elevation band the returns cover, and the mean spacing over it.
   const double band = 2.0 * detail::kPi * (std::sin(s.highestElevationDeg / kDeg) - std::sin(s.lowestElevationDeg / kDeg));
-  double cell = 3.0 * std::sqrt(std::max(band, 1e-6) / static_cast<double>(dirs.size()));
+  // (At least 1/320 of the sphere's diameter, so that the cell mask stays within 33 MB.)
+  double cell = std::max(3.0 * std::sqrt(std::max(band, 1e-6) / static_cast<double>(dirs.size())), 2.0 / 638.0);
   std::pair<double, double> steps = nearestSteps(dirs, sample, cell);
   // A lattice much coarser along one axis: grow the cells until both steps are found and stable.
   for (int round = 0; round < 6; ++round) {

@@ -52,6 +52,14 @@ enum class MissPolicy {
   CarveToMaxRange,  ///< beams without a return carve transparent up to the maximum range
 };
 
+/// How a scan's beams become voxels. Both give the paper's classes; they differ only where a beam
+/// passes exactly through a voxel edge or corner (docs/carving.md counts the voxels).
+enum class CarvingMethod {
+  Walk,        ///< every beam walked through the voxels it crosses (Amanatides and Woo): the default
+  Projection,  ///< every unknown voxel within reach tested against the beams of its directions
+               ///< (carveScanByProjection): cost grows with the voxels a station sees, not with beams
+};
+
 /// What carving did, summed over the scans carved so far.
 struct CarvingStats {
   std::size_t scans = 0;
@@ -59,7 +67,9 @@ struct CarvingStats {
   std::size_t returnsOutside = 0;   ///< returns whose end point lies outside the grid (carve, no hard)
   std::size_t misses = 0;           ///< beams without a return (in the scans)
   std::size_t missesCarved = 0;     ///< of them carved to the maximum range
-  std::size_t voxelSteps = 0;       ///< voxels visited by all walks (a voxel counts once per beam)
+  std::size_t voxelSteps = 0;       ///< Walk: voxels visited by all walks (a voxel counts once per beam)
+  std::size_t voxelsAsked = 0;      ///< Projection: unknown voxels within reach asked whether a beam meets them
+  std::size_t voxelTests = 0;       ///< Projection: beam-voxel intersection tests
   double seconds = 0.0;             ///< time spent walking beams
   [[nodiscard]] std::size_t beams() const { return returns + misses; }
 };
@@ -113,6 +123,9 @@ class ThreeClassCarver : public Operator {
   }
   /// 0 (default): all cores; >= 0. The result does not depend on it.
   void setThreads(int threads) { threads_ = threads; }
+  /// CarvingMethod::Walk (default) or Projection.
+  void setMethod(CarvingMethod method) { method_ = method; }
+  [[nodiscard]] CarvingMethod method() const { return method_; }
 
   /// Checks the inputs and the parameters: std::logic_error naming the class without inputs or
   /// without geometry and voxel size; std::invalid_argument naming the class and the parameter
@@ -142,6 +155,7 @@ class ThreeClassCarver : public Operator {
   MissPolicy missPolicy_ = MissPolicy::Ignore;
   double maxRange_ = 0.0;
   int threads_ = 0;
+  CarvingMethod method_ = CarvingMethod::Walk;
 
   void carveInputs(CarvedModel& out) const;
 };
@@ -155,6 +169,15 @@ class ThreeClassCarver : public Operator {
 /// \param[in,out] stats    counts are added to it.
 void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
                CarvingStats& stats);
+
+/// carveScan's classes found voxel by voxel (CarvingMethod::Projection; projection_carving.cpp):
+/// the returns' end voxels hard, then every unknown voxel within reach of the scanner tested
+/// against the beams whose directions can meet it (the scan's beams binned by direction in the
+/// scanner frame, at the scan's own angular steps). Same parameters and stats as carveScan (the
+/// stats count voxelsAsked and voxelTests instead of voxelSteps); the grid is written by one
+/// thread per voxel row, so `carved` must not be carved by another call at the same time.
+void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
+                           CarvingStats& stats);
 
 /// The voxels a segment from `from` to `to` (m) crosses, in walk order, the voxel holding `to` last
 /// when it lies in the grid (the traversal carveScan uses; for tests and pictures).

@@ -16,6 +16,7 @@
 namespace voxnav::pipeline {
 
 struct CarveSettings {
+  CarvingMethod method = CarvingMethod::Walk;  ///< ThreeClassCarver::setMethod
   MissPolicy misses = MissPolicy::Ignore;
   double maxRange = 0.0;        ///< m; 0: each scan's own (CarveToMaxRange)
   bool stationPrior = true;     ///< EvidenceCompletion::setStationPrior
@@ -39,7 +40,36 @@ struct CarvedScans {
 /// grid's edge has its clearance disk inside the grid: the kernel's reach plus one.
 [[nodiscard]] int doorwayPadding(const Actor& actor, double voxelSize);
 
-/// Carves `scans` into `geometry` and completes the evidence (settings).
+/// Scans carved one at a time, then completed: in memory are the grid, the scan being added and,
+/// for evidence completion, each station's pose, sampling and beam map (a fraction of its scan).
+/// \code
+///   pipeline::ScanCarving carving(geometry, settings);
+///   for (const std::string& file : files)
+///     for (const ScanCloud& scan : io::readScans(file)) carving.add(scan);  // each scan dropped after
+///   const pipeline::CarvedScans result = std::move(carving).finish();
+/// \endcode
+class ScanCarving {
+ public:
+  /// Throws MemoryLimitError when the grid would exceed the memory budget.
+  ScanCarving(const GridGeometry& geometry, const CarveSettings& settings);
+  /// Carves `scan` (throws what ThreeClassCarver throws) and keeps its station for the evidence.
+  void add(const ScanCloud& scan);
+  /// The same; a scan whose file states no sampling gets the measured one (estimateSampling), so
+  /// that carving and the evidence measure it once.
+  void add(ScanCloud& scan);
+  /// The scans added so far.
+  [[nodiscard]] std::size_t scans() const { return out_.carved.stats.scans; }
+  /// The carved model, completed with the evidence of every station added (settings).
+  [[nodiscard]] CarvedScans finish() &&;
+
+ private:
+  CarveSettings settings_;
+  ThreeClassCarver carver_;
+  CarvedScans out_;
+  std::vector<EvidenceStation> stations_;
+};
+
+/// Carves `scans` into `geometry` and completes the evidence (settings): ScanCarving over them.
 /// Throws what ThreeClassCarver and EvidenceCompletion throw.
 [[nodiscard]] CarvedScans carveScans(const std::vector<ScanCloud>& scans, const GridGeometry& geometry,
                                      const CarveSettings& settings);

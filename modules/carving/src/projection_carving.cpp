@@ -1,0 +1,549 @@
+// carveScanByProjection (three_class_carver.h): carving voxel by voxel instead of beam by beam.
+//
+// What: the same three classes as the walk. A voxel is hard when a return ends in it, transparent
+// when a beam's segment (scanner to nudged end point, or to the maximum range for a carved miss)
+// meets it, unknown otherwise; hard wins. Only the way of finding the transparent voxels differs.
+//
+// Why: the walk costs one step per voxel per beam. Near the scanner every voxel is crossed by
+// thousands of beams (at 0.1 degrees, a voxel 1 m away by about 800), so at terrestrial density
+// most of a walk's steps change nothing: 49 visits per beam on the apartment, 2.2 G in all. Asking
+// once per voxel "does some beam meet you?" costs in proportion to the voxels a station sees (a few
+// million), and the answer is found with the first beam tested for almost every transparent voxel.
+// This is the voxel-centric pass of volumetric integration (KinectFusion's TSDF update projects
+// each voxel into the depth image), made exact for the paper's rule by a conservative footprint.
+//
+// How, per scan:
+//  1. Hard: every return's end voxel, computed exactly as the walk computes it (beam_walk.h:
+//     the same voxel units, nudge and clipping).
+//  2. The beam index: every beam binned by its direction in the scanner frame (elevation rows and
+//     azimuth columns of the scan's own angular steps, ScanSampling), as a compressed list per bin,
+//     with a pyramid of the longest beam per bin and per 2^k x 2^k bins.
+//  3. The voxel holding the scanner: transparent (every segment starts there).
+//  4. Blocks of 4 x 4 x 4 voxels within reach of the scanner: a block without an unknown voxel,
+//     or whose footprint (below) holds no beam long enough to reach its nearest point, is passed
+//     over whole (behind walls, under floors, outside the building: most of a grid).
+//  5. Every unknown voxel of the other blocks: its footprint, the bins of every direction from the
+//     scanner that meets the voxel, from the sphere around it (a cap of directions around the
+//     centre's, footprintOf). Directions are binned with an arctangent whose error
+//     is below kAngleError, and the footprint is widened by that error and one bin, so no beam that
+//     meets the voxel can lie outside it. Bins and pyramid cells whose longest beam ends before the
+//     voxel's nearest point are skipped. The beams of the remaining bins, the ones towards the
+//     voxel's centre first, are tested with the exact predicate: does the segment meet the
+//     half-open cell [c, c + 1)^3 (slab intersection with open and closed ends kept apart)? The
+//     first that does makes the voxel transparent.
+//
+// Exactness: the predicate is the geometric meaning of "the beam crosses the voxel", with the
+// walk's convention that a point on a face belongs to the cell above it. The walk agrees with it
+// except where a segment passes exactly through a voxel edge or corner: there the walk, stepping one
+// axis at a time, also visits one of the cells beside the edge, which the segment only touches, and
+// floating-point rounding of either may decide a near-tie the other way. Both are measure-zero
+// events for real scans; the tests count the voxels in which the two methods differ on random
+// worlds and on the apartment's simulated scans (docs/carving.md gives the figures), which is why
+// this is an option (CarvingMethod::Projection) and not a silent replacement of the walk.
+//
+// Cost: O(beams) for binning and hard voxels, plus O(blocks within reach) and O(voxels of the blocks
+// a beam reaches x beams tested each). Measured on the apartment's seven stations (docs/carving.md):
+// at a terrestrial scanner's 0.1 degrees (45 M beams) 1.8 times faster than the walk, with the
+// binning and the hard voxels, O(beams), now half of the time; at the demo's 0.5 degrees (1.5 M
+// beams for 4.9 M voxels) 3.5 times slower. Memory: 24 bytes per beam and about 5 per bin.
+
+#include <voxnav/carving/three_class_carver.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include <voxnav/core/fast_math.h>
+#include <voxnav/core/parallel.h>
+#include <voxnav/sensor/scan_sampling.h>
+
+#include "beam_walk.h"
+
+namespace voxnav {
+
+namespace {
+
+using namespace detail;
+
+constexpr double kAngleError = kFastAtan2Error;
+
+/// Whether the segment a -> a + d (t in [0, 1], voxel units) meets the half-open cell
+/// [c, c + 1)^3: per axis the t interval inside the slab, closed at the slab's lower face and open
+/// at its upper one (a point on a face belongs to the cell above it, as floor() says), intersected.
+inline bool segmentMeetsCell(const double a[3], const double d[3], const int c[3]) {
+  double lo = 0.0, hi = 1.0;
+  bool loOpen = false, hiOpen = false;
+  for (int k = 0; k < 3; ++k) {
+    const double c0 = static_cast<double>(c[k]), c1 = c0 + 1.0;
+    if (d[k] == 0.0) {
+      if (!(a[k] >= c0 && a[k] < c1)) return false;
+      continue;
+    }
+    // Entering at the face the segment reaches first, leaving at the other.
+    double tIn, tOut;
+    bool inOpen, outOpen;
+    if (d[k] > 0.0) {
+      tIn = (c0 - a[k]) / d[k];  // closed: the lower face belongs to the cell
+      tOut = (c1 - a[k]) / d[k];  // open
+      inOpen = false;
+      outOpen = true;
+    } else {
+      tIn = (c1 - a[k]) / d[k];  // open: coming down, the upper face is not in the cell
+      tOut = (c0 - a[k]) / d[k];  // closed
+      inOpen = true;
+      outOpen = false;
+    }
+    if (tIn > lo) {
+      lo = tIn;
+      loOpen = inOpen;
+    } else if (tIn == lo) {
+      loOpen = loOpen || inOpen;
+    }
+    if (tOut < hi) {
+      hi = tOut;
+      hiOpen = outOpen;
+    } else if (tOut == hi) {
+      hiOpen = hiOpen || outOpen;
+    }
+  }
+  return lo < hi || (lo == hi && !loOpen && !hiOpen);
+}
+
+/// The beams of one scan binned by direction in the scanner frame, with a pyramid of the longest
+/// segment per bin (level 0) and per 2^k x 2^k bins (level k), so that a footprint whose beams all
+/// end before a voxel is dismissed with a few look-ups.
+class BeamIndex {
+ public:
+  BeamIndex(const ScanCloud& scan, const GridGeometry& geom, bool carveMisses, double reach, int threads)
+      : scan_(scan), geom_(geom), carveMisses_(carveMisses), reach_(reach) {
+    toVoxelUnits(geom, scan.pose.position, a_);
+    rot_ = scan.pose.orientation.normalized().toRotationMatrix();
+    // Bins of the scan's own angular steps (or 0.5 degrees when they cannot be told), at most
+    // 2^24 of them.
+    const ScanSampling s = samplingOrEstimate(scan);
+    double el = s.known() ? s.elevationStepDeg : 0.5, az = s.known() ? s.azimuthStepDeg : 0.5;
+    el = std::clamp(el, 0.01, 10.0) * kPi / 180.0;
+    az = std::clamp(az, 0.01, 10.0) * kPi / 180.0;
+    while ((kPi / el + 1.0) * (2.0 * kPi / az) > 16.0 * 1024 * 1024) {
+      el *= 1.5;
+      az *= 1.5;
+    }
+    elStep_ = el;
+    azStep_ = az;
+    nEl_ = static_cast<int>(std::floor(kPi / el)) + 1;
+    nAz_ = static_cast<int>(std::ceil(2.0 * kPi / az));
+    build(threads);
+  }
+
+  [[nodiscard]] const double* origin() const { return a_; }
+  [[nodiscard]] const Eigen::Matrix3d& rotation() const { return rot_; }
+  [[nodiscard]] double longest() const { return longest_; }
+  [[nodiscard]] std::size_t beams() const { return beams_.size(); }
+  [[nodiscard]] int rows() const { return nEl_; }
+  [[nodiscard]] int columns() const { return nAz_; }
+  [[nodiscard]] double azStep() const { return azStep_; }
+
+  [[nodiscard]] int elBin(double el) const {
+    return std::clamp(static_cast<int>(std::floor((el + kPi / 2) / elStep_)), 0, nEl_ - 1);
+  }
+  [[nodiscard]] int azBin(double az) const {
+    int b = static_cast<int>(std::floor((az + kPi) / azStep_));
+    b %= nAz_;
+    return b < 0 ? b + nAz_ : b;
+  }
+
+  /// Whether some bin of rows [r0, r1] x columns [c0, c1] (wrapping as in anyMeets) holds a segment
+  /// at least `nearest` voxels long: false means no beam of the window reaches that far.
+  [[nodiscard]] bool reaches(int r0, int r1, int c0, int c1, double nearest) const {
+    if (c1 >= nAz_) return reachesIn(r0, r1, c0, nAz_ - 1, nearest) || reachesIn(r0, r1, 0, c1 - nAz_, nearest);
+    return reachesIn(r0, r1, c0, c1, nearest);
+  }
+
+  /// Whether some beam of the bins rows [r0, r1] x columns [c0, c1] meets cell `c`, its segment
+  /// reaching at least `nearest` voxels; the columns may run past the last one (c1 < c0 + nAz) and
+  /// wrap. The pyramid is descended towards the bin (rc, cc) first (the beam through the voxel's
+  /// centre); `tests` counts predicate evaluations.
+  bool anyMeets(int r0, int r1, int c0, int c1, int rc, int cc, const int c[3], double nearest, std::size_t& tests) const {
+    const Query q{r0, r1, c0, c1, rc, cc, c, nearest};
+    if (c1 >= nAz_) {
+      Query left = q, right = q;
+      left.c1 = nAz_ - 1;
+      right.c0 = 0;
+      right.c1 = c1 - nAz_;
+      return anyMeetsIn(left, tests) || anyMeetsIn(right, tests);
+    }
+    return anyMeetsIn(q, tests);
+  }
+
+ private:
+  struct Level {
+    int rows, cols;
+    std::vector<float> longest;  ///< voxels, rounded up
+  };
+  struct Query {
+    int r0, r1, c0, c1, rc, cc;
+    const int* cell;
+    double nearest;
+  };
+
+  const ScanCloud& scan_;
+  const GridGeometry& geom_;
+  bool carveMisses_;
+  double reach_;
+  double a_[3];
+  Eigen::Matrix3d rot_;
+  double elStep_ = 0, azStep_ = 0;
+  int nEl_ = 0, nAz_ = 0;
+  /// A beam as the walk sees it: a return's end point, or a miss's direction (world frame).
+  struct Beam {
+    Eigen::Vector3f v;
+    std::uint32_t miss;
+  };
+  std::vector<std::uint32_t> start_;  ///< CSR: bin b holds beams_[start_[b] .. start_[b + 1])
+  std::vector<Beam> beams_;           ///< bin by bin
+  std::vector<Level> levels_;         ///< the longest-segment pyramid, level 0 the bins
+  double longest_ = 0.0;
+
+  /// The segment of `beam` in voxel units, a + d, as the walk computes it.
+  void segment(const Beam& beam, double d[3]) const {
+    if (!beam.miss) {
+      double b[3];
+      toVoxelUnits(geom_, beam.v.cast<double>(), b);
+      nudgeIntoSurface(a_, b);
+      for (int k = 0; k < 3; ++k) d[k] = b[k] - a_[k];
+    } else {
+      const Eigen::Vector3f& dir = beam.v;
+      const double b[3] = {a_[0] + reach_ * dir.x(), a_[1] + reach_ * dir.y(), a_[2] + reach_ * dir.z()};
+      for (int k = 0; k < 3; ++k) d[k] = b[k] - a_[k];
+    }
+  }
+
+  /// anyMeets over a window without wrapping: from the pyramid level at which it spans at most two
+  /// cells each way down to the bins, where the longest segment reaches the voxel.
+  bool anyMeetsIn(const Query& q, std::size_t& tests) const {
+    int level = 0;
+    while (level + 1 < static_cast<int>(levels_.size()) &&
+           std::max(q.r1 - q.r0, q.c1 - q.c0) >= (2 << level)) {
+      ++level;
+    }
+    const int rc = q.rc >> level, cc = q.cc >> level;
+    const bool centreInside = rc >= (q.r0 >> level) && rc <= (q.r1 >> level) && cc >= (q.c0 >> level) && cc <= (q.c1 >> level);
+    if (centreInside && visit(q, level, rc, cc, tests)) return true;
+    for (int r = q.r0 >> level; r <= q.r1 >> level; ++r) {
+      for (int col = q.c0 >> level; col <= q.c1 >> level; ++col) {
+        if (centreInside && r == rc && col == cc) continue;
+        if (visit(q, level, r, col, tests)) return true;
+      }
+    }
+    return false;
+  }
+
+  bool reachesIn(int r0, int r1, int c0, int c1, double nearest) const {
+    int level = 0;
+    while (level + 1 < static_cast<int>(levels_.size()) && std::max(r1 - r0, c1 - c0) >= (2 << level)) ++level;
+    for (int r = r0 >> level; r <= r1 >> level; ++r) {
+      for (int col = c0 >> level; col <= c1 >> level; ++col) {
+        if (reachesFrom(level, r, col, r0, r1, c0, c1, nearest)) return true;
+      }
+    }
+    return false;
+  }
+
+  bool reachesFrom(int level, int r, int col, int r0, int r1, int c0, int c1, double nearest) const {
+    const Level& l = levels_[static_cast<std::size_t>(level)];
+    if (l.longest[static_cast<std::size_t>(r) * l.cols + col] < nearest) return false;
+    if (level == 0) return true;
+    const int down = level - 1;
+    const Level& d = levels_[static_cast<std::size_t>(down)];
+    for (int cr = std::max(2 * r, r0 >> down); cr <= std::min({2 * r + 1, r1 >> down, d.rows - 1}); ++cr) {
+      for (int cc = std::max(2 * col, c0 >> down); cc <= std::min({2 * col + 1, c1 >> down, d.cols - 1}); ++cc) {
+        if (reachesFrom(down, cr, cc, r0, r1, c0, c1, nearest)) return true;
+      }
+    }
+    return false;
+  }
+
+  bool visit(const Query& q, int level, int r, int col, std::size_t& tests) const {
+    const Level& l = levels_[static_cast<std::size_t>(level)];
+    if (l.longest[static_cast<std::size_t>(r) * l.cols + col] < q.nearest) return false;
+    if (level == 0) return binMeets(r, col, q.cell, q.nearest, tests);
+    const int down = level - 1;
+    // The child towards the centre's bin first, then the others inside the window.
+    const int pr = (q.rc >> down) - 2 * r, pc = (q.cc >> down) - 2 * col;
+    const int firstR = pr == 1 ? 1 : 0, firstC = pc == 1 ? 1 : 0;
+    for (int i = 0; i < 4; ++i) {
+      const int cr = 2 * r + (firstR ^ (i >> 1)), cc = 2 * col + (firstC ^ (i & 1));
+      if (cr < (q.r0 >> down) || cr > (q.r1 >> down) || cc < (q.c0 >> down) || cc > (q.c1 >> down)) continue;
+      if (cr >= levels_[static_cast<std::size_t>(down)].rows || cc >= levels_[static_cast<std::size_t>(down)].cols) continue;
+      if (visit(q, down, cr, cc, tests)) return true;
+    }
+    return false;
+  }
+
+  bool binMeets(int r, int col, const int c[3], double nearest, std::size_t& tests) const {
+    const std::size_t b = static_cast<std::size_t>(r) * nAz_ + col;
+    if (levels_[0].longest[b] < nearest) return false;
+    for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
+      double d[3];
+      segment(beams_[k], d);
+      ++tests;
+      if (segmentMeetsCell(a_, d, c)) return true;
+    }
+    return false;
+  }
+
+  void build(int threads) {
+    const std::size_t np = scan_.points.size();
+    const std::size_t n = np + (carveMisses_ ? scan_.misses.size() : 0);
+    if (n > 0xFFFFFFF0u) throw std::invalid_argument("carveScanByProjection: more than 4 G beams in one scan");
+    const std::size_t bins = static_cast<std::size_t>(nEl_) * nAz_;
+    std::vector<std::uint32_t> binOf(n);
+    std::vector<float> length(n);
+    const Eigen::Matrix3d toScanner = rot_.transpose();
+    const double inv = 1.0 / geom_.voxelSize;
+    const Eigen::Vector3d a(a_[0], a_[1], a_[2]);
+    detail::parallelChunks(n, 1 << 14, threads, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        // The direction before the nudge (which moves the end point along it) and the length
+        // after it (the nudge adds 1/1000 of a voxel; 2/1000 keeps the bound).
+        Eigen::Vector3d d;
+        if (i < np) {
+          d = (scan_.points[i].cast<double>() - geom_.origin) * inv - a;
+        } else {
+          d = reach_ * scan_.misses[i - np].cast<double>();
+        }
+        const Eigen::Vector3d s = toScanner * d;
+        const double el = fastAtan2(s.z(), std::sqrt(s.x() * s.x() + s.y() * s.y())), az = fastAtan2(s.y(), s.x());
+        binOf[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(elBin(el)) * nAz_ + azBin(az));
+        // Rounded up to the next float, so a float comparison never rejects a beam that reaches.
+        length[i] = std::nextafter(static_cast<float>(d.norm() + 2e-3), std::numeric_limits<float>::infinity());
+      }
+    });
+    start_.assign(bins + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++start_[binOf[i] + 1];
+    for (std::size_t b = 0; b < bins; ++b) start_[b + 1] += start_[b];
+    beams_.resize(n);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    levels_.assign(1, Level{nEl_, nAz_, std::vector<float>(bins, -1.0f)});
+    std::vector<float>& binLongest = levels_[0].longest;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t b = binOf[i];
+      beams_[fill[b]++] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};
+      binLongest[b] = std::max(binLongest[b], length[i]);
+      longest_ = std::max(longest_, static_cast<double>(length[i]));
+    }
+    while (levels_.back().rows > 1 || levels_.back().cols > 1) {
+      const Level& f = levels_.back();
+      Level c{(f.rows + 1) / 2, (f.cols + 1) / 2, {}};
+      c.longest.assign(static_cast<std::size_t>(c.rows) * c.cols, -1.0f);
+      for (int r = 0; r < f.rows; ++r) {
+        for (int col = 0; col < f.cols; ++col) {
+          float& m = c.longest[static_cast<std::size_t>(r / 2) * c.cols + col / 2];
+          m = std::max(m, f.longest[static_cast<std::size_t>(r) * f.cols + col]);
+        }
+      }
+      levels_.push_back(std::move(c));
+    }
+  }
+};
+
+/// The bins a cell's directions can fall in, seen from the scanner: rows [r0, r1], columns [c0, c1]
+/// (c1 < c0 + nAz; c0 may be negative before wrapping, so the columns are given as c0 + nAz ..),
+/// and the bin of the cell's centre.
+struct Footprint {
+  int r0, r1, c0, c1, rc, cc;
+};
+
+/// The footprint of a voxel whose centre lies at `centre` (scanner frame, voxel units): the bins of
+/// the directions of its circumscribed sphere (radius sqrt(3) / 2, or `kRho` for a block), a cap of angular radius alpha
+/// with sin(alpha) = rho / D around the centre's direction; its azimuths lie within beta of the
+/// centre's, sin(beta) = rho / r (r the centre's distance from the scanner's vertical axis; every
+/// azimuth when the sphere holds a point of the axis). The angles are bounded from above by their
+/// tangents (x / sqrt(1 - x^2) >= asin(x)), widened by twice fastAtan2's error and one bin.
+Footprint footprintOf(const BeamIndex& index, const Eigen::Vector3d& centre, double kRho = 0.8660254037844386) {
+  const double r2 = centre.x() * centre.x() + centre.y() * centre.y();
+  const double d2 = r2 + centre.z() * centre.z();
+  const double r = std::sqrt(r2);
+  const double margin = 2.0 * kAngleError;
+  Footprint f{};
+  const double elc = fastAtan2(centre.z(), r), azc = fastAtan2(centre.y(), centre.x());
+  f.rc = index.elBin(elc);
+  f.cc = index.azBin(azc);
+  const int n = index.columns();
+  if (d2 <= kRho * kRho * (1.0 + 1e-9)) {  // the sphere holds the scanner: every direction
+    f.r0 = 0;
+    f.r1 = index.rows() - 1;
+    f.c0 = 0;
+    f.c1 = n - 1;
+    return f;
+  }
+  const double sinAlpha2 = kRho * kRho / d2;
+  const double alpha = std::sqrt(sinAlpha2 / (1.0 - sinAlpha2)) + margin;
+  f.r0 = std::max(index.elBin(elc - alpha) - 1, 0);
+  f.r1 = std::min(index.elBin(elc + alpha) + 1, index.rows() - 1);
+  if (r2 <= kRho * kRho * (1.0 + 1e-9)) {  // the sphere reaches the vertical axis: every azimuth
+    f.c0 = 0;
+    f.c1 = n - 1;
+    return f;
+  }
+  const double sinBeta2 = kRho * kRho / r2;
+  const double beta = std::sqrt(sinBeta2 / (1.0 - sinBeta2)) + margin;
+  const double azStep = index.azStep();
+  const int cLo = static_cast<int>(std::floor((azc - beta + kPi) / azStep)) - 1;
+  const int cHi = static_cast<int>(std::floor((azc + beta + kPi) / azStep)) + 1;
+  if (cHi - cLo + 1 >= n) {
+    f.c0 = 0;
+    f.c1 = n - 1;
+    return f;
+  }
+  f.c0 = ((cLo % n) + n) % n;
+  f.c1 = f.c0 + (cHi - cLo);
+  return f;
+}
+
+}  // namespace
+
+void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
+                           CarvingStats& stats) {
+  if (carved.empty()) throw std::invalid_argument("carveScanByProjection: the carved model is empty");
+  const bool carveMisses = policy == MissPolicy::CarveToMaxRange && !scan.misses.empty();
+  if (carveMisses && !(maxRange > 0.0)) {
+    throw std::invalid_argument("carveScanByProjection: scan '" + scan.name +
+                                "' has beams without a return to carve but no maximum range");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const GridGeometry& geom = carved.geometry();
+  const WalkGrid g(geom);
+  std::uint8_t* data = carved.data();
+  const BeamIndex index(scan, geom, carveMisses, maxRange / geom.voxelSize, threads);
+  const double* a = index.origin();
+
+  // 1. Hard: the end voxels of the returns, as the walk finds them.
+  std::atomic<std::size_t> outside{0};
+  detail::parallelChunks(scan.points.size(), 1 << 14, threads, [&](std::size_t begin, std::size_t end) {
+    std::size_t local = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      double b[3];
+      toVoxelUnits(geom, scan.points[i].cast<double>(), b);
+      nudgeIntoSurface(a, b);
+      // An end point well inside the grid is the walk's end cell (no clipping can touch it);
+      // near the grid's faces the walk's own set-up decides.
+      bool clear = true;
+      std::ptrdiff_t idx = 0;
+      for (int k = 0; k < 3; ++k) {
+        clear = clear && b[k] >= 1e-6 && b[k] <= static_cast<double>(g.n[k]) - 1e-6;
+        idx += static_cast<std::ptrdiff_t>(std::floor(b[k])) * g.stride[k];
+      }
+      Walk w;
+      if (clear) {
+        markHard(data + idx);
+      } else if (startWalk(g, a, b, w) && w.endInside) {
+        markHard(data + w.endIdx);
+      } else {
+        ++local;
+      }
+    }
+    outside.fetch_add(local, std::memory_order_relaxed);
+  });
+
+  // 2. The scanner's own voxel: every segment starts in it, whatever its direction (a direction
+  //    footprint cannot see a meeting at t = 0 alone, when the scanner sits on the voxel's face).
+  bool inside = index.beams() > 0;
+  std::ptrdiff_t own = 0;
+  for (int k = 0; k < 3 && inside; ++k) {
+    const double f = std::floor(a[k]);
+    inside = f >= 0.0 && f < static_cast<double>(g.n[k]);
+    own += static_cast<std::ptrdiff_t>(f) * g.stride[k];
+  }
+  if (inside) markTransparent(data + own);
+
+  // 3. Transparent: every unknown voxel within reach, asked whether a beam meets it.
+  const double reach = index.longest() + 1.0;
+  int lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::max(0, static_cast<int>(std::floor(a[k] - reach)));
+    hi[k] = std::min(g.n[k] - 1, static_cast<int>(std::floor(a[k] + reach)));
+  }
+  const Eigen::Matrix3d toScanner = index.rotation().transpose();
+  std::atomic<std::size_t> tests{0}, asked{0};
+  // Blocks of kBlock^3 voxels first: a block with no unknown voxel, or whose footprint holds no beam
+  // reaching its nearest point (behind a wall, under a floor, outside the building), is passed over
+  // whole; the voxels of the others are asked one by one.
+  constexpr int kBlock = 4;
+  constexpr double kBlockRho = kBlock * 0.8660254037844386;
+  if (index.beams() > 0 && lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
+    int nb[3];
+    for (int k = 0; k < 3; ++k) nb[k] = (hi[k] - lo[k]) / kBlock + 1;
+    const std::size_t rowsOfBlocks = static_cast<std::size_t>(nb[1]) * static_cast<std::size_t>(nb[2]);
+    detail::parallelChunks(rowsOfBlocks, 2, threads, [&](std::size_t begin, std::size_t end) {
+      std::size_t localTests = 0, localAsked = 0;
+      for (std::size_t row = begin; row < end; ++row) {
+        const int by = lo[1] + kBlock * static_cast<int>(row % static_cast<std::size_t>(nb[1]));
+        const int bz = lo[2] + kBlock * static_cast<int>(row / static_cast<std::size_t>(nb[1]));
+        for (int bx = lo[0]; bx <= hi[0]; bx += kBlock) {
+          const int b0[3] = {bx, by, bz};
+          int b1[3];
+          for (int k = 0; k < 3; ++k) b1[k] = std::min(b0[k] + kBlock, hi[k] + 1);  // exclusive
+          bool anyUnknown = false;
+          for (int z = b0[2]; z < b1[2] && !anyUnknown; ++z)
+            for (int y = b0[1]; y < b1[1] && !anyUnknown; ++y) {
+              const std::uint8_t* line = data + static_cast<std::ptrdiff_t>(y) * g.stride[1] + static_cast<std::ptrdiff_t>(z) * g.stride[2];
+              for (int x = b0[0]; x < b1[0]; ++x) anyUnknown = anyUnknown || line[x] == kUnknown;
+            }
+          if (!anyUnknown) continue;
+          double blockNear2 = 0.0;
+          for (int k = 0; k < 3; ++k) {
+            const double dk = std::max({static_cast<double>(b0[k]) - a[k], a[k] - static_cast<double>(b1[k]), 0.0});
+            blockNear2 += dk * dk;
+          }
+          const double blockNearest = std::sqrt(blockNear2);
+          if (blockNearest > index.longest()) continue;
+          const Eigen::Vector3d blockCentre = toScanner * Eigen::Vector3d(0.5 * (b0[0] + b1[0]) - a[0], 0.5 * (b0[1] + b1[1]) - a[1],
+                                                                          0.5 * (b0[2] + b1[2]) - a[2]);
+          const Footprint bf = footprintOf(index, blockCentre, kBlockRho);
+          if (!index.reaches(bf.r0, bf.r1, bf.c0, bf.c1, blockNearest)) continue;
+          for (int z = b0[2]; z < b1[2]; ++z) {
+            for (int y = b0[1]; y < b1[1]; ++y) {
+              std::uint8_t* line = data + static_cast<std::ptrdiff_t>(y) * g.stride[1] + static_cast<std::ptrdiff_t>(z) * g.stride[2];
+              for (int x = b0[0]; x < b1[0]; ++x) {
+                if (line[x] != kUnknown) continue;
+                const int c[3] = {x, y, z};
+                // The nearest point of the cell to the scanner: no shorter beam can meet it.
+                double near2 = 0.0;
+                for (int k = 0; k < 3; ++k) {
+                  const double dk = std::max({static_cast<double>(c[k]) - a[k], a[k] - static_cast<double>(c[k] + 1), 0.0});
+                  near2 += dk * dk;
+                }
+                const double nearest = std::sqrt(near2);
+                if (nearest > index.longest()) continue;
+                ++localAsked;
+                const Eigen::Vector3d centre = toScanner * Eigen::Vector3d(x + 0.5 - a[0], y + 0.5 - a[1], z + 0.5 - a[2]);
+                const Footprint f = footprintOf(index, centre);
+                if (index.anyMeets(f.r0, f.r1, f.c0, f.c1, f.rc, f.cc, c, nearest, localTests)) line[x] = kTransparent;
+              }
+            }
+          }
+        }
+      }
+      tests.fetch_add(localTests, std::memory_order_relaxed);
+      asked.fetch_add(localAsked, std::memory_order_relaxed);
+    });
+  }
+
+  stats.scans += 1;
+  stats.returns += scan.points.size();
+  stats.returnsOutside += outside.load();
+  stats.misses += scan.misses.size();
+  stats.missesCarved += carveMisses ? scan.misses.size() : 0;
+  stats.voxelTests += tests.load();
+  stats.voxelsAsked += asked.load();
+  stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace voxnav
