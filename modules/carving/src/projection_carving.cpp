@@ -14,8 +14,8 @@
 //
 // How, per scan:
 //  1. Hard: every return's end voxel, computed exactly as the walk computes it (beam_walk.h:
-//     the same voxel units, nudge and clipping).
-//  2. The beam index: every beam binned by its direction in the scanner frame (elevation rows and
+//     the same voxel units, nudge and clipping), in the same pass over the beams as
+//  2. the beam index: every beam binned by its direction in the scanner frame (elevation rows and
 //     azimuth columns of the scan's own angular steps, ScanSampling), as a compressed list per bin,
 //     with a pyramid of the longest beam per bin and per 2^k x 2^k bins.
 //  3. The voxel holding the scanner: transparent (every segment starts there).
@@ -115,13 +115,38 @@ inline bool segmentMeetsCell(const double a[3], const double d[3], const int c[3
   return lo < hi || (lo == hi && !loOpen && !hiOpen);
 }
 
+/// Marks the end voxel of a return whose nudged end point is `b` (voxel units) hard, as the walk
+/// finds it; false when the end lies outside the grid. An end point well inside the grid is the
+/// walk's end cell (no clipping can touch it); near the grid's faces the walk's own set-up decides.
+inline bool markEnd(const WalkGrid& g, std::uint8_t* data, const double b[3], const double a[3]) {
+  bool clear = true;
+  std::ptrdiff_t idx = 0;
+  for (int k = 0; k < 3; ++k) {
+    clear = clear && b[k] >= 1e-6 && b[k] <= static_cast<double>(g.n[k]) - 1e-6;
+    idx += static_cast<std::ptrdiff_t>(std::floor(b[k])) * g.stride[k];
+  }
+  if (clear) {
+    markHard(data + idx);
+    return true;
+  }
+  Walk w;
+  if (startWalk(g, a, b, w) && w.endInside) {
+    markHard(data + w.endIdx);
+    return true;
+  }
+  return false;
+}
+
 /// The beams of one scan binned by direction in the scanner frame, with a pyramid of the longest
 /// segment per bin (level 0) and per 2^k x 2^k bins (level k), so that a footprint whose beams all
 /// end before a voxel is dismissed with a few look-ups.
 class BeamIndex {
  public:
-  BeamIndex(const ScanCloud& scan, const GridGeometry& geom, bool carveMisses, double reach, int threads)
-      : scan_(scan), geom_(geom), carveMisses_(carveMisses), reach_(reach) {
+  /// Bins the beams of `scan`; in the same pass over the returns their end voxels are made hard in
+  /// `carved` (one read of the scan), and the returns ending outside the grid counted.
+  BeamIndex(const ScanCloud& scan, VoxelModel& carved, bool carveMisses, double reach, int threads)
+      : scan_(scan), geom_(carved.geometry()), carveMisses_(carveMisses), reach_(reach) {
+    const GridGeometry& geom = geom_;
     toVoxelUnits(geom, scan.pose.position, a_);
     rot_ = scan.pose.orientation.normalized().toRotationMatrix();
     // Bins of the scan's own angular steps (or 0.5 degrees when they cannot be told), at most
@@ -138,13 +163,14 @@ class BeamIndex {
     azStep_ = az;
     nEl_ = static_cast<int>(std::floor(kPi / el)) + 1;
     nAz_ = static_cast<int>(std::ceil(2.0 * kPi / az));
-    build(threads);
+    build(threads, carved);
   }
 
   [[nodiscard]] const double* origin() const { return a_; }
   [[nodiscard]] const Eigen::Matrix3d& rotation() const { return rot_; }
   [[nodiscard]] double longest() const { return longest_; }
   [[nodiscard]] std::size_t beams() const { return beams_.size(); }
+  [[nodiscard]] std::size_t returnsOutside() const { return outside_; }
   [[nodiscard]] int rows() const { return nEl_; }
   [[nodiscard]] int columns() const { return nAz_; }
   [[nodiscard]] double azStep() const { return azStep_; }
@@ -209,6 +235,7 @@ class BeamIndex {
   std::vector<Beam> beams_;           ///< bin by bin
   std::vector<Level> levels_;         ///< the longest-segment pyramid, level 0 the bins
   double longest_ = 0.0;
+  std::size_t outside_ = 0;
 
   /// The segment of `beam` in voxel units, a + d, as the walk computes it.
   void segment(const Beam& beam, double d[3]) const {
@@ -298,7 +325,7 @@ class BeamIndex {
     return false;
   }
 
-  void build(int threads) {
+  void build(int threads, VoxelModel& carved) {
     const std::size_t np = scan_.points.size();
     const std::size_t n = np + (carveMisses_ ? scan_.misses.size() : 0);
     if (n > 0xFFFFFFF0u) throw std::invalid_argument("carveScanByProjection: more than 4 G beams in one scan");
@@ -306,25 +333,35 @@ class BeamIndex {
     std::vector<std::uint32_t> binOf(n);
     std::vector<float> length(n);
     const Eigen::Matrix3d toScanner = rot_.transpose();
-    const double inv = 1.0 / geom_.voxelSize;
-    const Eigen::Vector3d a(a_[0], a_[1], a_[2]);
+    const WalkGrid g(geom_);
+    std::uint8_t* data = carved.data();
+    std::atomic<std::size_t> outside{0};
     detail::parallelChunks(n, 1 << 14, threads, [&](std::size_t begin, std::size_t end) {
+      std::size_t localOutside = 0;
       for (std::size_t i = begin; i < end; ++i) {
-        // The direction before the nudge (which moves the end point along it) and the length
-        // after it (the nudge adds 1/1000 of a voxel; 2/1000 keeps the bound).
-        Eigen::Vector3d d;
+        double d[3];
         if (i < np) {
-          d = (scan_.points[i].cast<double>() - geom_.origin) * inv - a;
+          // The end point as the walk computes it: voxel units, then the nudge into the surface.
+          double b[3];
+          toVoxelUnits(geom_, scan_.points[i].cast<double>(), b);
+          nudgeIntoSurface(a_, b);
+          localOutside += markEnd(g, data, b, a_) ? 0 : 1;
+          for (int k = 0; k < 3; ++k) d[k] = b[k] - a_[k];
         } else {
-          d = reach_ * scan_.misses[i - np].cast<double>();
+          const Eigen::Vector3f& dir = scan_.misses[i - np];
+          for (int k = 0; k < 3; ++k) d[k] = a_[k] + reach_ * dir[k] - a_[k];
         }
-        const Eigen::Vector3d s = toScanner * d;
+        const Eigen::Vector3d s = toScanner * Eigen::Vector3d(d[0], d[1], d[2]);
         const double el = fastAtan2(s.z(), std::sqrt(s.x() * s.x() + s.y() * s.y())), az = fastAtan2(s.y(), s.x());
         binOf[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(elBin(el)) * nAz_ + azBin(az));
-        // Rounded up to the next float, so a float comparison never rejects a beam that reaches.
-        length[i] = std::nextafter(static_cast<float>(d.norm() + 2e-3), std::numeric_limits<float>::infinity());
+        // Rounded up (float's rounding is within 2^-24), so a float comparison never rejects a beam
+        // that reaches.
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        length[i] = static_cast<float>(len) * (1.0f + 0x1p-20f) + 1e-6f;
       }
+      outside.fetch_add(localOutside, std::memory_order_relaxed);
     });
+    outside_ = outside.load();
     start_.assign(bins + 1, 0);
     for (std::size_t i = 0; i < n; ++i) ++start_[binOf[i] + 1];
     for (std::size_t b = 0; b < bins; ++b) start_[b + 1] += start_[b];
@@ -421,36 +458,9 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
   const GridGeometry& geom = carved.geometry();
   const WalkGrid g(geom);
   std::uint8_t* data = carved.data();
-  const BeamIndex index(scan, geom, carveMisses, maxRange / geom.voxelSize, threads);
+  // 1. and 2.: the beams binned, the returns' end voxels hard.
+  const BeamIndex index(scan, carved, carveMisses, maxRange / geom.voxelSize, threads);
   const double* a = index.origin();
-
-  // 1. Hard: the end voxels of the returns, as the walk finds them.
-  std::atomic<std::size_t> outside{0};
-  detail::parallelChunks(scan.points.size(), 1 << 14, threads, [&](std::size_t begin, std::size_t end) {
-    std::size_t local = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      double b[3];
-      toVoxelUnits(geom, scan.points[i].cast<double>(), b);
-      nudgeIntoSurface(a, b);
-      // An end point well inside the grid is the walk's end cell (no clipping can touch it);
-      // near the grid's faces the walk's own set-up decides.
-      bool clear = true;
-      std::ptrdiff_t idx = 0;
-      for (int k = 0; k < 3; ++k) {
-        clear = clear && b[k] >= 1e-6 && b[k] <= static_cast<double>(g.n[k]) - 1e-6;
-        idx += static_cast<std::ptrdiff_t>(std::floor(b[k])) * g.stride[k];
-      }
-      Walk w;
-      if (clear) {
-        markHard(data + idx);
-      } else if (startWalk(g, a, b, w) && w.endInside) {
-        markHard(data + w.endIdx);
-      } else {
-        ++local;
-      }
-    }
-    outside.fetch_add(local, std::memory_order_relaxed);
-  });
 
   // 2. The scanner's own voxel: every segment starts in it, whatever its direction (a direction
   //    footprint cannot see a meeting at t = 0 alone, when the scanner sits on the voxel's face).
@@ -538,7 +548,7 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
 
   stats.scans += 1;
   stats.returns += scan.points.size();
-  stats.returnsOutside += outside.load();
+  stats.returnsOutside += index.returnsOutside();
   stats.misses += scan.misses.size();
   stats.missesCarved += carveMisses ? scan.misses.size() : 0;
   stats.voxelTests += tests.load();
