@@ -1,6 +1,6 @@
 # owned by the io module
-# NRRD grids (zlib), point clouds and organised scans (PCL: only src/cloud_export.cpp and
-# src/organised_cloud.cpp include it), meshes (assimp: only src/mesh_import.cpp), scanner stations,
+# NRRD grids (zlib), point clouds and organised scans (our own PCD and PLY codecs; PCL only for
+# its LZF codec in src/pcd_file.cpp), meshes (assimp: only src/mesh_import.cpp), scanner stations,
 # images and range images (OpenCV codecs: only src/image_file.cpp), text files, route GeoJSON/CSV
 # (nlohmann_json: only src/routes_file.cpp), atomic outputs. Every file voxnav reads or writes goes
 # through this module, every output through its atomic writer. io depends on sensor (Eigen-only
@@ -13,6 +13,9 @@ voxnav_add_module(io
     src/mesh_import.cpp
     src/nrrd.cpp
     src/organised_cloud.cpp
+    src/file_bytes.cpp
+    src/pcd_file.cpp
+    src/ply_file.cpp
     src/stations.cpp
     src/scan_file.cpp
     src/threedtk.cpp

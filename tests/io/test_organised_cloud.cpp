@@ -85,8 +85,9 @@ TEST(OrganisedCloud, ViewpointLineIsThePose) {
   ScanResult scan = handMadeScan();
   scan.station.pose = Pose::fromYawPitchRoll(Eigen::Vector3d(6.5, 5.2, 1.6), 90.0, 0.0, 0.0);
   writeOrganisedCloud(dir.file("s.pcd"), scan);
-  // qw = cos 45, qz = sin 45; PCL prints 6 significant digits.
-  EXPECT_NE(headerOf(dir.file("s.pcd")).find("VIEWPOINT 6.5 5.2 1.6 0.707107 0 0 0.707107\n"), std::string::npos)
+  // qw = cos 45, qz = sin 45, in the shortest form that reads back to the same double.
+  EXPECT_NE(headerOf(dir.file("s.pcd")).find("VIEWPOINT 6.5 5.2 1.6 0.7071067811865476 0 0 0.7071067811865475\n"),
+            std::string::npos)
       << headerOf(dir.file("s.pcd"));
 }
 

@@ -62,7 +62,7 @@ TEST(ScanFile, OrganisedPcdGivesViewpointPoseAndMissDirections) {
   ASSERT_EQ(scans.size(), 1u);
   const ScanCloud& s = scans[0];
   EXPECT_EQ(s.name, "room");
-  // VIEWPOINT, printed by PCL with 6 significant digits.
+  // The VIEWPOINT holds the pose's doubles exactly.
   EXPECT_LT((s.pose.position - room.station.pose.position).norm(), 1e-5);
   EXPECT_LT(angleBetween(s.pose.orientation, room.station.pose.orientation), 1e-5);
   expectOnWalls(s, room.hits);
@@ -70,13 +70,21 @@ TEST(ScanFile, OrganisedPcdGivesViewpointPoseAndMissDirections) {
   ASSERT_EQ(s.misses.size(), want.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < want.size(); ++i) worst = std::max(worst, directionAngle(s.misses[i], want[i]));
-  EXPECT_LT(worst, 1e-3);  // the VIEWPOINT's 6 digits limit the inferred lattice
+  EXPECT_LT(worst, 1e-3);  // the float points limit the inferred lattice
 }
 
-TEST(ScanFile, PlyHasNoPoseUnlessGivenOne) {
+TEST(ScanFile, PlyHasThePoseOfItsCameraElementOrTheOneGiven) {
   TempDir dir;
   const ScanResult room = roomScan(roomPose());
-  writeOrganisedCloud(dir.file("room.ply"), room);  // returns only
+  writeOrganisedCloud(dir.file("posed.ply"), room);  // returns only, the pose in PCL's camera element
+  const auto posed = readScans(dir.file("posed.ply"));
+  ASSERT_EQ(posed.size(), 1u);
+  EXPECT_LT((posed[0].pose.position - room.station.pose.position).norm(), 1e-6);  // stored as floats
+  PointSet returns;
+  for (const auto& p : room.points) {
+    if (p.allFinite()) returns.push_back(p);
+  }
+  writePointCloud(dir.file("room.ply"), returns);  // no pose: no camera element
   auto scans = readScans(dir.file("room.ply"));
   ASSERT_EQ(scans.size(), 1u);
   EXPECT_TRUE(scans[0].pose.position.isZero());

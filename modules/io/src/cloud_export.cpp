@@ -1,35 +1,20 @@
-// Point clouds to and from PCD / PLY through PCL.
+// Point clouds to and from PCD / PLY: the entry points of cloud_export.h over io's own codecs
+// (pcd_file.cpp, ply_file.cpp).
 //
-// This is the io module's only translation unit that includes PCL (about 4 s and 400 MB to
-// compile): every conversion between voxnav's PointSet (std::vector<Eigen::Vector3f>) and PCL's
-// types happens here. Writing fills a pcl::PointCloud<pcl::PointXYZ> with the points and the
-// scanner pose (sensor_origin_ / sensor_orientation_, which PCD keeps as VIEWPOINT) and hands a
-// temporary file name to PCL's binary writers, then renames it into place (atomic_file.h); an
-// empty PLY is written by hand because PCL's PLY writer refuses empty clouds. Reading goes through
-// pcl::PCLPointCloud2, so the x, y, z fields can be checked (present, float32 or float64) before
-// they are copied out, point by point, skipping non-finite ones. Cost: O(points) time and one
-// copy of the cloud in PCL's layout.
+// Writing passes the points (no copy) and the pose to the codec of the extension; a PLY gets
+// PCL's camera element only when the pose is not the identity (voxel clouds have none). Reading
+// goes through readOrganisedCloud and drops the non-finite points. Cost: O(points).
 
 #include <voxnav/io/cloud_export.h>
 
-#include <voxnav/io/organised_cloud.h>
-
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
-#include <voxnav/core/errors.h>
-#include <voxnav/io/atomic_file.h>
+#include <voxnav/io/organised_cloud.h>
+
+#include "cloud_codec.h"
 
 namespace voxnav::io {
 
@@ -42,49 +27,26 @@ CloudFormat cloudFormatFromPath(const std::string& path) {
                               "' (expected .pcd or .ply)");
 }
 
-namespace {
-// The header PCL writes for an xyz cloud, with no vertices; PCL reads it back as an empty cloud.
-void writeEmptyPly(const std::string& temp, const std::string& path) {
-  std::ofstream out(temp, std::ios::binary);
-  out << "ply\nformat binary_little_endian 1.0\ncomment voxnav empty point cloud\nelement vertex 0\n"
-         "property float x\nproperty float y\nproperty float z\nelement face 0\nend_header\n";
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + path);
-}
-}  // namespace
-
 void writePointCloud(const std::string& path, const PointSet& points, const Eigen::Vector3f& viewpoint,
                      const Eigen::Quaternionf& orientation) {
-  const CloudFormat format = cloudFormatFromPath(path);
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  cloud.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    cloud[i].x = points[i].x();
-    cloud[i].y = points[i].y();
-    cloud[i].z = points[i].z();
-  }
-  cloud.width = static_cast<std::uint32_t>(points.size());
-  cloud.height = 1;
-  cloud.is_dense = true;
-  cloud.sensor_origin_ = Eigen::Vector4f(viewpoint.x(), viewpoint.y(), viewpoint.z(), 0.0f);
-  cloud.sensor_orientation_ = orientation;
+  Pose pose;
+  pose.position = viewpoint.cast<double>();
+  pose.orientation = orientation.cast<double>();
+  writePointCloud(path, points, pose, CloudWriteOptions{});
+}
 
-  writeAtomically(path, [&](const std::string& temp) {
-    if (points.empty() && format == CloudFormat::Ply) {  // PCL's PLY writer refuses empty clouds
-      writeEmptyPly(temp, path);
-      return;
-    }
-    int status = -1;
-    try {
-      // PLY without PCL's `camera` element: PCL's own reader cannot return its pose and prints
-      // a warning per unknown camera property on every read; the pose lives in PCD instead.
-      status = format == CloudFormat::Pcd ? pcl::io::savePCDFileBinary(temp, cloud)
-                                          : pcl::PLYWriter().write(temp, cloud, /*binary=*/true, /*use_camera=*/false);
-    } catch (const std::exception& e) {
-      throw std::runtime_error("cannot write " + path + ": " + e.what());
-    }
-    if (status < 0) throw std::runtime_error("cannot write " + path + " (PCL reported an error)");
-  });
+void writePointCloud(const std::string& path, const PointSet& points, const Pose& pose, const CloudWriteOptions& options) {
+  const CloudFormat format = cloudFormatFromPath(path);
+  detail::CloudSource c;
+  c.width = points.size();
+  c.points = points.data();
+  c.pose = pose;
+  if (format == CloudFormat::Pcd) {
+    detail::writePcd(path, c, options.pcd);
+  } else {
+    const bool identity = pose.position.isZero() && pose.orientation.isApprox(Eigen::Quaterniond::Identity());
+    detail::writePly(path, c, options.ply, /*camera=*/!identity);
+  }
 }
 
 void writeVoxelCloud(const std::string& path, const VoxelModel& grid, std::uint8_t value) {
@@ -92,13 +54,7 @@ void writeVoxelCloud(const std::string& path, const VoxelModel& grid, std::uint8
   writePointCloud(path, voxelCenters(grid, value));
 }
 
-namespace {
-
-}  // namespace
-
 PointSet readPointCloud(const std::string& path, Eigen::Vector3f* viewpoint, Eigen::Quaternionf* orientation) {
-  // One reader for both forms: readOrganisedCloud checks a PCD header before PCL sees it (PCL
-  // 1.13 crashes on some malformed headers) and validates the x, y, z fields.
   const OrganisedCloud cloud = readOrganisedCloud(path);
   PointSet points;
   points.reserve(cloud.finiteCount());

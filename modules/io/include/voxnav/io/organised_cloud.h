@@ -26,6 +26,7 @@
 #include <string>
 
 #include <voxnav/core/point_set.h>
+#include <voxnav/io/cloud_export.h>
 #include <voxnav/sensor/scan_result.h>
 
 namespace voxnav::io {
@@ -34,7 +35,7 @@ namespace voxnav::io {
 ///  - `.pcd`: the organised cloud described above, binary; with the normals when the scan has
 ///    them (ScanResult::normals, one per point), as x y z normal_x normal_y normal_z curvature
 ///    (curvature 0), PCL's PointNormal layout;
-///  - `.ply`: the points with a return only (an unorganised binary PLY, without the pose, see
+///  - `.ply`: the points with a return only (an unorganised binary PLY, the pose in PCL's camera element, see
 ///    cloud_export.h).
 /// Throws std::invalid_argument for another extension or when scan.points does not hold
 /// rows x columns points (or normals, when present, not one per point); std::runtime_error
@@ -43,19 +44,27 @@ namespace voxnav::io {
 /// \param[in] scan the scan: its points (organised), normals (optional) and station pose.
 void writeOrganisedCloud(const std::string& path, const ScanResult& scan);
 
+/// writeOrganisedCloud in the encodings of `options` (PCD ascii, binary or binary_compressed; PLY
+/// ascii or binary, with the pose in PCL's camera element). Same contract as above.
+/// \param[in] path    the output file (.pcd or .ply).
+/// \param[in] scan    the scan.
+/// \param[in] options the encodings.
+void writeOrganisedCloud(const std::string& path, const ScanResult& scan, const CloudWriteOptions& options);
+
 /// An organised cloud as read back.
 struct OrganisedCloud {
   int width = 0;   ///< points per row (range image columns)
   int height = 0;  ///< rows (1 for an unorganised cloud)
   PointSet points;  ///< width * height points, row-major; NaN where a beam returned nothing
-  Pose viewpoint;   ///< the PCD VIEWPOINT (identity pose when absent, and for PLY)
+  Pose viewpoint;   ///< the PCD VIEWPOINT or the PLY camera element (identity pose when absent)
   [[nodiscard]] bool organised() const { return height > 1; }
   /// Points with finite coordinates.
   [[nodiscard]] std::size_t finiteCount() const;
 };
 
 /// Reads a PCD or PLY cloud keeping its layout, NaN points and viewpoint (x, y, z fields, float or
-/// double; other fields ignored).
+/// double; other fields ignored; PCD in any encoding, PLY's pose from PCL's camera element).
+/// The size the header declares is checked against the file's size before anything is allocated.
 /// \param[in] path a .pcd or .ply file.
 /// \return the cloud; throws InputError naming the file when it cannot be read or has no x, y, z.
 [[nodiscard]] OrganisedCloud readOrganisedCloud(const std::string& path);
