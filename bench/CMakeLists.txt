@@ -61,3 +61,8 @@ target_compile_definitions(bench_office PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOU
 # Scanner-placement planning (issue 11): candidates, visibility, selection on the apartment.
 voxnav_add_bench(bench_planning SOURCES bench_planning.cpp DEPS voxnav::planning voxnav::builders voxnav::io)
 target_compile_definitions(bench_planning PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Scan files: io's PCD / PLY / E57 / PTX codecs against PCL's PCD and PLY readers and writers on a
+# full-size organised scan (includes PCL, as the reference).
+voxnav_add_bench(bench_scan_io NO_MAIN SOURCES bench_scan_io.cpp DEPS voxnav::io voxnav::sensor ${PCL_LIBRARIES})
+target_include_directories(bench_scan_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_scan_io PRIVATE ${PCL_DEFINITIONS})
