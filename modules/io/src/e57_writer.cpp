@@ -4,9 +4,9 @@
 // CompressedVector of three coordinates (Float, ScaledInteger or spherical Float) and an invalid
 // state (0 return, 1 direction only), the pose as a quaternion and a translation (e57.h).
 //
-// How: the logical file is built in memory: a 48-byte header placeholder, then per scan a
-// CompressedVector section (32-byte header, data packets) and finally the XML, which can only be
-// written once every section's offset is known. Each field's values are bit-packed into one
+// How: the logical file is a 48-byte header placeholder, then per scan a CompressedVector
+// section (32-byte header, data packets) and finally the XML, which can only be written once
+// every section's offset is known. Each field's values are bit-packed into one
 // continuous little-endian stream (Float: 4 or 8 bytes; integers: value - minimum in
 // bitsNeeded(minimum, maximum) bits, LSB first). The streams are cut into packets of at most
 // ~60 KB in step: packet k holds records [r0, r1) and, of each stream, the bytes
@@ -15,7 +15,12 @@
 // has at least one data packet (libE57Format's reader expects one even for zero records). The
 // logical bytes are then cut into 1020-byte pages, each followed by its CRC-32C, big-endian.
 //
-// Cost: O(points) time; the whole file in memory twice (logical and physical) while writing.
+// Streaming (E57Writer): each scan's section is cut into pages and written as soon as it is
+// encoded, so only one scan's records and streams are in memory at a time; the header on page 0
+// (which needs the XML's offset) is filled in by close(), which rewrites that page with its CRC.
+//
+// Cost: O(points) time; per scan about 55 bytes a record while it is encoded (the records in
+// double, the bit streams, the section's logical bytes), nothing of the scans before it.
 //
 // Reference: ASTM E2807-11; libE57Format's CheckedFile.cpp and Packet.cpp for the page checksum
 // byte order and the packet layout.
@@ -26,7 +31,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -36,6 +40,7 @@
 #include <voxnav/io/atomic_file.h>
 
 #include "e57_format.h"
+#include "file_bytes.h"
 
 namespace voxnav::io {
 
@@ -54,6 +59,11 @@ struct BitWriter {
   std::vector<std::uint8_t> bytes;
   std::uint64_t bits = 0;
   void put(std::uint64_t value, int n) {
+    if (bits % 8 == 0 && n % 8 == 0) {  // whole bytes (Floats): little-endian, no bit shuffling
+      for (int i = 0; i < n; i += 8) bytes.push_back(static_cast<std::uint8_t>(value >> i));
+      bits += static_cast<std::uint64_t>(n);
+      return;
+    }
     for (int i = 0; i < n;) {
       if (bits % 8 == 0) bytes.push_back(0);
       const int off = static_cast<int>(bits % 8);
@@ -161,8 +171,10 @@ void align4(std::vector<std::uint8_t>& L) {
   while (L.size() % 4 != 0) L.push_back(0);
 }
 
-/// Appends one CompressedVector section; returns its physical offset.
-std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::vector<OutField>& fields, std::size_t records) {
+/// Appends one CompressedVector section to L, whose first byte is at logical offset `base` (a
+/// multiple of 4); returns the section's physical offset.
+std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::uint64_t base, std::vector<OutField>& fields,
+                            std::size_t records) {
   align4(L);
   const std::size_t start = L.size();
   L.resize(start + kSectionHeaderSize, 0);
@@ -195,9 +207,9 @@ std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::vector<OutField>&
     r0 = r1;
   } while (r0 < records);
   setLE<std::uint64_t>(L, start + 8, static_cast<std::uint64_t>(L.size() - start));
-  setLE<std::uint64_t>(L, start + 16, logicalToPhysical(firstPacket));
+  setLE<std::uint64_t>(L, start + 16, logicalToPhysical(base + firstPacket));
   setLE<std::uint64_t>(L, start + 24, 0);  // no index packet
-  return logicalToPhysical(start);
+  return logicalToPhysical(base + start);
 }
 
 std::string guidFor(const std::string& path, std::size_t i) {
@@ -208,80 +220,136 @@ std::string guidFor(const std::string& path, std::size_t i) {
   return buf;
 }
 
+/// Logical bytes as checked pages: 1020 bytes each and their CRC-32C.
+std::vector<std::uint8_t> toPages(const std::uint8_t* logical, std::size_t size) {
+  const std::size_t pages = (size + kLogicalPage - 1) / kLogicalPage;
+  std::vector<std::uint8_t> physical(pages * kPhysicalPage, 0);
+  for (std::size_t p = 0; p < pages; ++p) {
+    const std::size_t from = p * kLogicalPage;
+    std::memcpy(physical.data() + p * kPhysicalPage, logical + from, std::min<std::size_t>(kLogicalPage, size - from));
+  }
+  fixE57PageChecksums(physical);
+  return physical;
+}
+
 }  // namespace
 
-void writeE57(const std::string& path, const std::vector<ScanCloud>& scans, const E57WriteOptions& options) {
+struct E57Writer::Impl {
+  std::string path;
+  E57WriteOptions options;
+  AtomicFile file;
+  detail::FileSink sink;
+  std::vector<std::uint8_t> pending;  ///< logical bytes not yet written, from logical offset `flushed`
+  std::uint64_t flushed = 0;
+  std::vector<std::uint8_t> firstPage;  ///< page 0's logical bytes once written: rewritten with the header by close()
+  std::string data3D;
+  std::size_t scans = 0;
+  Impl(const std::string& p, const E57WriteOptions& o) : path(p), options(o), file(p), sink(file.tempPath(), p) {}
+
+  /// Writes the whole pages of `pending` (all of it, padded, when `last`).
+  void flush(bool last) {
+    const std::size_t pages = last ? (pending.size() + kLogicalPage - 1) / kLogicalPage : pending.size() / kLogicalPage;
+    if (pages == 0) return;
+    const std::size_t bytes = std::min<std::size_t>(pages * kLogicalPage, pending.size());
+    if (flushed == 0) firstPage.assign(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(kLogicalPage, bytes)));
+    const std::vector<std::uint8_t> physical = toPages(pending.data(), bytes);
+    sink.write(physical.data(), physical.size());
+    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(bytes));
+    flushed += pages * kLogicalPage;
+  }
+};
+
+E57Writer::E57Writer(const std::string& path, const E57WriteOptions& options) {
   if (options.coordinates == E57Coordinates::CartesianScaled && !(options.scale > 0.0)) {
     throw std::invalid_argument("writeE57: " + path + ": the ScaledInteger scale must be positive");
   }
-  std::vector<std::uint8_t> L(kFileHeaderSize, 0);
-  std::string data3D;
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    const ScanCloud& scan = scans[i];
-    const Records records = localRecords(scan, options);
-    std::vector<OutField> fields = encode(records, options);
-    const std::uint64_t offset = appendSection(L, fields, records.values.size());
-    const Eigen::Quaterniond q = scan.pose.orientation.normalized();
-    const Eigen::Vector3d& t = scan.pose.position;
-    data3D += "    <vectorChild type=\"Structure\">\n";
-    data3D += "      <guid type=\"String\">" + xmlEscape(guidFor(path, i)) + "</guid>\n";
-    data3D += "      <name type=\"String\">" + xmlEscape(scan.name) + "</name>\n";
-    data3D += "      <pose type=\"Structure\">\n        <rotation type=\"Structure\">\n";
-    data3D += "          <w type=\"Float\">" + num(q.w()) + "</w>\n          <x type=\"Float\">" + num(q.x()) +
-              "</x>\n          <y type=\"Float\">" + num(q.y()) + "</y>\n          <z type=\"Float\">" + num(q.z()) +
-              "</z>\n";
-    data3D += "        </rotation>\n        <translation type=\"Structure\">\n";
-    data3D += "          <x type=\"Float\">" + num(t.x()) + "</x>\n          <y type=\"Float\">" + num(t.y()) +
-              "</y>\n          <z type=\"Float\">" + num(t.z()) + "</z>\n";
-    data3D += "        </translation>\n      </pose>\n";
-    data3D += "      <points type=\"CompressedVector\" fileOffset=\"" + std::to_string(offset) + "\" recordCount=\"" +
-              std::to_string(records.values.size()) + "\">\n        <prototype type=\"Structure\">\n";
-    for (const OutField& f : fields) data3D += "          " + f.xml + "\n";
-    data3D += "        </prototype>\n        <codecs type=\"Vector\" allowHeterogeneousChildren=\"1\"></codecs>\n";
-    data3D += "      </points>\n    </vectorChild>\n";
+  impl_ = std::make_unique<Impl>(path, options);
+  impl_->pending.assign(kFileHeaderSize, 0);  // the header, written by close()
+}
+
+E57Writer::~E57Writer() = default;
+
+void E57Writer::add(const ScanCloud& scan) {
+  Impl& w = *impl_;
+  const std::size_t i = w.scans++;
+  std::vector<OutField> fields;
+  std::size_t records = 0;
+  {
+    const Records r = localRecords(scan, w.options);
+    records = r.values.size();
+    fields = encode(r, w.options);
   }
+  const std::uint64_t offset = appendSection(w.pending, w.flushed, fields, records);
+  std::string prototype;
+  for (const OutField& f : fields) prototype += "          " + f.xml + "\n";
+  fields.clear();
+  w.flush(false);
+  const Eigen::Quaterniond q = scan.pose.orientation.normalized();
+  const Eigen::Vector3d& t = scan.pose.position;
+  std::string& d = w.data3D;
+  d += "    <vectorChild type=\"Structure\">\n";
+  d += "      <guid type=\"String\">" + xmlEscape(guidFor(w.path, i)) + "</guid>\n";
+  d += "      <name type=\"String\">" + xmlEscape(scan.name) + "</name>\n";
+  d += "      <pose type=\"Structure\">\n        <rotation type=\"Structure\">\n";
+  d += "          <w type=\"Float\">" + num(q.w()) + "</w>\n          <x type=\"Float\">" + num(q.x()) +
+       "</x>\n          <y type=\"Float\">" + num(q.y()) + "</y>\n          <z type=\"Float\">" + num(q.z()) + "</z>\n";
+  d += "        </rotation>\n        <translation type=\"Structure\">\n";
+  d += "          <x type=\"Float\">" + num(t.x()) + "</x>\n          <y type=\"Float\">" + num(t.y()) +
+       "</y>\n          <z type=\"Float\">" + num(t.z()) + "</z>\n";
+  d += "        </translation>\n      </pose>\n";
+  d += "      <points type=\"CompressedVector\" fileOffset=\"" + std::to_string(offset) + "\" recordCount=\"" +
+       std::to_string(records) + "\">\n        <prototype type=\"Structure\">\n";
+  d += prototype;
+  d += "        </prototype>\n        <codecs type=\"Vector\" allowHeterogeneousChildren=\"1\"></codecs>\n";
+  d += "      </points>\n    </vectorChild>\n";
+}
+
+void E57Writer::close() {
+  Impl& w = *impl_;
   const std::string xml =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<e57Root type=\"Structure\" xmlns=\"http://www.astm.org/COMMIT/E57/2010-e57-v1.0\">\n"
       "  <formatName type=\"String\"><![CDATA[ASTM E57 3D Imaging Data File]]></formatName>\n"
       "  <guid type=\"String\">" +
-      xmlEscape(guidFor(path, scans.size() + 1000000)) +
+      xmlEscape(guidFor(w.path, w.scans + 1000000)) +
       "</guid>\n"
       "  <versionMajor type=\"Integer\">1</versionMajor>\n"
       "  <versionMinor type=\"Integer\">0</versionMinor>\n"
       "  <e57LibraryVersion type=\"String\">voxnav</e57LibraryVersion>\n"
       "  <coordinateMetadata type=\"String\"></coordinateMetadata>\n"
       "  <data3D type=\"Vector\" allowHeterogeneousChildren=\"1\">\n" +
-      data3D +
+      w.data3D +
       "  </data3D>\n"
       "  <images2D type=\"Vector\" allowHeterogeneousChildren=\"1\"></images2D>\n"
       "</e57Root>\n";
-  align4(L);
-  const std::size_t xmlLogical = L.size();
-  L.insert(L.end(), xml.begin(), xml.end());
+  align4(w.pending);
+  const std::uint64_t xmlLogical = w.flushed + w.pending.size();
+  w.pending.insert(w.pending.end(), xml.begin(), xml.end());
+  const std::uint64_t pages = (w.flushed + w.pending.size() + kLogicalPage - 1) / kLogicalPage;
 
-  const std::size_t pages = (L.size() + kLogicalPage - 1) / kLogicalPage;
-  std::memcpy(L.data(), "ASTM-E57", 8);
-  setLE<std::uint32_t>(L, 8, 1);
-  setLE<std::uint32_t>(L, 12, 0);
-  setLE<std::uint64_t>(L, 16, static_cast<std::uint64_t>(pages) * kPhysicalPage);
-  setLE<std::uint64_t>(L, 24, logicalToPhysical(xmlLogical));
-  setLE<std::uint64_t>(L, 32, xml.size());
-  setLE<std::uint64_t>(L, 40, kPhysicalPage);
-
-  std::vector<std::uint8_t> physical(pages * kPhysicalPage, 0);
-  for (std::size_t p = 0; p < pages; ++p) {
-    const std::size_t from = p * kLogicalPage;
-    const std::size_t n = std::min<std::size_t>(kLogicalPage, L.size() - from);
-    std::memcpy(physical.data() + p * kPhysicalPage, L.data() + from, n);
+  std::vector<std::uint8_t> header(kFileHeaderSize, 0);
+  std::memcpy(header.data(), "ASTM-E57", 8);
+  setLE<std::uint32_t>(header, 8, 1);
+  setLE<std::uint32_t>(header, 12, 0);
+  setLE<std::uint64_t>(header, 16, pages * kPhysicalPage);
+  setLE<std::uint64_t>(header, 24, logicalToPhysical(xmlLogical));
+  setLE<std::uint64_t>(header, 32, xml.size());
+  setLE<std::uint64_t>(header, 40, kPhysicalPage);
+  if (w.flushed == 0) std::copy(header.begin(), header.end(), w.pending.begin());
+  w.flush(true);
+  if (w.firstPage.size() >= kFileHeaderSize) {  // page 0 was written with a blank header: again, with it
+    std::copy(header.begin(), header.end(), w.firstPage.begin());
+    const std::vector<std::uint8_t> page = toPages(w.firstPage.data(), w.firstPage.size());
+    w.sink.writeAt(0, page.data(), kPhysicalPage);
   }
-  fixE57PageChecksums(physical);
-  writeAtomically(path, [&](const std::string& temp) {
-    std::ofstream out(temp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write " + path);
-    out.write(reinterpret_cast<const char*>(physical.data()), static_cast<std::streamsize>(physical.size()));
-    if (!out.flush()) throw std::runtime_error("cannot write " + path);
-  });
+  w.sink.close();
+  w.file.commit();
+}
+
+void writeE57(const std::string& path, const std::vector<ScanCloud>& scans, const E57WriteOptions& options) {
+  E57Writer writer(path, options);
+  for (const ScanCloud& scan : scans) writer.add(scan);
+  writer.close();
 }
 
 }  // namespace voxnav::io

@@ -34,6 +34,7 @@
 /// IEEE 4 or 8 bytes; Strings with a 1- or 8-byte length prefix.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,32 @@ struct E57WriteOptions {
 /// \param[in] scans   the scans (world frame, as read or simulated).
 /// \param[in] options the coordinate encoding.
 void writeE57(const std::string& path, const std::vector<ScanCloud>& scans, const E57WriteOptions& options = {});
+
+/// writeE57 one scan at a time: each scan is encoded and written when it is added, so a file of
+/// many scans never holds more than one in memory (`voxnav simulate --formats e57`). Nothing
+/// appears at `path` unless close() succeeds (atomic_file.h).
+/// \code
+///   io::E57Writer out("scans.e57");
+///   for (const Station& s : stations) out.add(scanCloudFrom(simulate(s)));
+///   out.close();
+/// \endcode
+class E57Writer {
+ public:
+  /// Throws std::invalid_argument for a non-positive scale, std::runtime_error when `path`
+  /// cannot be created.
+  explicit E57Writer(const std::string& path, const E57WriteOptions& options = {});
+  ~E57Writer();
+  E57Writer(const E57Writer&) = delete;
+  E57Writer& operator=(const E57Writer&) = delete;
+  /// Encodes and writes one scan as the next `/data3D` child.
+  void add(const ScanCloud& scan);
+  /// Writes the XML and the header and renames the file into place.
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// CRC-32C (Castagnoli, reflected polynomial 0x82F63B78, initial and final XOR 0xFFFFFFFF), the
 /// checksum of E57 pages ("123456789" gives 0xE3069283).
