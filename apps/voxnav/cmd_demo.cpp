@@ -302,7 +302,9 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   const ScannerModel scanner = demoScanner(o.scanStep);
   const auto scene = std::make_shared<VoxelScene>(std::make_shared<const VoxelModel>(model.clone()), ClassScheme::Model);
   SimulationOptions so;
-  so.ply = false;  // the organised PCDs hold the same points, with the pose
+  so.merged = true;      // the demo's report lists merged.pcd and the 16-bit range images
+  so.rangePng16 = true;
+  so.rangeTiff = true;
   so.keepScans = true;  // carved below
   const std::string scanDir = "scans";
   const SimulationOutcome simOut =

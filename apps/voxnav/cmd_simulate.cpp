@@ -1,9 +1,10 @@
 /// \file cmd_simulate.cpp
 /// \brief `voxnav simulate SCENE --stations FILE -o DIR`: simulated laser scans (the paper's
-///        section 4): per station an organised point cloud with its pose, the returns as PLY, the
-///        range image as 16-bit millimetres and as a picture; all returns merged; point views of
-///        the first scan and of all scans (the paper's Figs. 3 and 4). Also runSimulation(), which
-///        `voxnav demo` shares.
+///        section 4), station by station (simulated, written, dropped): the scan files of
+///        `--formats` (by default the organised PCD with its pose; also E57 of all stations, PLY,
+///        range images as TIFF and 16-bit PNG, all returns merged) and the pictures (the range
+///        image per station, point views of the first scan and of all scans: the paper's Figs. 3
+///        and 4). Also runSimulation(), which `voxnav demo` shares.
 
 #include <algorithm>
 #include <cctype>
@@ -19,6 +20,7 @@
 #include <voxnav/core/voxel_surface.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/e57.h>
 #include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_import.h>
 #include <voxnav/io/nrrd.h>
@@ -27,6 +29,7 @@
 #include <voxnav/core/image.h>
 #include <voxnav/pipeline/scan_pictures.h>
 #include <voxnav/render/range_image.h>
+#include <voxnav/sensor/scan_cloud.h>
 #include <voxnav/simulation/mesh_scene.h>
 #include <voxnav/simulation/scan_simulator.h>
 #include <voxnav/simulation/voxel_scene.h>
@@ -34,6 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "output_formats.h"
 #include "scanner_options.h"
 #include "simulation_job.h"
 
@@ -49,24 +53,26 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
                                 const SimulationOptions& o, const std::string& outDir) {
   scanner.validate();
   const std::size_t beams = scanner.beams();
-  const std::size_t perBeam = sizeof(float) + sizeof(Eigen::Vector3f) + (o.normals ? sizeof(Eigen::Vector3f) + sizeof(float) : 0);
-  // The scans held at once, plus (for merged.pcd and scans_all.png) every return with its station.
+  // One scan at a time (range image, points, normals), or all of them with keepScans; the E57
+  // writer encodes a scan in about 55 bytes a record; the point views keep at most
+  // kMaxPicturePoints labelled returns, whatever the number of stations.
+  const std::size_t perBeam = sizeof(float) + sizeof(Eigen::Vector3f) + (o.normals ? sizeof(Eigen::Vector3f) + sizeof(float) : 0) +
+                              (o.e57 ? 55 + sizeof(Eigen::Vector3f) : 0);
   const std::size_t held = o.keepScans ? stations.size() : 1;
-  const std::size_t mergedPerBeam = (o.clouds || o.pointViews) ? sizeof(Eigen::Vector3f) + sizeof(std::uint32_t) : 0;
-  requireMemory(checkedBytes(beams, perBeam * held + mergedPerBeam * stations.size(), "simulate"),
-                "the range images and clouds of " + std::to_string(stations.size()) + " scans of " + withThousandsSeparators(beams) +
-                    " beams");
+  const std::size_t views = o.pointViews ? pipeline::kMaxPicturePoints * (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t)) : 0;
+  requireMemory(checkedBytes(beams, perBeam * held, "simulate") + views,
+                "the range images and clouds of " + std::to_string(held) + " scan(s) of " + withThousandsSeparators(beams) + " beams");
 
   ensureDirectory(outDir);
   SimulationOutcome out;
   auto path = [&](const std::string& name) { return (fs::path(outDir) / (o.prefix + name)).string(); };
   auto wrote = [&](const std::string& name) { out.files.push_back(o.prefix + name); };
   for (const Station& s : stations) {
-    for (const char* suffix : {".pcd", ".ply", "_range.png", "_range_colour.png"}) {
+    for (const char* suffix : {".pcd", ".ply", "_range.png", "_range.tiff", "_range_colour.png"}) {
       io::refuseToOverwriteInput(path(s.name + suffix), o.inputs);
     }
   }
-  for (const char* name : {"merged.pcd", "scans_all.png"}) io::refuseToOverwriteInput(path(name), o.inputs);
+  for (const char* name : {"merged.pcd", "scans.e57", "scans_all.png"}) io::refuseToOverwriteInput(path(name), o.inputs);
 
   ScanSimulator sim;
   sim.setScene(scene);
@@ -74,7 +80,14 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   sim.setThreads(o.threads);
   sim.setWantNormals(o.normals);
 
-  pipeline::LabelledReturns merged;  // every return, labelled by station
+  // The files that gather every station are written as the stations come.
+  std::unique_ptr<io::PcdStreamWriter> mergedFile;
+  if (o.merged) mergedFile = std::make_unique<io::PcdStreamWriter>(path("merged.pcd"));
+  std::unique_ptr<io::E57Writer> e57File;
+  if (o.e57) e57File = std::make_unique<io::E57Writer>(path("scans.e57"));
+  pipeline::LabelledReturns merged;  // the returns for scans_all.png, every stride-th
+  merged.stride = pipeline::LabelledReturns::strideFor(beams * stations.size());
+
   nlohmann::json perStation = nlohmann::json::array();
   std::size_t totalHits = 0;
   double simSeconds = 0.0, writeSeconds = 0.0, renderSeconds = 0.0;
@@ -94,18 +107,23 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       files.push_back(o.prefix + name);
     };
     if (o.clouds) {
-      io::writeOrganisedCloud(path(st.name + ".pcd"), r);
+      io::writeOrganisedCloud(path(st.name + ".pcd"), r, o.cloudEncoding);
       add(st.name + ".pcd");
     }
     if (o.ply) {
-      io::writeOrganisedCloud(path(st.name + ".ply"), r);
+      io::writeOrganisedCloud(path(st.name + ".ply"), r, o.cloudEncoding);
       add(st.name + ".ply");
     }
     if (o.rangePng16) {
       io::writeRangePng16(path(st.name + "_range.png"), r.image);
-      io::writeRangeTiff(path(st.name + "_range.tiff"), r.image);
       add(st.name + "_range.png");
     }
+    if (o.rangeTiff) {
+      io::writeRangeTiff(path(st.name + "_range.tiff"), r.image);
+      add(st.name + "_range.tiff");
+    }
+    if (mergedFile) mergedFile->append(r.points);
+    if (e57File) e57File->add(scanCloudFrom(r));
     writeSeconds += ws.seconds();
 
     Stopwatch rs;
@@ -122,9 +140,9 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
       wrote(name);
       out.pictures.push_back(o.prefix + name);
     }
+    if (o.pointViews) merged.add(r, static_cast<std::uint32_t>(k + 1), st.name);
     renderSeconds += rs.seconds();
 
-    if (o.clouds || o.pointViews) merged.add(r, static_cast<std::uint32_t>(k + 1), st.name);
     nlohmann::json js;
     js["name"] = st.name;
     js["position"] = {st.pose.position.x(), st.pose.position.y(), st.pose.position.z()};
@@ -138,9 +156,13 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   }
 
   Stopwatch ws;
-  if (o.clouds) {
-    io::writePointCloud(path("merged.pcd"), merged.points);
+  if (mergedFile) {
+    mergedFile->close();
     wrote("merged.pcd");
+  }
+  if (e57File) {
+    e57File->close();
+    wrote("scans.e57");
   }
   writeSeconds += ws.seconds();
   Stopwatch rs;
@@ -169,7 +191,7 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   s["beams_per_station"] = beams;
   s["beams"] = beams * stations.size();
   s["hits"] = totalHits;
-  s["merged_points"] = merged.points.size();
+  s["merged_points"] = totalHits;
   s["rays_per_second"] = simSeconds > 0 ? static_cast<double>(beams * stations.size()) / simSeconds : 0.0;
   s["seconds"] = {{"simulate", simSeconds}, {"write", writeSeconds}, {"render", renderSeconds}};
   s["files"] = out.files;
@@ -183,10 +205,13 @@ struct SimulateArgs {
   std::string scene, stations, outDir;
   ScannerArgs scanner;  // scanner_options.h, shared with `voxnav plan`
   bool normals = false, sceneMesh = false, noPictures = false, noPly = false;
+  std::string formats = "pcd", pcdCompression = "none";
   int threads = 0;
   double meshScale = 1.0;
   std::string meshUp = "auto";
 };
+
+const std::vector<std::string> kSimulateFormats = {"pcd", "e57", "ply", "tiff", "png", "merged"};
 
 bool isModelFile(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -196,6 +221,7 @@ bool isModelFile(const std::string& path) {
 
 void runSimulate(Context& ctx, const SimulateArgs& a) {
   const ScannerModel scanner = scannerFrom(a.scanner);
+  const OutputFormats f = parseOutputFormats(a.formats, kSimulateFormats);  // a bad list fails before any work
   if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
   Stopwatch sw;
   const std::vector<Station> stations = io::readStations(a.stations);
@@ -253,7 +279,13 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   SimulationOptions o;
   o.threads = a.threads;
   o.normals = a.normals;
-  o.ply = !a.noPly;
+  o.clouds = f.pcd;
+  o.merged = f.merged;
+  o.ply = f.ply && !a.noPly;
+  o.e57 = f.e57;
+  o.rangeTiff = f.tiff;
+  o.rangePng16 = f.png;
+  o.cloudEncoding.pcd = pcdEncodingFor(a.pcdCompression);
   o.rangeColour = !a.noPictures;
   o.pointViews = !a.noPictures;
   o.inputs = {a.scene, a.stations};
@@ -306,7 +338,14 @@ Command addSimulateCommand(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "z", "y"}))
       ->capture_default_str();
   c->add_flag("--no-pictures", a->noPictures, "Skip the colour range images and the point views");
-  c->add_flag("--no-ply", a->noPly, "Skip the per-station PLY files");
+  addOutputFormatOptions(
+      *c, a->formats, a->pcdCompression,
+      "pcd (<name>.pcd: the organised cloud, NaN where no return, the pose as VIEWPOINT; what carve and register "
+      "read), e57 (scans.e57: every station with its pose), ply (<name>.ply: the returns, the pose in PCL's camera "
+      "element), tiff (<name>_range.tiff: the range image, float32 metres), png (<name>_range.png: the range image, "
+      "16-bit millimetres), merged (merged.pcd: every return of every station). The pictures (<name>_range_colour.png, "
+      "scan_<first>.png, scans_all.png) are written unless --no-pictures");
+  c->add_flag("--no-ply", a->noPly, "Leave ply out of --formats (for scripts of earlier versions, where PLY was a default)");
   return {c, [a](Context& ctx) { runSimulate(ctx, *a); }};
 }
 

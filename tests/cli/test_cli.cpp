@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <voxnav/io/cloud_export.h>
+#include <voxnav/io/e57.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/organised_cloud.h>
 
@@ -176,7 +178,7 @@ const char* kTwoStations =
 
 }  // namespace
 
-TEST_F(Cli, SimulateWritesOrganisedScansRangeImagesAndPictures) {
+TEST_F(Cli, SimulateWritesOrganisedScansAndPicturesByDefault) {
   const std::string script = write("room.boxes", kClosedRoom);
   ASSERT_EQ(runVoxnav("-q build boxes " + script + " -o " + path("room.nrrd")).exitCode, 0);
   const std::string stations = write("stations.csv", kTwoStations);
@@ -196,11 +198,15 @@ TEST_F(Cli, SimulateWritesOrganisedScansRangeImagesAndPictures) {
   EXPECT_EQ(j["stations"][0]["name"], "north");
   EXPECT_GE(j["stations"][1]["seconds"].get<double>(), 0.0);
   for (const char* name : {"north", "south"}) {
-    for (const char* suffix : {".pcd", ".ply", "_range.png", "_range_colour.png"}) {
+    for (const char* suffix : {".pcd", "_range_colour.png"}) {
       EXPECT_TRUE(fs::exists(path("scans/" + std::string(name) + suffix))) << name << suffix;
     }
+    for (const char* suffix : {".ply", "_range.png", "_range.tiff"}) {
+      EXPECT_FALSE(fs::exists(path("scans/" + std::string(name) + suffix))) << name << suffix << ": not in the default --formats";
+    }
   }
-  for (const char* f : {"merged.pcd", "scan_north.png", "scans_all.png"}) EXPECT_TRUE(fs::exists(path("scans/") + f)) << f;
+  for (const char* f : {"scan_north.png", "scans_all.png"}) EXPECT_TRUE(fs::exists(path("scans/") + f)) << f;
+  for (const char* f : {"merged.pcd", "scans.e57"}) EXPECT_FALSE(fs::exists(path("scans/") + f)) << f;
 
   const voxnav::io::OrganisedCloud north = voxnav::io::readOrganisedCloud(path("scans/north.pcd"));
   EXPECT_EQ(north.width, 180);
@@ -216,6 +222,57 @@ TEST_F(Cli, SimulateWritesOrganisedScansRangeImagesAndPictures) {
     ASSERT_TRUE(p.x() >= 0.1f - 1e-4f && p.x() <= 2.9f + 1e-4f && p.z() >= 0.1f - 1e-4f && p.z() <= 2.4f + 1e-4f)
         << p.transpose();
   }
+}
+
+TEST_F(Cli, SimulateWritesTheFormatsChosenAndOneE57OfAllStations) {
+  const std::string script = write("room.boxes", kClosedRoom);
+  ASSERT_EQ(runVoxnav("-q build boxes " + script + " -o " + path("room.nrrd")).exitCode, 0);
+  const std::string stations = write("stations.csv", kTwoStations);
+  const RunResult r = runVoxnav("--json simulate " + path("room.nrrd") + " --stations " + stations +
+                                    " --scanner demo --h-res 4 --v-res 4 --no-pictures --formats e57,ply,tiff,png,merged,pcd"
+                                    " --pcd-compression lzf -o " + path("scans"),
+                                false);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* name : {"north", "south"}) {
+    for (const char* suffix : {".pcd", ".ply", "_range.png", "_range.tiff"}) {
+      EXPECT_TRUE(fs::exists(path("scans/" + std::string(name) + suffix))) << name << suffix;
+    }
+    EXPECT_FALSE(fs::exists(path("scans/" + std::string(name) + "_range_colour.png"))) << "--no-pictures";
+  }
+  const voxnav::io::OrganisedCloud north = voxnav::io::readOrganisedCloud(path("scans/north.pcd"));
+  EXPECT_EQ(north.width, 90);
+  std::ifstream pcd(path("scans/north.pcd"), std::ios::binary);
+  const std::string pcdText((std::istreambuf_iterator<char>(pcd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(pcdText.find("DATA binary_compressed\n"), std::string::npos);
+  // One E57 of both stations with their poses; the merged cloud holds every return.
+  std::vector<voxnav::io::E57ScanInfo> info;
+  const auto scans = voxnav::io::readE57(path("scans/scans.e57"), &info);
+  ASSERT_EQ(scans.size(), 2u);
+  EXPECT_EQ(scans[0].name, "north");
+  EXPECT_EQ(scans[1].name, "south");
+  EXPECT_TRUE(scans[0].pose.position.isApprox(Eigen::Vector3d(1.52, 2.23, 1.57), 1e-9));
+  EXPECT_TRUE(scans[1].pose.position.isApprox(Eigen::Vector3d(1.47, 0.83, 1.53), 1e-9));
+  EXPECT_NEAR(std::abs(scans[1].pose.orientation.z()), std::sqrt(0.5), 1e-9) << "yaw 90 degrees";
+  EXPECT_EQ(scans[0].points.size(), north.finiteCount());
+  const auto j = nlohmann::json::parse(r.stdoutOnly);
+  EXPECT_EQ(voxnav::io::readPointCloud(path("scans/merged.pcd")).size(), j["hits"].get<std::size_t>());
+}
+
+TEST_F(Cli, SimulateRefusesBadFormatsWithTheReason) {
+  const std::string script = write("room.boxes", kClosedRoom);
+  ASSERT_EQ(runVoxnav("-q build boxes " + script + " -o " + path("room.nrrd")).exitCode, 0);
+  const std::string stations = write("stations.csv", kTwoStations);
+  const std::string base = "simulate " + path("room.nrrd") + " --stations " + stations + " --scanner demo -o " + path("scans");
+  RunResult r = runVoxnav(base + " --formats pcd,las");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--formats: unknown format 'las'"), std::string::npos) << r.output;
+  r = runVoxnav(base + " --formats ,");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--formats: no format given"), std::string::npos) << r.output;
+  r = runVoxnav(base + " --pcd-compression zip");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--pcd-compression"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("scans"))) << "nothing written";
 }
 
 TEST_F(Cli, SimulateOnTheVoxelSurfaceMeshReturnsTheSameBeams) {

@@ -33,6 +33,18 @@ TEST(LabelledReturns, KeepsTheFinitePointsWithTheirStation) {
   EXPECT_EQ(all.names.at(2), "s2");
 }
 
+TEST(LabelledReturns, AStrideKeepsEveryStrideThReturnAcrossScans) {
+  pipeline::LabelledReturns some;
+  some.stride = 3;
+  for (std::uint32_t k = 1; k <= 3; ++k) some.add(threeBeams(), k, "s");  // returns 0..5: 0 and 3 kept
+  EXPECT_EQ(some.total, 6u);
+  ASSERT_EQ(some.points.size(), 2u);
+  EXPECT_EQ(some.station, (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(some.points[1], Eigen::Vector3f(0, 4.5f, 1.5f)) << "return 3 is the second of scan 2";
+  EXPECT_EQ(pipeline::LabelledReturns::strideFor(pipeline::kMaxPicturePoints), 1u);
+  EXPECT_EQ(pipeline::LabelledReturns::strideFor(pipeline::kMaxPicturePoints + 1), 2u);
+}
+
 TEST(RangeScale, IsTheLongestRangeRoundedUpOrOneWithoutReturns) {
   EXPECT_EQ(pipeline::rangeScale(threeBeams().image), 5.0);
   RangeImage none;

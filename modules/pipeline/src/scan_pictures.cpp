@@ -62,11 +62,23 @@ Image pointPicture(const PointSet& points, const std::vector<std::uint32_t>* lab
 
 void LabelledReturns::add(const ScanResult& scan, std::uint32_t label, const std::string& name) {
   names[label] = name;
+  // Return number `total` is kept when total % stride == 0: counted down, without a division per point.
+  std::size_t skip = (stride - total % stride) % stride;
   for (const auto& p : scan.points) {
     if (!p.allFinite()) continue;
+    ++total;
+    if (skip > 0) {
+      --skip;
+      continue;
+    }
+    skip = stride - 1;
     points.push_back(p);
     station.push_back(label);
   }
+}
+
+std::size_t LabelledReturns::strideFor(std::size_t beams) {
+  return std::max<std::size_t>(1, (beams + kMaxPicturePoints - 1) / kMaxPicturePoints);
 }
 
 double rangeScale(const RangeImage& image) {
@@ -109,7 +121,7 @@ Image mergedPointView(const LabelledReturns& returns, const std::vector<Station>
   const double maxZ = top + kCutAboveStation;
   return pointPicture(returns.points, &returns.station, returns.names, nullptr, 0.0, frame, maxZ, stations,
                       "Point clouds of " + std::to_string(stations.size()) + " scans combined (" +
-                          withThousandsSeparators(returns.points.size()) + " points; above " + formatted("%.2f", maxZ) +
+                          withThousandsSeparators(returns.total) + " points; above " + formatted("%.2f", maxZ) +
                           " m cut away)");
 }
 

@@ -25,14 +25,21 @@ constexpr double kCutAboveStation = 0.5;
 /// has 2 M pixels; more points only cost time).
 constexpr std::size_t kMaxPicturePoints = 6'000'000;
 
-/// The returns of several scans in one cloud, each point labelled with its station.
+/// The returns of several scans in one cloud, each point labelled with its station; with a
+/// stride, every stride-th return only (counted across the scans), so that a picture of many
+/// scans holds no more points than it draws (see strideFor).
 struct LabelledReturns {
   PointSet points;                              ///< world frame (m), no NaNs
   std::vector<std::uint32_t> station;           ///< per point: the label given to add()
   std::map<std::uint32_t, std::string> names;   ///< label -> station name
+  std::size_t stride = 1;                       ///< keep every stride-th return
+  std::size_t total = 0;                        ///< returns added, kept or not
 
-  /// Appends the finite points of `scan` with `label` (e.g. station index + 1) named `name`.
+  /// Appends the finite points of `scan` (every stride-th) with `label` (e.g. station index + 1)
+  /// named `name`.
   void add(const ScanResult& scan, std::uint32_t label, const std::string& name);
+  /// The stride that keeps at most kMaxPicturePoints of `beams` returns (beams bound the returns).
+  [[nodiscard]] static std::size_t strideFor(std::size_t beams);
 };
 
 /// The colour scale of a scan's pictures: its longest range rounded up to a metre, 1 when it has
@@ -49,7 +56,7 @@ struct LabelledReturns {
 [[nodiscard]] Image scanPointView(const ScanResult& scan, double maxRange, const Eigen::AlignedBox3d& frame);
 
 /// All returns coloured by station, framed by `frame`, cut kCutAboveStation above the highest
-/// station, the stations marked.
+/// station, the stations marked; the title counts every return added (returns.total).
 [[nodiscard]] Image mergedPointView(const LabelledReturns& returns, const std::vector<Station>& stations,
                                     const Eigen::AlignedBox3d& frame);
 
