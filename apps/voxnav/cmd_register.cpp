@@ -2,14 +2,22 @@
 /// \brief `voxnav register SCANS... -o DIR`: scans with approximate poses aligned to each other
 ///        (ICP, GICP or NDT through PCL; docs/registration.md). Writes the corrected poses as a
 ///        stations file (poses.csv), the per-scan figures (registration.json) and every scan
-///        moved to its corrected pose (<name>.pcd, VIEWPOINT = corrected pose).
+///        moved to its corrected pose in the formats of `--formats` (<name>.pcd with VIEWPOINT =
+///        corrected pose by default; <name>.ply; scans.e57 with every scan and its pose).
 ///
-/// Registered scans as PCD: a scan read from an organised PCD (HEIGHT > 1) is written organised
-/// again, every point moved by its correction and the NaN points of its no-return beams kept, so
-/// the carver infers the same miss directions as from the input. Scans from other sources (3DTK,
-/// PTX, E57, unorganised PCD/PLY) keep no beam layout in a ScanCloud: their returns are written as
-/// an unorganised PCD with the corrected VIEWPOINT, and their misses (PTX, E57) are not written
-/// (registration.json says so per scan: "misses_written").
+/// Memory: registration needs the downsampled scans only, so each input is read, downsampled
+/// (one point per voxel of --voxel-size, as ScanRegistration would) and dropped; after
+/// registration each input file is read again, its scans moved and written, and dropped. The
+/// peak is the largest input file plus the downsampled scans, not every full scan at once.
+/// Levelling runs on the downsampled scans.
+///
+/// Registered scans as PCD or PLY: a scan read from an organised PCD (HEIGHT > 1) is written
+/// organised again (PCD), every point moved by its correction and the NaN points of its no-return
+/// beams kept, so the carver infers the same miss directions as from the input. Scans from other
+/// sources (3DTK, PTX, E57, unorganised PCD/PLY) keep no beam layout in a ScanCloud: their
+/// returns are written as an unorganised cloud with the corrected pose, and their misses (PTX,
+/// E57) are not written (registration.json says so per scan: "misses_written"). The E57 output
+/// keeps every scan's misses, turned with its correction.
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +30,7 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
+#include <voxnav/io/e57.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/scan_file.h>
 #include <voxnav/io/stations.h>
@@ -33,6 +42,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "output_formats.h"
 
 namespace voxnav::cli {
 namespace {
@@ -51,14 +61,24 @@ struct RegisterArgs {
   int maxIterations = 100;
   std::string level = "auto";
   double maxTilt = 10.0;
+  std::string formats = "pcd", pcdCompression = "none";
 };
 
-/// One input scan, with the organised layout when it came from an organised PCD.
-struct InputScan {
+const std::vector<std::string> kRegisterFormats = {"pcd", "e57", "ply"};
+
+/// A scan as read, full size, with the organised layout when it came from an organised PCD.
+struct FullScan {
   ScanCloud cloud;
-  std::string file;
   bool organised = false;
   io::OrganisedCloud layout;  ///< when organised: the points as read (world, NaN for no return)
+};
+
+/// Where an input scan came from (registration holds its downsampled ScanCloud beside it).
+struct InputScan {
+  std::string file;            ///< the file or 3DTK directory it came from
+  bool organised = false;      ///< read from an organised PCD
+  std::size_t points = 0;      ///< returns as read
+  std::size_t misses = 0;      ///< misses as read
 };
 
 bool hasExtension(const std::string& path, const char* ext) {
@@ -77,38 +97,55 @@ std::string safeName(const std::string& name) {
   return s.substr(0, 64);
 }
 
-std::vector<InputScan> readInputs(const std::vector<std::string>& paths) {
+/// Every scan of one input (a file, or a 3DTK directory: scan000.3d, scan001.3d, ...).
+std::vector<FullScan> readFullScans(const std::string& p) {
+  std::vector<FullScan> out;
+  if (fs::is_directory(p)) {
+    for (ScanCloud& c : io::readThreeDtkDirectory(p)) out.push_back({std::move(c), false, {}});
+  } else if (hasExtension(p, ".pcd")) {
+    FullScan s;
+    s.layout = io::readOrganisedCloud(p);
+    const std::string name = fs::path(p).stem().string();
+    if (s.layout.organised()) {
+      s.organised = true;
+      s.cloud = scanCloudFromOrganised(s.layout.points, s.layout.width, s.layout.height, s.layout.viewpoint, name);
+    } else {
+      s.cloud.name = name;
+      s.cloud.pose = s.layout.viewpoint;
+      for (const auto& q : s.layout.points) {
+        if (q.allFinite()) s.cloud.points.push_back(q);
+      }
+      s.layout = {};
+    }
+    out.push_back(std::move(s));
+  } else {
+    for (ScanCloud& c : io::readScans(p)) out.push_back({std::move(c), false, {}});
+  }
+  for (FullScan& s : out) s.cloud.name = safeName(s.cloud.name);
+  return out;
+}
+
+/// Every input scan, downsampled to one point per `voxelSize` voxel (what ScanRegistration would
+/// do) as soon as it is read: `clouds` gets the downsampled scans (pose, safe name), the result
+/// where each came from.
+std::vector<InputScan> readInputs(const std::vector<std::string>& paths, double voxelSize, std::vector<ScanCloud>& clouds) {
   std::vector<InputScan> out;
   for (const std::string& p : paths) {
-    if (fs::is_directory(p)) {  // a 3DTK directory: scan000.3d, scan001.3d, ...
-      for (ScanCloud& c : io::readThreeDtkDirectory(p)) out.push_back({std::move(c), p, false, {}});
-    } else if (hasExtension(p, ".pcd")) {
-      InputScan s;
-      s.file = p;
-      s.layout = io::readOrganisedCloud(p);
-      const std::string name = fs::path(p).stem().string();
-      if (s.layout.organised()) {
-        s.organised = true;
-        s.cloud = scanCloudFromOrganised(s.layout.points, s.layout.width, s.layout.height, s.layout.viewpoint, name);
-      } else {
-        s.cloud.name = name;
-        s.cloud.pose = s.layout.viewpoint;
-        for (const auto& q : s.layout.points) {
-          if (q.allFinite()) s.cloud.points.push_back(q);
-        }
-        s.layout = {};
-      }
-      out.push_back(std::move(s));
-    } else {
-      for (ScanCloud& c : io::readScans(p)) out.push_back({std::move(c), p, false, {}});
+    for (FullScan& s : readFullScans(p)) {
+      ScanCloud c;
+      c.name = s.cloud.name;
+      c.pose = s.cloud.pose;
+      c.maxRange = s.cloud.maxRange;
+      c.points = voxelDownsample(s.cloud.points, voxelSize);
+      clouds.push_back(std::move(c));
+      out.push_back({p, s.organised, s.cloud.points.size(), s.cloud.misses.size()});
     }
   }
   std::map<std::string, std::string> seen;
-  for (InputScan& s : out) {
-    s.cloud.name = safeName(s.cloud.name);
-    const auto [it, added] = seen.emplace(s.cloud.name, s.file);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto [it, added] = seen.emplace(clouds[i].name, out[i].file);
     if (!added) {
-      throw std::invalid_argument("two scans are named '" + s.cloud.name + "' (" + it->second + " and " + s.file +
+      throw std::invalid_argument("two scans are named '" + clouds[i].name + "' (" + it->second + " and " + out[i].file +
                                   "); the outputs are named after the scans");
     }
   }
@@ -140,27 +177,48 @@ nlohmann::json transformJson(const Eigen::Isometry3d& t) {
 /// NaN (no inliers) as JSON null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-/// The scan moved to its corrected pose, as PCD (see the file comment).
-void writeRegisteredScan(const std::string& path, const InputScan& in, const ScanAlignment& a) {
-  const Eigen::Isometry3d& c = a.correction;
+/// Where and how the registered scans are written.
+struct RegisteredOutputs {
+  std::string dir;
+  OutputFormats formats;
+  io::CloudWriteOptions encoding;
+  io::E57Writer* e57 = nullptr;  ///< scans.e57, when chosen
+};
+
+/// The scan moved to its corrected pose, in the chosen formats (see the file comment); returns
+/// the files written (scans.e57 aside).
+std::vector<std::string> writeRegisteredScan(FullScan& in, const ScanAlignment& a, const RegisteredOutputs& o) {
+  const std::string& name = in.cloud.name;
+  auto out = [&](const std::string& ext) { return (fs::path(o.dir) / (name + ext)).string(); };
+  std::vector<std::string> files;
   if (in.organised) {
     ScanResult r;
-    r.station = Station{in.cloud.name, a.corrected};
+    r.station = Station{name, a.corrected};
     r.image.rows = in.layout.height;
     r.image.columns = in.layout.width;
-    r.points = in.layout.points;
+    r.points = std::move(in.layout.points);
     for (auto& p : r.points) {
-      if (p.allFinite()) p = (c * p.cast<double>()).cast<float>();
+      if (p.allFinite()) p = (a.correction * p.cast<double>()).cast<float>();
     }
     r.beams = r.points.size();
-    r.hits = in.layout.finiteCount();
-    io::writeOrganisedCloud(path, r);
-  } else {
-    PointSet moved;
-    moved.reserve(in.cloud.points.size());
-    for (const auto& p : in.cloud.points) moved.push_back((c * p.cast<double>()).cast<float>());
-    io::writePointCloud(path, moved, a.corrected.position.cast<float>(), a.corrected.orientation.normalized().cast<float>());
+    r.hits = in.cloud.points.size();
+    for (const char* ext : {".pcd", ".ply"}) {
+      if (ext == std::string(".pcd") ? !o.formats.pcd : !o.formats.ply) continue;
+      io::writeOrganisedCloud(out(ext), r, o.encoding);
+      files.push_back(name + ext);
+    }
+    if (o.e57) o.e57->add(scanCloudFromOrganised(r.points, r.image.columns, r.image.rows, a.corrected, name));
+    return files;
   }
+  applyCorrection(in.cloud, a.correction);
+  in.cloud.pose = a.corrected;
+  for (const char* ext : {".pcd", ".ply"}) {
+    if (ext == std::string(".pcd") ? !o.formats.pcd : !o.formats.ply) continue;
+    io::writePointCloud(out(ext), in.cloud.points, a.corrected, o.encoding);
+    files.push_back(name + ext);
+  }
+  if (o.e57) o.e57->add(in.cloud);
+  return files;
 }
 
 void runRegister(Context& ctx, const RegisterArgs& a) {
@@ -176,27 +234,31 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   reg.setMinObservability(a.minObservability);
   reg.setNdtResolution(a.ndtResolution);
 
+  const OutputFormats formats = parseOutputFormats(a.formats, kRegisterFormats);
+  // The parameters are checked before any scan is read (the downsampling below uses --voxel-size),
+  // against one placeholder scan; the real ones are set after reading.
+  const std::vector<ScanCloud> placeholder(1);
+  reg.setInputScans(placeholder);
+  reg.validate();
   Stopwatch sw;
-  std::vector<InputScan> inputs = readInputs(a.scans);
+  std::vector<ScanCloud> clouds;  // the downsampled scans: all that registration and levelling need
+  const std::vector<InputScan> inputs = readInputs(a.scans, reg.voxelSize(), clouds);
   const double readSeconds = sw.seconds();
   if (inputs.size() < 2) {
     throw std::invalid_argument("register needs at least two scans, got " + std::to_string(inputs.size()));
   }
   std::size_t reference = 0;
   if (!a.reference.empty()) {
-    const auto it = std::find_if(inputs.begin(), inputs.end(),
-                                 [&](const InputScan& s) { return s.cloud.name == a.reference; });
-    if (it == inputs.end()) {
+    const auto it = std::find_if(clouds.begin(), clouds.end(),
+                                 [&](const ScanCloud& s) { return s.name == a.reference; });
+    if (it == clouds.end()) {
       std::string names;
-      for (const auto& s : inputs) names += (names.empty() ? "" : ", ") + s.cloud.name;
+      for (const auto& s : clouds) names += (names.empty() ? "" : ", ") + s.name;
       throw std::invalid_argument("--reference '" + a.reference + "' names no scan (scans: " + names + ")");
     }
-    reference = static_cast<std::size_t>(it - inputs.begin());
+    reference = static_cast<std::size_t>(it - clouds.begin());
   }
   reg.setReference(reference);
-  std::vector<ScanCloud> clouds;
-  clouds.reserve(inputs.size());
-  for (const auto& s : inputs) clouds.push_back(s.cloud);
   reg.setInputScans(clouds);  // borrowed until compute() returns
   reg.validate();             // a bad parameter fails before any output is made
 
@@ -204,8 +266,10 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   std::vector<std::string> inputFiles;
   for (const auto& s : inputs) inputFiles.push_back(s.file);
   auto out = [&](const std::string& name) { return (fs::path(a.outDir) / name).string(); };
-  for (const auto& s : inputs) io::refuseToOverwriteInput(out(s.cloud.name + ".pcd"), inputFiles);
-  for (const char* f : {"poses.csv", "registration.json"}) io::refuseToOverwriteInput(out(f), inputFiles);
+  for (const auto& s : clouds) {
+    for (const char* ext : {".pcd", ".ply"}) io::refuseToOverwriteInput(out(s.name + ext), inputFiles);
+  }
+  for (const char* f : {"poses.csv", "registration.json", "scans.e57"}) io::refuseToOverwriteInput(out(f), inputFiles);
 
   RegistrationResult result;
   reg.compute(result);
@@ -261,12 +325,33 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   std::vector<Station> stations;
   nlohmann::json perScan = nlohmann::json::array();
   std::vector<std::string> files;
+  // Each input read again, its scans moved and written, then dropped (see the file comment).
+  RegisteredOutputs ro;
+  ro.dir = a.outDir;
+  ro.formats = formats;
+  ro.encoding.pcd = pcdEncodingFor(a.pcdCompression);
+  std::unique_ptr<io::E57Writer> e57;
+  if (formats.e57) e57 = std::make_unique<io::E57Writer>(out("scans.e57"));
+  ro.e57 = e57.get();
+  for (std::size_t i = 0; i < inputs.size();) {
+    const std::string file = inputs[i].file;
+    for (FullScan& full : readFullScans(file)) {
+      if (i >= inputs.size() || full.cloud.name != clouds[i].name) {
+        throw InputError(file, "changed while it was being registered (read again, its scans differ)");
+      }
+      const std::vector<std::string> written = writeRegisteredScan(full, result.scans[i], ro);
+      files.insert(files.end(), written.begin(), written.end());
+      ++i;
+    }
+  }
+  if (e57) {
+    e57->close();
+    files.push_back("scans.e57");
+  }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const ScanAlignment& s = result.scans[i];
     const InputScan& in = inputs[i];
     stations.push_back(Station{s.name, s.corrected});
-    writeRegisteredScan(out(s.name + ".pcd"), in, s);
-    files.push_back(s.name + ".pcd");
     nlohmann::json j;
     j["name"] = s.name;
     j["file"] = in.file;
@@ -290,11 +375,11 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
     j["weakest_motion"] = {s.weakestMotion[0], s.weakestMotion[1], s.weakestMotion[2],
                            s.weakestMotion[3], s.weakestMotion[4], s.weakestMotion[5]};
     j["iterations"] = s.iterations;
-    j["points"] = in.cloud.points.size();
+    j["points"] = in.points;
     j["source_points"] = s.sourcePoints;
     j["target_points"] = s.targetPoints;
-    j["misses"] = in.cloud.misses.size();
-    j["misses_written"] = in.organised || in.cloud.misses.empty();
+    j["misses"] = in.misses;
+    j["misses_written"] = in.organised || in.misses == 0 || formats.e57;
     j["seconds"] = s.seconds;
     perScan.push_back(j);
   }
@@ -373,8 +458,12 @@ Command addRegisterCommand(CLI::App& app) {
                 "first scan is the reference unless --reference")
       ->required();
   c->add_option("-o,--output", a->outDir,
-                "Output directory (created when missing): poses.csv (a stations file), registration.json, <name>.pcd")
+                "Output directory (created when missing): poses.csv (a stations file), registration.json and the "
+                "registered scans in --formats")
       ->required();
+  addOutputFormatOptions(*c, a->formats, a->pcdCompression,
+                         "pcd (<name>.pcd, the pose as VIEWPOINT; organised when the input was), e57 (scans.e57: every "
+                         "scan with its pose and misses), ply (<name>.ply, the pose in PCL's camera element)");
   c->add_option("--level", a->level,
                 "Make each scan's floor horizontal after registration (a rotation about its scanner; a scan without a "
                 "floor of its own turns with the floor of all scans): auto (where a plane within --max-tilt of "

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <voxnav/io/e57.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/stations.h>
 
@@ -139,6 +140,36 @@ TEST(CliRegister, RecoversAMovedScanAndWritesPosesReportAndCorrectedClouds) {
   // The reference is written unchanged.
   const auto a = voxnav::io::readOrganisedCloud(dir.file("reg/a.pcd"));
   EXPECT_TRUE(a.viewpoint.position.isApprox(Eigen::Vector3d(1.5, 2.2, 1.5), 1e-6));
+}
+
+TEST(CliRegister, WritesTheRegisteredScansInTheFormatsChosen) {
+  TempDir dir;
+  makeScans(dir, roomError());
+  const auto r = runCli("--json register " + dir.file("given/a.pcd") + " " + dir.file("given/b.pcd") +
+                            " --formats e57,ply --pcd-compression lzf -o " + dir.file("reg"),
+                        true);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("reg/b.pcd"))) << "pcd not chosen";
+  const auto stations = voxnav::io::readStations(dir.file("reg/poses.csv"));
+  // scans.e57: both scans with their corrected poses, and b's misses (the room's window).
+  const auto scans = voxnav::io::readE57(dir.file("reg/scans.e57"));
+  ASSERT_EQ(scans.size(), 2u);
+  const auto sim = voxnav::io::readOrganisedCloud(dir.file("sim/b.pcd"));
+  EXPECT_EQ(scans[1].name, "b");
+  EXPECT_LT((scans[1].pose.position - stations[1].pose.position).norm(), 1e-5);  // poses.csv: 6 decimals
+  EXPECT_EQ(scans[1].points.size(), sim.finiteCount());
+  EXPECT_FALSE(scans[1].misses.empty());
+  // b.ply: the returns at the corrected pose (PCL's camera element, floats).
+  const auto ply = voxnav::io::readOrganisedCloud(dir.file("reg/b.ply"));
+  EXPECT_EQ(ply.points.size(), sim.finiteCount());
+  EXPECT_LT((ply.viewpoint.position - stations[1].pose.position).norm(), 1e-5);
+  const auto bad = runCli("register " + dir.file("given/a.pcd") + " " + dir.file("given/b.pcd") + " --formats pcd,png -o " +
+                          dir.file("reg2"));
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.output.find("--formats: unknown format 'png' (expected a comma-separated list of pcd, e57, ply)"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("reg2")));
 }
 
 TEST(CliRegister, AScanThatDoesNotConvergeGivesExitFiveAndIsMarkedInTheOutputs) {
