@@ -4,9 +4,9 @@
 // invalid states become misses).
 //
 // How: the file is a sequence of 1024-byte pages, each 1020 bytes of data and a CRC-32C; the data
-// bytes of all pages form the "logical" file. PagedFile reads logical byte ranges page by page
-// and checks each page's checksum the first time it is touched (a one-page cache serves the
-// sequential reads of packets). The header gives the XML section (physical offset, logical
+// bytes of all pages form the "logical" file. PagedFile maps the file (file_bytes.h), copies
+// logical byte ranges out page by page and checks each page's checksum the first time it is
+// touched. The header gives the XML section (physical offset, logical
 // length); the XML becomes a DOM (e57_xml.cpp). For each data3D child, the prototype's terminal
 // fields, depth-first, are the bytestreams. The binary section is walked packet by packet from
 // its first data packet to its end; each data packet's bytestream buffers are appended to their
@@ -16,8 +16,8 @@
 // field besides the output. Values: Integer = minimum + bits, ScaledInteger = (minimum + bits) *
 // scale + offset, Float = IEEE single/double; all as double.
 //
-// Cost: O(file size) time, every page read and checksummed once (CRC-32C by a 256-entry table,
-// about 1 GB/s); memory O(output + one packet).
+// Cost: O(file size) time, every page checksummed once (CRC-32C by SSE 4.2's crc32 instruction
+// where the CPU has it, else a 256-entry table); memory O(output + one packet).
 //
 // References: ASTM E2807-11, "Standard Specification for 3D Imaging Data Exchange, Version 1.0";
 // libE57Format (A. Maloney, K. Ackley): CheckedFile.cpp (pages, CRC byte order), Packet.cpp and
@@ -26,13 +26,16 @@
 
 #include <voxnav/io/e57.h>
 
+#if defined(__x86_64__)
+#include <nmmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 
@@ -41,6 +44,7 @@
 #include <voxnav/core/errors.h>
 
 #include "e57_format.h"
+#include "file_bytes.h"
 
 namespace voxnav::io {
 
@@ -67,11 +71,8 @@ std::string hex32(std::uint32_t v) {
 /// The logical view of an E57 file, with every page's checksum verified on first use.
 class PagedFile {
  public:
-  explicit PagedFile(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw InputError(path, "cannot open the E57 file");
-    in_.seekg(0, std::ios::end);
-    physicalLength_ = static_cast<std::uint64_t>(in_.tellg());
-    in_.seekg(0);
+  explicit PagedFile(const std::string& path) : path_(path), map_(path) {
+    physicalLength_ = map_.size();
     if (physicalLength_ < kPhysicalPage) {
       throw InputError(path, "not an E57 file: " + std::to_string(physicalLength_) +
                                  " bytes is less than one 1024-byte page (truncated?)");
@@ -100,7 +101,7 @@ class PagedFile {
       const std::size_t within = static_cast<std::size_t>(offset % kLogicalPage);
       const std::size_t take = std::min<std::size_t>(n, static_cast<std::size_t>(kLogicalPage) - within);
       load(page);
-      std::memcpy(out, page_.data() + within, take);
+      std::memcpy(out, page_ + within, take);
       out += take;
       n -= take;
       offset += take;
@@ -110,12 +111,10 @@ class PagedFile {
  private:
   void load(std::uint64_t page) {
     if (page == current_) return;
-    in_.seekg(static_cast<std::streamoff>(page * kPhysicalPage));
-    in_.read(reinterpret_cast<char*>(page_.data()), static_cast<std::streamsize>(kPhysicalPage));
-    if (!in_) throw InputError(path_, "cannot read page " + std::to_string(page));
+    page_ = reinterpret_cast<const std::uint8_t*>(map_.data()) + page * kPhysicalPage;
     if (!verified_[static_cast<std::size_t>(page)]) {
-      const std::uint32_t computed = crc32c(page_.data(), static_cast<std::size_t>(kLogicalPage));
-      const std::uint8_t* s = page_.data() + kLogicalPage;
+      const std::uint32_t computed = crc32c(page_, static_cast<std::size_t>(kLogicalPage));
+      const std::uint8_t* s = page_ + kLogicalPage;
       const std::uint32_t stored =
           (std::uint32_t{s[0]} << 24) | (std::uint32_t{s[1]} << 16) | (std::uint32_t{s[2]} << 8) | std::uint32_t{s[3]};
       if (stored != computed) {
@@ -129,10 +128,10 @@ class PagedFile {
   }
 
   std::string path_;
-  std::ifstream in_;
+  detail::MappedFile map_;
   std::uint64_t physicalLength_ = 0, pages_ = 0;
   std::uint64_t current_ = std::numeric_limits<std::uint64_t>::max();
-  std::array<std::uint8_t, kPhysicalPage> page_{};
+  const std::uint8_t* page_ = nullptr;  ///< page current_ in the mapping
   std::vector<bool> verified_;
 };
 
@@ -290,6 +289,11 @@ std::uint64_t readBits(const std::vector<std::uint8_t>& b, std::uint64_t pos, in
     std::uint64_t v = 0;
     std::memcpy(&v, b.data() + (pos >> 3), static_cast<std::size_t>(bits >> 3));
     return v;
+  }
+  if (bits <= 56 && (pos >> 3) + 8 <= b.size()) {  // one unaligned 8-byte load holds the value
+    std::uint64_t w;
+    std::memcpy(&w, b.data() + (pos >> 3), 8);
+    return (w >> (pos & 7u)) & ((std::uint64_t{1} << bits) - 1u);
   }
   std::uint64_t v = 0;
   int got = 0;
@@ -537,7 +541,30 @@ class ScanDecoder {
 
 }  // namespace
 
+#if defined(__x86_64__)
+namespace {
+// SSE 4.2's crc32 instruction computes CRC-32C (Castagnoli) itself, 8 bytes per instruction:
+// compiled for that target in this function only and chosen at run time (no -march flags, which
+// Debian's PCL and Eigen builds forbid: style.md).
+__attribute__((target("sse4.2"))) std::uint32_t crc32cSse42(const std::uint8_t* data, std::size_t size) {
+  std::uint64_t c = 0xFFFFFFFFu;
+  for (; size >= 8; data += 8, size -= 8) {
+    std::uint64_t v;
+    std::memcpy(&v, data, 8);
+    c = _mm_crc32_u64(c, v);
+  }
+  auto c32 = static_cast<std::uint32_t>(c);
+  for (; size > 0; ++data, --size) c32 = _mm_crc32_u8(c32, *data);
+  return c32 ^ 0xFFFFFFFFu;
+}
+}  // namespace
+#endif
+
 std::uint32_t crc32c(const std::uint8_t* data, std::size_t size) {
+#if defined(__x86_64__)
+  static const bool hardware = __builtin_cpu_supports("sse4.2");
+  if (hardware) return crc32cSse42(data, size);
+#endif
   static const std::array<std::uint32_t, 256> table = makeCrcTable();
   std::uint32_t c = 0xFFFFFFFFu;
   for (std::size_t i = 0; i < size; ++i) c = table[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
