@@ -97,8 +97,10 @@ std::string safeName(const std::string& name) {
   return s.substr(0, 64);
 }
 
-/// Every scan of one input (a file, or a 3DTK directory: scan000.3d, scan001.3d, ...).
-std::vector<FullScan> readFullScans(const std::string& p) {
+/// Every scan of one input (a file, or a 3DTK directory: scan000.3d, scan001.3d, ...). Without
+/// `returns`, an organised PCD's ScanCloud gets only its name and pose (its layout holds the
+/// points; inferring the misses' directions is the costly part).
+std::vector<FullScan> readFullScans(const std::string& p, bool returns = true) {
   std::vector<FullScan> out;
   if (fs::is_directory(p)) {
     for (ScanCloud& c : io::readThreeDtkDirectory(p)) out.push_back({std::move(c), false, {}});
@@ -108,7 +110,12 @@ std::vector<FullScan> readFullScans(const std::string& p) {
     const std::string name = fs::path(p).stem().string();
     if (s.layout.organised()) {
       s.organised = true;
-      s.cloud = scanCloudFromOrganised(s.layout.points, s.layout.width, s.layout.height, s.layout.viewpoint, name);
+      if (returns) {
+        s.cloud = scanCloudFromOrganised(s.layout.points, s.layout.width, s.layout.height, s.layout.viewpoint, name);
+      } else {
+        s.cloud.name = name;
+        s.cloud.pose = s.layout.viewpoint;
+      }
     } else {
       s.cloud.name = name;
       s.cloud.pose = s.layout.viewpoint;
@@ -194,6 +201,7 @@ std::vector<std::string> writeRegisteredScan(FullScan& in, const ScanAlignment& 
   if (in.organised) {
     ScanResult r;
     r.station = Station{name, a.corrected};
+    r.hits = in.layout.finiteCount();
     r.image.rows = in.layout.height;
     r.image.columns = in.layout.width;
     r.points = std::move(in.layout.points);
@@ -201,7 +209,6 @@ std::vector<std::string> writeRegisteredScan(FullScan& in, const ScanAlignment& 
       if (p.allFinite()) p = (a.correction * p.cast<double>()).cast<float>();
     }
     r.beams = r.points.size();
-    r.hits = in.cloud.points.size();
     for (const char* ext : {".pcd", ".ply"}) {
       if (ext == std::string(".pcd") ? !o.formats.pcd : !o.formats.ply) continue;
       io::writeOrganisedCloud(out(ext), r, o.encoding);
@@ -335,7 +342,7 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   ro.e57 = e57.get();
   for (std::size_t i = 0; i < inputs.size();) {
     const std::string file = inputs[i].file;
-    for (FullScan& full : readFullScans(file)) {
+    for (FullScan& full : readFullScans(file, /*returns=*/false)) {
       if (i >= inputs.size() || full.cloud.name != clouds[i].name) {
         throw InputError(file, "changed while it was being registered (read again, its scans differ)");
       }
