@@ -55,6 +55,19 @@ std::string readError(const std::string& path) {
   return "";
 }
 
+/// Writes `scan` as `name` in `options`, cuts the last fifth off, and checks that reading it is
+/// refused as truncated, naming the file. Returns the message.
+std::string truncatedFileError(const TempDir& dir, const ScanResult& scan, const CloudWriteOptions& options, const std::string& name) {
+  const std::string bad = dir.file(name);
+  writeOrganisedCloud(bad, scan, options);
+  const std::string bytes = bytesOf(bad);
+  writeBytes(bad, bytes.substr(0, bytes.size() - bytes.size() / 5));
+  const std::string why = readError(bad);
+  EXPECT_NE(why.find(bad), std::string::npos) << why;
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+  return why;
+}
+
 // Ascii files are checked at a quarter of the points (1800 x 900): formatting and parsing 19 M
 // numbers takes about 2 s, beyond a unit test's budget; the binary encodings at full size.
 constexpr int kAsciiColumns = 1800, kAsciiRows = 900;
@@ -172,15 +185,9 @@ TEST(PcdFile, TruncatedAndCorruptFilesOfEveryEncodingAreRefusedNamingTheFile) {
   for (PcdEncoding e : {PcdEncoding::Ascii, PcdEncoding::Binary, PcdEncoding::BinaryCompressed}) {
     CloudWriteOptions o;
     o.pcd = e;
-    const std::string good = dir.file("good.pcd"), bad = dir.file(std::string("cut_") + pcdEncodingName(e) + ".pcd");
-    writeOrganisedCloud(good, scan, o);
-    const std::string bytes = bytesOf(good);
-    writeBytes(bad, bytes.substr(0, bytes.size() - bytes.size() / 5));
-    const std::string why = readError(bad);
-    EXPECT_NE(why.find(bad), std::string::npos) << why;
-    EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+    const std::string why = truncatedFileError(dir, scan, o, std::string("cut_") + pcdEncodingName(e) + ".pcd");
     if (e == PcdEncoding::Ascii) {
-      EXPECT_NE(why.find(bad + ":"), std::string::npos) << "with the line: " << why;
+      EXPECT_NE(why.find("cut_ascii.pcd:"), std::string::npos) << "with the line: " << why;
     }
   }
   // Corrupt ascii: a word that is no number, named with its line (the header has 11 lines).
@@ -210,13 +217,7 @@ TEST(PlyFile, TruncatedAndCorruptFilesOfEveryEncodingAreRefusedNamingTheFile) {
   for (PlyEncoding e : {PlyEncoding::Ascii, PlyEncoding::BinaryLittleEndian, PlyEncoding::BinaryBigEndian}) {
     CloudWriteOptions o;
     o.ply = e;
-    const std::string good = dir.file("good.ply"), bad = dir.file(std::string("cut_") + plyEncodingName(e) + ".ply");
-    writeOrganisedCloud(good, scan, o);
-    const std::string bytes = bytesOf(good);
-    writeBytes(bad, bytes.substr(0, bytes.size() - bytes.size() / 5));
-    const std::string why = readError(bad);
-    EXPECT_NE(why.find(bad), std::string::npos) << why;
-    EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+    (void)truncatedFileError(dir, scan, o, std::string("cut_") + plyEncodingName(e) + ".ply");
   }
   writeBytes(dir.file("word.ply"), "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
                                    "property float z\nend_header\n1 2 3\n4 five 6\n");

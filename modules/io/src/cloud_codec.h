@@ -1,6 +1,6 @@
 #pragma once
 // The PCD and PLY codecs behind organised_cloud.h and cloud_export.h (pcd_file.cpp,
-// ply_file.cpp), and the text helpers they share: lines of a mapped file, words of a line,
+// ply_file.cpp), and the text helpers they share besides text_numbers.h's: words of a line,
 // numbers written shortest-exact (std::to_chars) and read back with std::from_chars.
 // Internal to the io module.
 
@@ -17,6 +17,8 @@
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/sensor/scanner.h>
+
+#include "text_numbers.h"
 
 namespace voxnav::io::detail {
 
@@ -39,24 +41,6 @@ void writePly(const std::string& path, const CloudSource& cloud, PlyEncoding enc
 [[nodiscard]] OrganisedCloud readPcd(const std::string& path);
 /// Reads the vertices (x, y, z) and PCL's camera element of a PLY file of any encoding.
 [[nodiscard]] OrganisedCloud readPly(const std::string& path);
-
-/// Cuts a mapped file into lines ('\n', a trailing '\r' dropped), counting them from 1.
-struct LineCursor {
-  const char* pos;
-  const char* end;
-  int line = 0;
-  /// The next line in [b, e); false at the end of the data.
-  bool next(const char*& b, const char*& e) {
-    if (pos >= end) return false;
-    b = pos;
-    const void* nl = std::memchr(pos, '\n', static_cast<std::size_t>(end - pos));
-    e = nl ? static_cast<const char*>(nl) : end;
-    pos = nl ? e + 1 : end;
-    ++line;
-    if (e > b && e[-1] == '\r') --e;
-    return true;
-  }
-};
 
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 

@@ -4,7 +4,7 @@
 // the 4x4 scanner-to-world matrix in row-vector form) and columns x rows point lines in the
 // scanner's frame, column after column, with `0 0 0` for beams without a return (ptx.h).
 //
-// How: lines are read one at a time and split with std::from_chars. A scan's header gives the
+// How: the file is mapped (file_bytes.h) and its lines parsed in place with std::from_chars. A scan's header gives the
 // pose (R(i, j) = M(j, i), t = the fourth row), checked to be a rotation; each point goes to
 // the world as R p + t, a zero point becomes a NaN placeholder. The grid, in file order, is an
 // organised cloud whose lines are PTX's columns (vertical profiles), so scanCloudFromOrganised
@@ -12,7 +12,7 @@
 // lines and gives each hole its direction.
 //
 // Cost: O(points) time; one scan's grid (12 bytes per beam) in memory at a time, besides the
-// output.
+// output. The writer formats with std::to_chars (fixed, 6 decimals) into 4 MB chunks.
 //
 // Reference: Leica Cyclone's PTX description (as collected by P. Bourke, "PTX plain text data
 // format", 2015); CloudCompare's and LAStools' PTX importers apply the matrix the same way.
@@ -22,7 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <charconv>
 #include <limits>
 #include <stdexcept>
 
@@ -31,36 +31,37 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 
+#include "file_bytes.h"
 #include "text_numbers.h"
 
 namespace voxnav::io {
 
 namespace {
 
+/// The lines of the mapped file, parsed in place.
 class LineSource {
  public:
-  explicit LineSource(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw InputError(path, "cannot open the PTX file");
-  }
+  explicit LineSource(const std::string& path) : path_(path), file_(path), lines_{file_.data(), file_.data() + file_.size()} {}
   /// The next line with at least one number (blank lines are skipped); false at the end.
   bool next(std::vector<double>& numbers) {
-    while (std::getline(in_, line_)) {
-      ++number_;
-      if (!detail::parseNumbers(line_, numbers, bad_)) {
-        throw InputError(path_, "not a number: '" + bad_ + "'", number_);
+    const char* b;
+    const char* e;
+    while (lines_.next(b, e)) {
+      if (!detail::parseNumbers(b, e, numbers, bad_)) {
+        throw InputError(path_, "not a number: '" + bad_ + "'", lines_.line);
       }
       if (!numbers.empty()) return true;
     }
     return false;
   }
-  [[nodiscard]] int line() const { return number_; }
+  [[nodiscard]] int line() const { return lines_.line; }
   [[nodiscard]] const std::string& path() const { return path_; }
 
  private:
   std::string path_;
-  std::ifstream in_;
-  std::string line_, bad_;
-  int number_ = 0;
+  detail::MappedFile file_;
+  detail::LineCursor lines_;
+  std::string bad_;
 };
 
 [[noreturn]] void truncatedHeader(const LineSource& src, int scan, const char* what) {
@@ -76,10 +77,18 @@ int gridCount(const LineSource& src, const std::vector<double>& v, const char* w
   return static_cast<int>(v[0]);
 }
 
-std::string fmt(double v) {
+/// Appends `v` with 6 decimals (micrometres), as "%.6f" would, without printf's cost.
+void appendFixed(std::string& out, double v) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6);
+  out.append(buf, r.ptr);
+}
+
+void appendFixed(std::string& out, const Eigen::Vector3d& v, const char* end) {
+  for (int a = 0; a < 3; ++a) {
+    appendFixed(out, v[a]);
+    out += a < 2 ? " " : end;
+  }
 }
 
 }  // namespace
@@ -175,33 +184,33 @@ void writePtx(const std::string& path, const std::vector<ScanResult>& scans) {
     }
   }
   writeAtomically(path, [&](const std::string& temp) {
-    std::ofstream out(temp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write " + path);
-    std::string line;
+    detail::FileSink out(temp, path);
+    std::string text;
+    constexpr std::size_t kChunk = std::size_t{4} << 20;
     for (const ScanResult& s : scans) {
       const Eigen::Matrix3d R = s.station.pose.orientation.normalized().toRotationMatrix();
       const Eigen::Vector3d t = s.station.pose.position;
-      out << s.image.columns << '\n' << s.image.rows << '\n';
-      out << fmt(t.x()) << ' ' << fmt(t.y()) << ' ' << fmt(t.z()) << '\n';
-      for (int a = 0; a < 3; ++a) out << fmt(R(0, a)) << ' ' << fmt(R(1, a)) << ' ' << fmt(R(2, a)) << '\n';
-      for (int a = 0; a < 3; ++a) out << fmt(R(0, a)) << ' ' << fmt(R(1, a)) << ' ' << fmt(R(2, a)) << " 0\n";
-      out << fmt(t.x()) << ' ' << fmt(t.y()) << ' ' << fmt(t.z()) << " 1\n";
+      text += std::to_string(s.image.columns) + '\n' + std::to_string(s.image.rows) + '\n';
+      appendFixed(text, t, "\n");
+      for (int a = 0; a < 3; ++a) appendFixed(text, R.col(a), "\n");
+      for (int a = 0; a < 3; ++a) appendFixed(text, R.col(a), " 0\n");
+      appendFixed(text, t, " 1\n");
       const Eigen::Matrix3d Rt = R.transpose();
       const auto C = static_cast<std::size_t>(s.image.columns), Rows = static_cast<std::size_t>(s.image.rows);
       for (std::size_t c = 0; c < C; ++c) {
         for (std::size_t r = 0; r < Rows; ++r) {
           const Eigen::Vector3f& p = s.points[r * C + c];
           if (!p.allFinite()) {
-            out << "0 0 0 0\n";
-            continue;
+            text += "0 0 0 0\n";
+          } else {
+            appendFixed(text, Rt * (p.cast<double>() - t), " 0.5\n");
           }
-          const Eigen::Vector3d q = Rt * (p.cast<double>() - t);
-          line = fmt(q.x()) + ' ' + fmt(q.y()) + ' ' + fmt(q.z()) + " 0.5\n";
-          out << line;
+          if (text.size() >= kChunk) out.write(text), text.clear();
         }
       }
     }
-    if (!out.flush()) throw std::runtime_error("cannot write " + path);
+    out.write(text);
+    out.close();
   });
 }
 

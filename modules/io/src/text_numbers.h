@@ -1,11 +1,12 @@
 #pragma once
-// Text-line helpers for io's readers: trimming, and whitespace-separated numbers on one line
-// (the ASCII scan readers: 3DTK, PTX).
+// Text-line helpers for io's readers: trimming, lines of a mapped file, and whitespace-separated
+// numbers on one line (the ASCII scan readers: 3DTK, PTX, PCD, PLY).
 // Internal to the io module.
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -19,6 +20,24 @@ inline std::string trim(const std::string& s) {
   const auto e = s.find_last_not_of(" \t\r");
   return s.substr(b, e - b + 1);
 }
+
+/// Cuts a mapped file into lines ('\n', a trailing '\r' dropped), counting them from 1.
+struct LineCursor {
+  const char* pos;
+  const char* end;
+  int line = 0;
+  /// The next line in [b, e); false at the end of the data.
+  bool next(const char*& b, const char*& e) {
+    if (pos >= end) return false;
+    b = pos;
+    const void* nl = std::memchr(pos, '\n', static_cast<std::size_t>(end - pos));
+    e = nl ? static_cast<const char*>(nl) : end;
+    pos = nl ? e + 1 : end;
+    ++line;
+    if (e > b && e[-1] == '\r') --e;
+    return true;
+  }
+};
 
 inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || c == ','; }
 
