@@ -72,15 +72,20 @@ std::string truncatedFileError(const TempDir& dir, const ScanResult& scan, const
 // numbers takes about 2 s, beyond a unit test's budget; the binary encodings at full size.
 constexpr int kAsciiColumns = 1800, kAsciiRows = 900;
 
-void expectPcdRoundTrip(PcdEncoding encoding, int columns = 3600, int rows = 1800) {
+/// `scan` written as `name` with `options` in a fresh directory and read back; checks that no
+/// temporary file is left.
+OrganisedCloud roundTrip(const ScanResult& scan, const std::string& name, const CloudWriteOptions& options) {
   TempDir dir;
+  writeOrganisedCloud(dir.file(name), scan, options);
+  EXPECT_EQ(dir.entries(), 1u) << "no temporary file left";
+  return readOrganisedCloud(dir.file(name));
+}
+
+void expectPcdRoundTrip(PcdEncoding encoding, int columns = 3600, int rows = 1800) {
   const ScanResult scan = test::fullSizeScan(columns, rows);
-  const std::string path = dir.file("full.pcd");
   CloudWriteOptions o;
   o.pcd = encoding;
-  writeOrganisedCloud(path, scan, o);
-  EXPECT_EQ(dir.entries(), 1u) << "no temporary file left";
-  const OrganisedCloud back = readOrganisedCloud(path);
+  const OrganisedCloud back = roundTrip(scan, "full.pcd", o);
   EXPECT_EQ(back.width, columns);
   EXPECT_EQ(back.height, rows);
   EXPECT_TRUE(sameBits(back.points, scan.points)) << "points and NaN misses bit for bit, " << pcdEncodingName(encoding);
@@ -90,13 +95,10 @@ void expectPcdRoundTrip(PcdEncoding encoding, int columns = 3600, int rows = 180
 }
 
 void expectPlyRoundTrip(PlyEncoding encoding, int columns = 3600, int rows = 1800) {
-  TempDir dir;
   const ScanResult scan = test::fullSizeScan(columns, rows);
-  const std::string path = dir.file("full.ply");
   CloudWriteOptions o;
   o.ply = encoding;
-  writeOrganisedCloud(path, scan, o);
-  const OrganisedCloud back = readOrganisedCloud(path);
+  const OrganisedCloud back = roundTrip(scan, "full.ply", o);
   EXPECT_EQ(back.height, 1);
   EXPECT_TRUE(sameBits(back.points, finitePoints(scan.points))) << "the returns bit for bit, " << plyEncodingName(encoding);
   // The camera element holds the pose in floats.

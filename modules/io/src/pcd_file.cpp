@@ -417,7 +417,7 @@ OrganisedCloud readPcd(const std::string& path) {
     if (raw > 0 && pcl::lzfDecompress(data + 8, packed, inflated.get(), raw) != raw) {
       throw InputError(path, "the LZF-compressed point data is damaged");
     }
-  } else if (n > 0 && n * 2 * h.valuesPerPoint > avail + 1) {  // "0 0 0\n": two bytes a number
+  } else if (n > 0 && n > (avail + 1) / (2 * h.valuesPerPoint)) {  // "0 0 0\n": two bytes a number
     throw InputError(path, "the header declares " + std::to_string(n) + " points, more than the " + std::to_string(avail) +
                                " bytes after it can hold (truncated?)");
   }
