@@ -7,21 +7,25 @@
 //
 // How (organised clouds): a spherical scanner samples a lattice of (azimuth, elevation) pairs
 // whose rows share one angle and whose columns share the other. Each return is brought into the
-// scanner frame, d = R^T (p - t) / |p - t|, and its azimuth atan2(d.y, d.x) and elevation
-// asin(d.z) are taken. Two layouts are tried: rows of constant elevation and columns of constant
+// scanner frame, d = R^T (p - t) / |p - t|, and its azimuth and elevation taken as sines and
+// cosines (d.y / r, d.x / r, d.z, r with r = |d.xy|: no trigonometric call per return). Two layouts are tried: rows of constant elevation and columns of constant
 // azimuth (our PCDs, most row-major organised clouds), and the transpose (PTX, whose lines are
 // vertical profiles). For each line the angle is the circular mean of its returns, and the
 // layout whose lines scatter less about their means (mean absolute angular deviation) wins. A hole
 // at (r, c) then gets the direction of (azimuth of its azimuth line, elevation of its elevation
 // line); a hole on a line without any return gets none and is dropped.
 //
-// Cost: O(width * height) time; O(width + height) extra memory beyond the output.
+// Cost: O(width * height) time, four fast arctangents per return (the layouts' scatter) and one
+// atan2 per line; 33 bytes per point of extra memory while it runs.
 
 #include <voxnav/sensor/scan_cloud.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
+
+#include <voxnav/core/fast_math.h>
 
 namespace voxnav {
 
@@ -33,22 +37,35 @@ Eigen::Vector3f worldDirection(const Pose& pose, const Eigen::Vector3d& scannerD
   return (pose.orientation * scannerDir).normalized().cast<float>();
 }
 
-/// Circular means of angles gathered per line, and the mean absolute deviation about them.
+/// Circular means of angles gathered per line, from each angle's sine and cosine.
 struct LineAngles {
   std::vector<double> sinSum, cosSum;
   std::vector<std::size_t> count;
   explicit LineAngles(std::size_t lines) : sinSum(lines, 0.0), cosSum(lines, 0.0), count(lines, 0) {}
-  void add(std::size_t line, double a) {
-    sinSum[line] += std::sin(a);
-    cosSum[line] += std::cos(a);
+  void add(std::size_t line, double sinA, double cosA) {
+    sinSum[line] += sinA;
+    cosSum[line] += cosA;
     ++count[line];
   }
-  [[nodiscard]] double mean(std::size_t line) const { return std::atan2(sinSum[line], cosSum[line]); }
+  /// The mean of every line, once: (sine, cosine) of the mean and the mean itself.
+  struct Mean {
+    double sin = 0.0, cos = 1.0, angle = 0.0;
+  };
+  [[nodiscard]] std::vector<Mean> means() const {
+    std::vector<Mean> out(count.size());
+    for (std::size_t i = 0; i < count.size(); ++i) {
+      const double n = std::hypot(sinSum[i], cosSum[i]);
+      if (count[i] == 0 || !(n > 0.0)) continue;
+      out[i] = {sinSum[i] / n, cosSum[i] / n, std::atan2(sinSum[i], cosSum[i])};
+    }
+    return out;
+  }
 };
 
-double angularGap(double a, double b) {
-  const double d = std::remainder(a - b, 2.0 * 3.14159265358979323846);
-  return std::abs(d);
+/// |a - b| of two angles given by sine and cosine, wrapped to [0, pi] (within fastAtan2's error:
+/// it only compares how much two layouts scatter).
+double angularGap(double sinA, double cosA, const LineAngles::Mean& b) {
+  return std::abs(fastAtan2(sinA * b.cos - cosA * b.sin, cosA * b.cos + sinA * b.sin));
 }
 
 }  // namespace
@@ -133,33 +150,46 @@ ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int heigh
   const auto W = static_cast<std::size_t>(width), H = static_cast<std::size_t>(height);
   const Eigen::Matrix3d toScanner = pose.orientation.conjugate().toRotationMatrix();
   const Eigen::Vector3d t = pose.position;
+  // Each return's azimuth and elevation as sines and cosines in the scanner frame (no
+  // trigonometric call: sin az = y / r, cos el = r / |d|, ...); a return on the scanner's axis has
+  // no azimuth and is left out.
+  struct Angles {
+    double sinAz, cosAz, sinEl, cosEl;
+  };
+  std::vector<Angles> angles(organised.size());
+  std::vector<unsigned char> usable(organised.size(), 0);
+  for (std::size_t i = 0; i < organised.size(); ++i) {
+    const Eigen::Vector3f& p = organised[i];
+    if (!finite(p)) continue;
+    const Eigen::Vector3d d = toScanner * (p.cast<double>() - t);
+    const double r = std::sqrt(d.x() * d.x() + d.y() * d.y()), len = d.norm();
+    if (!(r > 0.0) || !(len > 0.0)) continue;
+    angles[i] = {d.y() / r, d.x() / r, std::clamp(d.z() / len, -1.0, 1.0), r / len};
+    usable[i] = 1;
+  }
   // Per row and per column: azimuth and elevation means (both layouts at once).
   LineAngles rowAz(H), rowEl(H), colAz(W), colEl(W);
-  auto anglesOf = [&](const Eigen::Vector3f& p, double& az, double& el) {
-    const Eigen::Vector3d d = (toScanner * (p.cast<double>() - t));
-    const double len = d.norm();
-    if (!(len > 0.0)) return false;
-    az = std::atan2(d.y(), d.x());
-    el = std::asin(std::clamp(d.z() / len, -1.0, 1.0));
-    return true;
-  };
   for (std::size_t r = 0; r < H; ++r) {
     for (std::size_t c = 0; c < W; ++c) {
-      const Eigen::Vector3f& p = organised[r * W + c];
-      double az = 0, el = 0;
-      if (!finite(p) || !anglesOf(p, az, el)) continue;
-      rowAz.add(r, az); rowEl.add(r, el); colAz.add(c, az); colEl.add(c, el);
+      const std::size_t i = r * W + c;
+      if (!usable[i]) continue;
+      const Angles& a = angles[i];
+      rowAz.add(r, a.sinAz, a.cosAz);
+      rowEl.add(r, a.sinEl, a.cosEl);
+      colAz.add(c, a.sinAz, a.cosAz);
+      colEl.add(c, a.sinEl, a.cosEl);
     }
   }
+  const auto rowAzMean = rowAz.means(), rowElMean = rowEl.means(), colAzMean = colAz.means(), colElMean = colEl.means();
   // Which layout: rows of one elevation (A) or rows of one azimuth (B)?
   double spreadA = 0.0, spreadB = 0.0;
   for (std::size_t r = 0; r < H; ++r) {
     for (std::size_t c = 0; c < W; ++c) {
-      const Eigen::Vector3f& p = organised[r * W + c];
-      double az = 0, el = 0;
-      if (!finite(p) || !anglesOf(p, az, el)) continue;
-      spreadA += angularGap(el, rowEl.mean(r)) + angularGap(az, colAz.mean(c));
-      spreadB += angularGap(az, rowAz.mean(r)) + angularGap(el, colEl.mean(c));
+      const std::size_t i = r * W + c;
+      if (!usable[i]) continue;
+      const Angles& a = angles[i];
+      spreadA += angularGap(a.sinEl, a.cosEl, rowElMean[r]) + angularGap(a.sinAz, a.cosAz, colAzMean[c]);
+      spreadB += angularGap(a.sinAz, a.cosAz, rowAzMean[r]) + angularGap(a.sinEl, a.cosEl, colElMean[c]);
     }
   }
   const bool rowsAreElevation = spreadA <= spreadB;
@@ -175,7 +205,8 @@ ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int heigh
         ++lost;
         continue;
       }
-      const double az = azLine.mean(ai), el = elLine.mean(ei);
+      const double az = (rowsAreElevation ? colAzMean : rowAzMean)[ai].angle;
+      const double el = (rowsAreElevation ? rowElMean : colElMean)[ei].angle;
       const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       out.misses.push_back(worldDirection(pose, d));
     }
