@@ -206,6 +206,7 @@ void copyInterleaved(const PcdHeader& h, const char* data, PointSet& out) {
   const PcdField& fy = h.fields[h.xyz[1]];
   const PcdField& fz = h.fields[h.xyz[2]];
   const std::size_t n = out.size();
+  if (n == 0) return;  // (an empty vector's data() may be null, which memcpy must not get)
   if (h.stride == sizeof(Eigen::Vector3f) && fx.size == 4 && fy.size == 4 && fz.size == 4 && fx.offset == 0 &&
       fy.offset == 4 && fz.offset == 8) {
     std::memcpy(static_cast<void*>(out.data()), data, n * sizeof(Eigen::Vector3f));

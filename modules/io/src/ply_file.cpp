@@ -280,7 +280,7 @@ OrganisedCloud readPlyBinary(const std::string& path, const PlyHeader& h, const 
                           el.properties[0].type == PlyType::Float32 && el.properties[1].type == PlyType::Float32 &&
                           el.properties[2].type == PlyType::Float32;
       if (direct) {
-        std::memcpy(static_cast<void*>(out.points.data()), p, el.count * fixed);
+        if (el.count > 0) std::memcpy(static_cast<void*>(out.points.data()), p, el.count * fixed);
         p += el.count * fixed;
       } else {
         std::size_t i = 0;
