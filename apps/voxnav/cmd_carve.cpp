@@ -99,10 +99,8 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     const int padding = a.padding >= 0 ? a.padding : pipeline::doorwayPadding(Actor::pedestrian(), a.voxelSize);
     PointSet corners;
     forEachScan([&](const std::string&, const ScanCloud& s) {
-      PointSet b = s.points;
-      b.push_back(s.origin());
-      Eigen::Vector3f lo = b[0], hi = b[0];
-      for (const Eigen::Vector3f& p : b) {
+      Eigen::Vector3f lo = s.origin(), hi = lo;
+      for (const Eigen::Vector3f& p : s.points) {
         lo = lo.cwiseMin(p);
         hi = hi.cwiseMax(p);
       }

@@ -72,6 +72,18 @@ namespace {
 using namespace detail;
 
 constexpr double kAngleError = kFastAtan2Error;
+constexpr double kHalfDiagonal = 0.8660254037844386;  ///< of a voxel (sqrt(3) / 2 voxels)
+
+/// Distance (voxels) from `a` to the nearest point of the box [lo, hi) of cells: no shorter beam
+/// can meet any of them.
+inline double nearestDistance(const double a[3], const int lo[3], const int hi[3]) {
+  double d2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double dk = std::max({static_cast<double>(lo[k]) - a[k], a[k] - static_cast<double>(hi[k]), 0.0});
+    d2 += dk * dk;
+  }
+  return std::sqrt(d2);
+}
 
 /// Whether the segment a -> a + d (t in [0, 1], voxel units) meets the half-open cell
 /// [c, c + 1)^3: per axis the t interval inside the slab, closed at the slab's lower face and open
@@ -403,7 +415,7 @@ struct Footprint {
 /// centre's, sin(beta) = rho / r (r the centre's distance from the scanner's vertical axis; every
 /// azimuth when the sphere holds a point of the axis). The angles are bounded from above by their
 /// tangents (x / sqrt(1 - x^2) >= asin(x)), widened by twice fastAtan2's error and one bin.
-Footprint footprintOf(const BeamIndex& index, const Eigen::Vector3d& centre, double kRho = 0.8660254037844386) {
+Footprint footprintOf(const BeamIndex& index, const Eigen::Vector3d& centre, double kRho = kHalfDiagonal) {
   const double r2 = centre.x() * centre.x() + centre.y() * centre.y();
   const double d2 = r2 + centre.z() * centre.z();
   const double r = std::sqrt(r2);
@@ -462,7 +474,7 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
   const BeamIndex index(scan, carved, carveMisses, maxRange / geom.voxelSize, threads);
   const double* a = index.origin();
 
-  // 2. The scanner's own voxel: every segment starts in it, whatever its direction (a direction
+  // 3. The scanner's own voxel: every segment starts in it, whatever its direction (a direction
   //    footprint cannot see a meeting at t = 0 alone, when the scanner sits on the voxel's face).
   bool inside = index.beams() > 0;
   std::ptrdiff_t own = 0;
@@ -473,7 +485,7 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
   }
   if (inside) markTransparent(data + own);
 
-  // 3. Transparent: every unknown voxel within reach, asked whether a beam meets it.
+  // 4. and 5.: transparent, every unknown voxel within reach asked whether a beam meets it.
   const double reach = index.longest() + 1.0;
   int lo[3], hi[3];
   for (int k = 0; k < 3; ++k) {
@@ -486,7 +498,7 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
   // reaching its nearest point (behind a wall, under a floor, outside the building), is passed over
   // whole; the voxels of the others are asked one by one.
   constexpr int kBlock = 4;
-  constexpr double kBlockRho = kBlock * 0.8660254037844386;
+  constexpr double kBlockRho = kBlock * kHalfDiagonal;
   if (index.beams() > 0 && lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]) {
     int nb[3];
     for (int k = 0; k < 3; ++k) nb[k] = (hi[k] - lo[k]) / kBlock + 1;
@@ -507,12 +519,7 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
               for (int x = b0[0]; x < b1[0]; ++x) anyUnknown = anyUnknown || line[x] == kUnknown;
             }
           if (!anyUnknown) continue;
-          double blockNear2 = 0.0;
-          for (int k = 0; k < 3; ++k) {
-            const double dk = std::max({static_cast<double>(b0[k]) - a[k], a[k] - static_cast<double>(b1[k]), 0.0});
-            blockNear2 += dk * dk;
-          }
-          const double blockNearest = std::sqrt(blockNear2);
+          const double blockNearest = nearestDistance(a, b0, b1);
           if (blockNearest > index.longest()) continue;
           const Eigen::Vector3d blockCentre = toScanner * Eigen::Vector3d(0.5 * (b0[0] + b1[0]) - a[0], 0.5 * (b0[1] + b1[1]) - a[1],
                                                                           0.5 * (b0[2] + b1[2]) - a[2]);
@@ -523,14 +530,8 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
               std::uint8_t* line = data + static_cast<std::ptrdiff_t>(y) * g.stride[1] + static_cast<std::ptrdiff_t>(z) * g.stride[2];
               for (int x = b0[0]; x < b1[0]; ++x) {
                 if (line[x] != kUnknown) continue;
-                const int c[3] = {x, y, z};
-                // The nearest point of the cell to the scanner: no shorter beam can meet it.
-                double near2 = 0.0;
-                for (int k = 0; k < 3; ++k) {
-                  const double dk = std::max({static_cast<double>(c[k]) - a[k], a[k] - static_cast<double>(c[k] + 1), 0.0});
-                  near2 += dk * dk;
-                }
-                const double nearest = std::sqrt(near2);
+                const int c[3] = {x, y, z}, c1[3] = {x + 1, y + 1, z + 1};
+                const double nearest = nearestDistance(a, c, c1);
                 if (nearest > index.longest()) continue;
                 ++localAsked;
                 const Eigen::Vector3d centre = toScanner * Eigen::Vector3d(x + 0.5 - a[0], y + 0.5 - a[1], z + 0.5 - a[2]);
