@@ -1,16 +1,22 @@
 /// \file cmd_build.cpp
 /// \brief `voxnav build boxes SCRIPT -o MODEL.nrrd`: a model from a box script;
-///        `voxnav build floorplan CONFIG -o MODEL.nrrd`: a model from floor plan images.
+///        `voxnav build floorplan CONFIG -o MODEL.nrrd`: a model from floor plan images;
+///        `voxnav build mesh FILE --voxel-size M -o MODEL.nrrd`: a model from a mesh or IFC file.
 
 #include <voxnav/builders/box_script.h>
 #include <voxnav/builders/floorplan.h>
+#include <voxnav/builders/mesh_voxelizer.h>
 #include <voxnav/core/voxel_surface.h>
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_export.h>
+#include <voxnav/io/mesh_import.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/text_file.h>
+
+#include <limits>
+#include <map>
 
 #include <CLI/CLI.hpp>
 
@@ -116,6 +122,97 @@ void runBuildFloorplan(Context& ctx, const BuildFloorplanOptions& o) {
   ctx.summary["seconds_extras"] = es.seconds();
 }
 
+struct BuildMeshOptions {
+  std::string mesh;
+  std::string output;
+  double voxelSize = 0.05;
+  std::string units;   // m dm cm mm ft in; empty: the file's (metres unless it says)
+  double scale = 0.0;  // 0: from --units
+  std::string up = "auto";
+  std::string fill = "closed";
+  int padding = 1;
+  std::string surface, cloud;
+};
+
+/// Metres per file unit for --units.
+double unitScale(const std::string& units) {
+  static const std::map<std::string, double> scales{{"m", 1.0},   {"dm", 0.1},    {"cm", 0.01},
+                                                    {"mm", 0.001}, {"ft", 0.3048}, {"in", 0.0254}};
+  const auto it = scales.find(units);
+  if (it == scales.end()) throw CLI::ValidationError("--units", "must be one of m dm cm mm ft in, got '" + units + "'");
+  return it->second;
+}
+
+/// A building is metres to kilometres across: a mesh outside [0.5 m, 2 km] was almost surely read
+/// in the wrong unit. Refused (exit 3) with the unit that would fit, unless the unit was given.
+void checkPlausibleExtent(const std::string& path, const TriangleMesh& mesh, bool unitGiven) {
+  Eigen::Vector3f mn = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()), mx = -mn;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      mn = mn.cwiseMin(mesh.vertices[static_cast<std::size_t>(t[k])]);
+      mx = mx.cwiseMax(mesh.vertices[static_cast<std::size_t>(t[k])]);
+    }
+  }
+  const double extent = (mx - mn).maxCoeff();
+  if (unitGiven || (extent >= 0.5 && extent <= 2000.0)) return;
+  const char* hint = extent > 2000.0 ? "--units mm, or cm, ft, in" : "--scale";
+  throw InputError(path, "the mesh is " + formatted("%.4g", extent) +
+                             " units across, implausible for a building in metres; give its unit (" + hint + ")");
+}
+
+void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
+  for (const std::string* out : {&o.output, &o.surface, &o.cloud}) {
+    if (!out->empty()) io::refuseToOverwriteInput(*out, {o.mesh});
+  }
+  if (!o.surface.empty()) (void)io::AtomicFile(o.surface);
+  if (!o.cloud.empty()) (void)io::cloudFormatFromPath(o.cloud);
+  if (!o.units.empty() && o.scale > 0.0) throw CLI::ValidationError("--scale", "give --units or --scale, not both");
+  io::MeshImportOptions importOptions;
+  importOptions.scale = o.scale > 0.0 ? o.scale : (o.units.empty() ? 1.0 : unitScale(o.units));
+  importOptions.up = o.up == "y" ? io::MeshUpAxis::Y : o.up == "z" ? io::MeshUpAxis::Z : io::MeshUpAxis::Auto;
+  Stopwatch rs;
+  const TriangleMesh mesh = io::readMesh(o.mesh, importOptions);
+  const double readSeconds = rs.seconds();
+  checkPlausibleExtent(o.mesh, mesh, !o.units.empty() || o.scale > 0.0);
+
+  MeshVoxelizer voxelizer;
+  voxelizer.setInputMesh(mesh);
+  voxelizer.setVoxelSize(o.voxelSize);
+  voxelizer.setPadding(o.padding);
+  voxelizer.setFill(o.fill == "none" ? MeshFill::None : MeshFill::Closed);
+  VoxelModel model;
+  voxelizer.compute(model);
+  const MeshVoxelizerStats& st = voxelizer.stats();
+  Stopwatch ws;
+  io::writeModel(o.output, model, ClassScheme::Model, {{"voxnav_source", o.mesh}});
+  const double writeSeconds = ws.seconds();
+  if (!o.surface.empty()) io::writeMeshPly(o.surface, voxelSurfaceMesh(model, kHard));
+  if (!o.cloud.empty()) io::writeVoxelCloud(o.cloud, model, kHard);
+  const std::size_t hard = st.surfaceVoxels + st.filledVoxels;
+  ctx.say("built " + model.geometry().describe() + " from " + withThousandsSeparators(st.triangles) +
+          " triangles: " + withThousandsSeparators(hard) + " hard voxels (" + withThousandsSeparators(st.filledVoxels) +
+          " filled inside closed volumes) -> " + o.output);
+  if (st.unclosedColumns > 0) {
+    ctx.say("note: " + withThousandsSeparators(st.unclosedColumns) +
+            " columns cross the mesh an odd number of times (it is not closed there) and were not filled");
+  }
+  summarizeModel(ctx, model, o.output, hard);
+  ctx.summary["triangles"] = st.triangles;
+  ctx.summary["degenerate_triangles"] = st.degenerateTriangles;
+  ctx.summary["surface_voxels"] = st.surfaceVoxels;
+  ctx.summary["filled_voxels"] = st.filledVoxels;
+  ctx.summary["unclosed_columns"] = st.unclosedColumns;
+  ctx.summary["overlap_tests"] = st.overlapTests;
+  ctx.summary["overlaps"] = st.overlaps;
+  ctx.summary["scale"] = importOptions.scale;
+  if (!o.surface.empty()) ctx.summary["surface"] = o.surface;
+  if (!o.cloud.empty()) ctx.summary["cloud"] = o.cloud;
+  ctx.summary["seconds_read"] = readSeconds;
+  ctx.summary["seconds_surface"] = st.secondsSurface;
+  ctx.summary["seconds_fill"] = st.secondsFill;
+  ctx.summary["seconds_write"] = writeSeconds;
+}
+
 }  // namespace
 
 Command addBuildCommand(CLI::App& app) {
@@ -135,9 +232,32 @@ Command addBuildCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   f->add_option("--surface", plan->surface, "Also write the hard voxels' boundary surface (.ply mesh, metres)");
   f->add_option("--cloud", plan->cloud, "Also write the hard voxels' centres as a point cloud (.pcd or .ply)");
-  return {build, [boxes, b, plan, f](Context& ctx) {
+  auto mesh = std::make_shared<BuildMeshOptions>();
+  CLI::App* m = build->add_subcommand("mesh", "A model from a triangle mesh: OBJ, PLY, STL, glTF/GLB, FBX, DAE and the "
+                                              "other formats assimp reads (docs/meshes.md)");
+  m->add_option("mesh", mesh->mesh, "The mesh file")->required()->check(CLI::ExistingFile);
+  m->add_option("-o,--output", mesh->output, "The model to write (.nrrd, gzip-encoded uint8)")->required();
+  m->add_option("--voxel-size", mesh->voxelSize, "Voxel edge (m)")->check(CLI::PositiveNumber)->capture_default_str();
+  m->add_option("--units", mesh->units,
+                "The file's length unit: m dm cm mm ft in (default: metres, or the file's own unit where the format "
+                "states one)");
+  m->add_option("--scale", mesh->scale, "Metres per file unit (instead of --units)")->check(CLI::PositiveNumber);
+  m->add_option("--up", mesh->up, "Which file axis is up: auto (y for glTF and Collada; z otherwise), y, z")
+      ->check(CLI::IsMember({"auto", "y", "z"}))
+      ->capture_default_str();
+  m->add_option("--fill", mesh->fill,
+                "closed: also fill the inside of closed volumes (solids with outward normals); none: the surface only")
+      ->check(CLI::IsMember({"closed", "none"}))
+      ->capture_default_str();
+  m->add_option("--padding", mesh->padding, "Voxels of air around the mesh's bounds")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  m->add_option("--surface", mesh->surface, "Also write the hard voxels' boundary surface (.ply mesh, metres)");
+  m->add_option("--cloud", mesh->cloud, "Also write the hard voxels' centres as a point cloud (.pcd or .ply)");
+  return {build, [boxes, b, plan, f, mesh, m](Context& ctx) {
             if (b->parsed()) runBuildBoxes(ctx, *boxes);
             if (f->parsed()) runBuildFloorplan(ctx, *plan);
+            if (m->parsed()) runBuildMesh(ctx, *mesh);
           }};
 }
 

@@ -9,5 +9,6 @@ voxnav_add_module(builders
     src/floorplan_config.cpp
     src/wall_extraction.cpp
     src/mesh_voxelizer.cpp
+    src/bim_elements.cpp
   PUBLIC_DEPS voxnav::core
   PRIVATE_DEPS opencv_core opencv_imgproc nlohmann_json::nlohmann_json)

@@ -384,8 +384,9 @@ GridGeometry meshGridGeometry(const TriangleMesh& mesh, double voxelSize, int pa
   for (int k = 0; k < 3; ++k) {
     // The voxels the surface reaches: a face on a voxel boundary marks the voxel on its solid's
     // side, so a bound on a boundary needs no voxel beyond it.
-    const double lo = std::floor(mn[k] / voxelSize);
-    const double hi = std::max(lo, std::ceil(mx[k] / voxelSize) - 1.0);
+    // Within kTieShift counts as on the boundary (float vertices: 2.7f / 0.1 is 27.0000005).
+    const double lo = std::floor(mn[k] / voxelSize + kTieShift);
+    const double hi = std::max(lo, std::ceil(mx[k] / voxelSize - kTieShift) - 1.0);
     const double n = hi - lo + 1.0 + 2.0 * padding;
     if (n > static_cast<double>(std::numeric_limits<int>::max()))
       throw std::invalid_argument("meshGridGeometry: the mesh spans " + std::to_string(n) + " voxels along an axis");
