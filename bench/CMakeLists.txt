@@ -32,8 +32,15 @@ if(RECAST_INCLUDE_DIR AND RECAST_LIBRARY)
   target_include_directories(bench_navigation SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
   target_link_libraries(bench_navigation PRIVATE ${RECAST_LIBRARY})
   target_compile_definitions(bench_navigation PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Models from BIM meshes: MeshVoxelizer + NavigableSpace against Recast on the duplex's triangles.
+  voxnav_add_bench(bench_mesh NO_MAIN
+    SOURCES bench_mesh.cpp recast_walkable.cpp
+    DEPS voxnav::navigation voxnav::builders voxnav::io)
+  target_include_directories(bench_mesh SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
+  target_link_libraries(bench_mesh PRIVATE ${RECAST_LIBRARY})
+  target_compile_definitions(bench_mesh PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()
-  message(STATUS "Recast (librecast-dev) not found: bench_navigation is not built")
+  message(STATUS "Recast (librecast-dev) not found: bench_navigation and bench_mesh are not built")
 endif()
 voxnav_add_bench(bench_distance SOURCES bench_distance.cpp DEPS voxnav::builders voxnav::io voxnav::navigation)
 target_compile_definitions(bench_distance PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,14 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3i> triangles;
 
   [[nodiscard]] bool empty() const { return triangles.empty(); }
+
+  /// Appends `other`'s vertices and triangles (its indices shifted past ours).
+  void append(const TriangleMesh& other) {
+    const int base = static_cast<int>(vertices.size());
+    vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+    triangles.reserve(triangles.size() + other.triangles.size());
+    for (const Eigen::Vector3i& t : other.triangles) triangles.push_back(t + Eigen::Vector3i::Constant(base));
+  }
 };
 
 }  // namespace voxnav
