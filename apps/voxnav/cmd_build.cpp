@@ -169,6 +169,7 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   if (!o.units.empty() && o.scale > 0.0) throw CLI::ValidationError("--scale", "give --units or --scale, not both");
   io::MeshImportOptions importOptions;
   importOptions.scale = o.scale > 0.0 ? o.scale : (o.units.empty() ? 1.0 : unitScale(o.units));
+  importOptions.fileUnits = o.units.empty() && !(o.scale > 0.0);
   importOptions.up = o.up == "y" ? io::MeshUpAxis::Y : o.up == "z" ? io::MeshUpAxis::Z : io::MeshUpAxis::Auto;
   Stopwatch rs;
   const TriangleMesh mesh = io::readMesh(o.mesh, importOptions);

@@ -80,7 +80,15 @@ TriangleMesh readMesh(const std::string& path, const MeshImportOptions& options)
   const std::string ext = lowerExtension(path);
   const bool yUp = options.up == MeshUpAxis::Y ||
                    (options.up == MeshUpAxis::Auto && (ext == ".gltf" || ext == ".glb" || ext == ".ifc" || ext == ".dae"));
-  const double s = options.scale;
+  double s = options.scale;
+  if (options.fileUnits && ext == ".fbx" && scene->mMetaData != nullptr) {
+    // FBX: UnitScaleFactor is centimetres per file unit (1 for a file in cm, 100 in m); assimp
+    // stores it as float or double depending on the writer.
+    float f = 0.0f;
+    double d = 0.0;
+    if (scene->mMetaData->Get("UnitScaleFactor", f) && f > 0.0f) s *= static_cast<double>(f) / 100.0;
+    else if (scene->mMetaData->Get("UnitScaleFactor", d) && d > 0.0) s *= d / 100.0;
+  }
   TriangleMesh mesh;
   std::size_t vertexTotal = 0, faceTotal = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

@@ -9,8 +9,11 @@
 ///   voxnav::TriangleMesh part = voxnav::io::readMesh("part.stl", mm);
 /// \endcode
 ///
-/// **Units and axes.** Coordinates are taken as the file gives them, multiplied by
-/// MeshImportOptions::scale (default 1: the file is in metres). voxnav's world is z up. By default
+/// **Units and axes.** Coordinates are taken as the file gives them in metres where the format
+/// states its unit (Collada's `<unit meter>`, applied by assimp; FBX's UnitScaleFactor,
+/// centimetres per unit, applied here unless MeshImportOptions::fileUnits is false; glTF is in
+/// metres by specification), else as they are, and then multiplied by MeshImportOptions::scale
+/// (default 1). voxnav's world is z up. By default
 /// (MeshUpAxis::Auto) the importers whose output is y up are turned back z up: glTF (`.gltf`,
 /// `.glb`), y up by specification; IFC (`.ifc`), which is z up in the file, but assimp turns it y
 /// up (and converts its unit to metres); Collada (`.dae`), which assimp always delivers y up. OBJ,
@@ -37,6 +40,7 @@ enum class MeshUpAxis {
 
 struct MeshImportOptions {
   double scale = 1.0;  ///< file units to metres (0.001 for millimetres); must be finite and > 0
+  bool fileUnits = true;  ///< apply the unit the file states (FBX); false when the caller gives the unit
   MeshUpAxis up = MeshUpAxis::Auto;
 };
 
