@@ -23,6 +23,7 @@ add_executable(voxnav
   main.cpp
   cli.cpp
   cmd_build.cpp
+  mesh_source.cpp
   cmd_demo.cpp
   demo_office.cpp
   cmd_floorplan.cpp

@@ -11,7 +11,6 @@
 #include <voxnav/io/cloud_export.h>
 #include <voxnav/io/image_file.h>
 #include <voxnav/io/mesh_export.h>
-#include <voxnav/io/mesh_import.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/text_file.h>
 
@@ -21,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "mesh_source.h"
 
 namespace voxnav::cli {
 namespace {
@@ -126,22 +126,11 @@ struct BuildMeshOptions {
   std::string mesh;
   std::string output;
   double voxelSize = 0.05;
-  std::string units;   // m dm cm mm ft in; empty: the file's (metres unless it says)
-  double scale = 0.0;  // 0: from --units
-  std::string up = "auto";
+  MeshSourceOptions source;
   std::string fill = "closed";
   int padding = 1;
   std::string surface, cloud;
 };
-
-/// Metres per file unit for --units.
-double unitScale(const std::string& units) {
-  static const std::map<std::string, double> scales{{"m", 1.0},   {"dm", 0.1},    {"cm", 0.01},
-                                                    {"mm", 0.001}, {"ft", 0.3048}, {"in", 0.0254}};
-  const auto it = scales.find(units);
-  if (it == scales.end()) throw CLI::ValidationError("--units", "must be one of m dm cm mm ft in, got '" + units + "'");
-  return it->second;
-}
 
 /// A building is metres to kilometres across: a mesh outside [0.5 m, 2 km] was almost surely read
 /// in the wrong unit. Refused (exit 3) with the unit that would fit, unless the unit was given.
@@ -166,15 +155,11 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   }
   if (!o.surface.empty()) (void)io::AtomicFile(o.surface);
   if (!o.cloud.empty()) (void)io::cloudFormatFromPath(o.cloud);
-  if (!o.units.empty() && o.scale > 0.0) throw CLI::ValidationError("--scale", "give --units or --scale, not both");
-  io::MeshImportOptions importOptions;
-  importOptions.scale = o.scale > 0.0 ? o.scale : (o.units.empty() ? 1.0 : unitScale(o.units));
-  importOptions.fileUnits = o.units.empty() && !(o.scale > 0.0);
-  importOptions.up = o.up == "y" ? io::MeshUpAxis::Y : o.up == "z" ? io::MeshUpAxis::Z : io::MeshUpAxis::Auto;
   Stopwatch rs;
-  const TriangleMesh mesh = io::readMesh(o.mesh, importOptions);
+  MeshSource source = readMeshSource(o.mesh, o.source);
+  const TriangleMesh& mesh = source.mesh;
   const double readSeconds = rs.seconds();
-  checkPlausibleExtent(o.mesh, mesh, !o.units.empty() || o.scale > 0.0);
+  if (!source.ifc) checkPlausibleExtent(o.mesh, mesh, !o.source.units.empty() || o.source.scale > 0.0);
 
   MeshVoxelizer voxelizer;
   voxelizer.setInputMesh(mesh);
@@ -205,7 +190,20 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   ctx.summary["unclosed_columns"] = st.unclosedColumns;
   ctx.summary["overlap_tests"] = st.overlapTests;
   ctx.summary["overlaps"] = st.overlaps;
-  ctx.summary["scale"] = importOptions.scale;
+  ctx.summary["scale"] = source.scale;
+  if (source.ifc) {
+    ctx.summary["schema"] = source.ifc->schema;
+    ctx.summary["storeys"] = storeysJson(*source.ifc);
+    ctx.summary["elements"] = source.elements;
+    ctx.summary["solid_classes"] = source.solidClasses;
+    ctx.summary["warnings"] = source.ifc->warnings;
+    std::string storeys;
+    for (const io::IfcStorey& st : source.ifc->storeys)
+      storeys += (storeys.empty() ? "" : ", ") + st.name + " at " + formatted("%.2f", st.elevation) + " m";
+    ctx.say(source.ifc->schema + ": " + std::to_string(source.elements) + " solid elements; storeys " + storeys);
+    if (!source.ifc->warnings.empty())
+      ctx.say("note: " + std::to_string(source.ifc->warnings.size()) + " IFC warnings (the JSON summary lists them)");
+  }
   if (!o.surface.empty()) ctx.summary["surface"] = o.surface;
   if (!o.cloud.empty()) ctx.summary["cloud"] = o.cloud;
   ctx.summary["seconds_read"] = readSeconds;
@@ -234,18 +232,12 @@ Command addBuildCommand(CLI::App& app) {
   f->add_option("--surface", plan->surface, "Also write the hard voxels' boundary surface (.ply mesh, metres)");
   f->add_option("--cloud", plan->cloud, "Also write the hard voxels' centres as a point cloud (.pcd or .ply)");
   auto mesh = std::make_shared<BuildMeshOptions>();
-  CLI::App* m = build->add_subcommand("mesh", "A model from a triangle mesh: OBJ, PLY, STL, glTF/GLB, FBX, DAE and the "
-                                              "other formats assimp reads (docs/meshes.md)");
-  m->add_option("mesh", mesh->mesh, "The mesh file")->required()->check(CLI::ExistingFile);
+  CLI::App* m = build->add_subcommand("mesh", "A model from a mesh or BIM file: IFC (IFC2X3, IFC4), OBJ, PLY, STL, "
+                                              "glTF/GLB, FBX, DAE and the other formats assimp reads (docs/meshes.md)");
+  m->add_option("mesh", mesh->mesh, "The mesh or .ifc file")->required()->check(CLI::ExistingFile);
   m->add_option("-o,--output", mesh->output, "The model to write (.nrrd, gzip-encoded uint8)")->required();
   m->add_option("--voxel-size", mesh->voxelSize, "Voxel edge (m)")->check(CLI::PositiveNumber)->capture_default_str();
-  m->add_option("--units", mesh->units,
-                "The file's length unit: m dm cm mm ft in (default: metres, or the file's own unit where the format "
-                "states one)");
-  m->add_option("--scale", mesh->scale, "Metres per file unit (instead of --units)")->check(CLI::PositiveNumber);
-  m->add_option("--up", mesh->up, "Which file axis is up: auto (y for glTF and Collada; z otherwise), y, z")
-      ->check(CLI::IsMember({"auto", "y", "z"}))
-      ->capture_default_str();
+  addMeshSourceOptions(*m, mesh->source);
   m->add_option("--fill", mesh->fill,
                 "closed: also fill the inside of closed volumes (solids with outward normals); none: the surface only")
       ->check(CLI::IsMember({"closed", "none"}))

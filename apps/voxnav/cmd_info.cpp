@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "mesh_source.h"
 
 namespace voxnav::cli {
 namespace {
@@ -105,7 +106,32 @@ bool scanFormatOf(const std::string& path, io::ScanFormat& format) {
   }
 }
 
+/// An IFC file: schema, unit, storeys with elevations, products per class (no geometry is made).
+void runIfcInfo(Context& ctx, const std::string& path) {
+  io::IfcReadOptions census;
+  census.geometry = false;
+  const io::IfcModel ifc = io::readIfc(path, census);
+  ctx.summary["file"] = path;
+  ctx.summary["format"] = "IFC";
+  ctx.summary["schema"] = ifc.schema;
+  ctx.summary["length_unit_m"] = ifc.lengthUnitInMetres;
+  ctx.summary["storeys"] = storeysJson(ifc);
+  ctx.summary["classes"] = ifc.classCounts;
+  if (ctx.json || ctx.quiet) return;
+  std::size_t products = 0;
+  for (const auto& [c, n] : ifc.classCounts) products += n;
+  std::printf("%s: %s, length unit %g m, %zu products
+", path.c_str(), ifc.schema.c_str(), ifc.lengthUnitInMetres,
+              products);
+  for (const io::IfcStorey& s : ifc.storeys) std::printf("  storey '%s' at %.3f m\n", s.name.c_str(), s.elevation);
+  for (const auto& [c, n] : ifc.classCounts) std::printf("  %-34s %zu\n", c.c_str(), n);
+}
+
 void runInfo(Context& ctx, const std::string& path) {
+  if (isIfcFile(path)) {
+    runIfcInfo(ctx, path);
+    return;
+  }
   if (io::ScanFormat format; scanFormatOf(path, format)) {
     runScanInfo(ctx, path, format);
     return;
@@ -163,8 +189,8 @@ void runInfo(Context& ctx, const std::string& path) {
 
 Command addInfoCommand(CLI::App& app) {
   auto path = std::make_shared<std::string>();
-  CLI::App* c = app.add_subcommand("info", "Show what a model, label or field file (.nrrd) or a scan file holds");
-  c->add_option("file", *path, "The file: .nrrd, or a scan file. " + io::describeScanFormats())
+  CLI::App* c = app.add_subcommand("info", "Show what a model, label or field file (.nrrd), a scan file or an IFC file holds");
+  c->add_option("file", *path, "The file: .nrrd, .ifc, or a scan file. " + io::describeScanFormats())
       ->required()
       ->check(CLI::ExistingFile);
   return {c, [path](Context& ctx) { runInfo(ctx, *path); }};

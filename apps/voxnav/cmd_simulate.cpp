@@ -37,6 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "mesh_source.h"
 #include "output_formats.h"
 #include "scanner_options.h"
 #include "simulation_job.h"
@@ -207,8 +208,7 @@ struct SimulateArgs {
   bool normals = false, sceneMesh = false, noPictures = false, noPly = false;
   std::string formats = "pcd", pcdCompression = "none";
   int threads = 0;
-  double meshScale = 1.0;
-  std::string meshUp = "auto";
+  MeshSourceOptions mesh;  // mesh_source.h, shared with `voxnav build mesh`
 };
 
 const std::vector<std::string> kSimulateFormats = {"pcd", "e57", "ply", "tiff", "png", "merged"};
@@ -256,10 +256,13 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
     }
   } else {
     if (a.sceneMesh) throw std::invalid_argument("--scene-mesh applies to a .nrrd model; " + a.scene + " is a mesh already");
-    io::MeshImportOptions mo;
-    mo.scale = a.meshScale;
-    mo.up = a.meshUp == "y" ? io::MeshUpAxis::Y : a.meshUp == "z" ? io::MeshUpAxis::Z : io::MeshUpAxis::Auto;
-    const TriangleMesh mesh = io::readMesh(a.scene, mo);
+    const MeshSource source = readMeshSource(a.scene, a.mesh);
+    const TriangleMesh& mesh = source.mesh;
+    if (source.ifc) {
+      sceneInfo["schema"] = source.ifc->schema;
+      sceneInfo["storeys"] = storeysJson(*source.ifc);
+      sceneInfo["elements"] = source.elements;
+    }
     sceneInfo["kind"] = "mesh";
     sceneInfo["triangles"] = mesh.triangles.size();
     sceneInfo["vertices"] = mesh.vertices.size();
@@ -330,13 +333,7 @@ Command addSimulateCommand(CLI::App& app) {
   c->add_option("--threads", a->threads, "Threads for ray casting (0: all cores)")->capture_default_str();
   c->add_flag("--scene-mesh", a->sceneMesh,
               "With a .nrrd model: cast the beams at its voxel surface mesh (Embree) instead of the voxels");
-  c->add_option("--mesh-scale", a->meshScale, "Mesh scene: file units to metres (0.001 for millimetres)")
-      ->capture_default_str();
-  c->add_option("--mesh-up", a->meshUp,
-                "Mesh scene: the file's up axis: auto (y for glTF, IFC and Collada, which assimp delivers y up; "
-                "z otherwise), z or y")
-      ->check(CLI::IsMember({"auto", "z", "y"}))
-      ->capture_default_str();
+  addMeshSourceOptions(*c, a->mesh);
   c->add_flag("--no-pictures", a->noPictures, "Skip the colour range images and the point views");
   addOutputFormatOptions(
       *c, a->formats, a->pcdCompression,
