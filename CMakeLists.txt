@@ -5,7 +5,7 @@ project(voxnav VERSION 0.1.0 LANGUAGES C CXX)
 # voxnav: navigation in indoor voxel models.
 # Modules are static libraries (voxnav::core, voxnav::io, ...) built from explicit source lists;
 # the heavy dependencies (PCL, Embree, OpenCV, assimp) are linked PRIVATE by the modules that wrap
-# them, so only those few translation units pay their compile cost.
+# them, so only those few translation units pay their compile cost. IFC++ (the IFC reader) too.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -41,6 +41,18 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
+# IFC++ (Debian's libifcplusplus-dev: IFC2X3 and IFC4 files, geometry by carve) has no CMake
+# config; its libraries live in a private directory (the /usr/lib symlinks are not guaranteed), found
+# there first. The full paths are linked PRIVATE by io, so CMake's build RPATH lets the executables
+# find them at run time. Nothing installs an executable, so no INSTALL_RPATH is needed.
+find_path(IFCPP_INCLUDE_DIR ifcpp/model/BuildingModel.h)
+find_library(IFCPP_LIBRARY IfcPlusPlus PATHS /usr/lib/ifcplusplus NO_DEFAULT_PATH)
+find_library(IFCPP_LIBRARY IfcPlusPlus)
+find_library(IFCPP_CARVE_LIBRARY carve PATHS /usr/lib/ifcplusplus NO_DEFAULT_PATH)
+find_library(IFCPP_CARVE_LIBRARY carve)
+if(NOT IFCPP_INCLUDE_DIR OR NOT IFCPP_LIBRARY OR NOT IFCPP_CARVE_LIBRARY)
+  message(FATAL_ERROR "IFC++ not found (apt-get install libifcplusplus-dev, scripts/setup.sh)")
+endif()
 
 add_subdirectory(modules/core)
 add_subdirectory(modules/sensor)

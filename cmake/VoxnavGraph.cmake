@@ -24,11 +24,14 @@ set(VOXNAV_FORBIDDEN_LINKS
   "pipeline|embree" "pipeline|pcl_|libpcl" "pipeline|assimp"
   # planning chooses scanner stations on values: it may cast rays (simulation, so Embree reaches it as
   # simulation's PRIVATE link dependency) but reads no file and draws nothing.
-  "planning|pcl_|libpcl" "planning|opencv" "planning|assimp")
+  "planning|pcl_|libpcl" "planning|opencv" "planning|assimp"
+  # IFC++ and its carve are io's alone (ifc_import.cpp).
+  "core|IfcPlusPlus|carve" "sensor|IfcPlusPlus|carve" "navigation|IfcPlusPlus|carve" "carving|IfcPlusPlus|carve"
+  "pipeline|IfcPlusPlus|carve" "planning|IfcPlusPlus|carve")
 # Pairs that must hold, so the check cannot pass by matching nothing (a renamed target, say).
-set(VOXNAV_REQUIRED_LINKS "simulation|embree" "io|pcl_|libpcl")
+set(VOXNAV_REQUIRED_LINKS "simulation|embree" "io|pcl_|libpcl" "io|IfcPlusPlus")
 # Public headers (modules/*/include) must not include these, directly or through our own headers.
-set(VOXNAV_FORBIDDEN_HEADERS "pcl/" "embree[0-9]*/" "opencv2?/" "assimp/" "flann/" "vtk")
+set(VOXNAV_FORBIDDEN_HEADERS "pcl/" "embree[0-9]*/" "opencv2?/" "assimp/" "flann/" "vtk" "ifcpp/" "carve/")
 
 # Strips generator expressions down to what they may link: $<LINK_ONLY:x>, $<BUILD_INTERFACE:x>,
 # $<TARGET_NAME_IF_EXISTS:x> and conditions $<cond:x> give x; $<INSTALL_INTERFACE:x> gives nothing.

@@ -2,7 +2,8 @@
 # NRRD grids (zlib), point clouds and organised scans (our own PCD and PLY codecs; PCL only for
 # its LZF codec in src/pcd_file.cpp), meshes (assimp: only src/mesh_import.cpp), scanner stations,
 # images and range images (OpenCV codecs: only src/image_file.cpp), text files, route GeoJSON/CSV
-# (nlohmann_json: only src/routes_file.cpp), atomic outputs. Every file voxnav reads or writes goes
+# (nlohmann_json: only src/routes_file.cpp), IFC models per element (IFC++ and carve: only
+# src/ifc_import.cpp), atomic outputs. Every file voxnav reads or writes goes
 # through this module, every output through its atomic writer. io depends on sensor (Eigen-only
 # value types: Station, Pose, ScanResult, ScanCloud).
 voxnav_add_module(io
@@ -11,6 +12,7 @@ voxnav_add_module(io
     src/cloud_export.cpp
     src/mesh_export.cpp
     src/mesh_import.cpp
+    src/ifc_import.cpp
     src/nrrd.cpp
     src/organised_cloud.cpp
     src/file_bytes.cpp
@@ -28,8 +30,12 @@ voxnav_add_module(io
     src/routes_file.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json ${IFCPP_LIBRARY} ${IFCPP_CARVE_LIBRARY})
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps
 # PCL's own warnings out of our warning-clean build.
 target_include_directories(voxnav_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(voxnav_io PRIVATE ${PCL_DEFINITIONS})
+# IFC++'s headers (and carve's, which they include) are heavy and define macros and global
+# typedefs (vec3, shared_ptr in the global namespace): ifc_import.cpp is compiled on its own.
+target_include_directories(voxnav_io SYSTEM PRIVATE ${IFCPP_INCLUDE_DIR})
+set_source_files_properties(src/ifc_import.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
