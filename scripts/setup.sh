@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libeigen3-dev zlib1g-dev
-  libpcl-dev libembree-dev libopencv-dev libassimp-dev
+  libpcl-dev libembree-dev libopencv-dev libassimp-dev libifcplusplus-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   liboctomap-dev librecast-dev

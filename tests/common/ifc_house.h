@@ -51,6 +51,9 @@ struct IfcHouseParams {
   bool storeyElevations = true;  ///< false: Elevation is $ (the placement says where the storey is)
   bool spaces = true;
   bool elements = true;  ///< false: project, site, building and storeys only (no geometry at all)
+  /// true: the ground floor's north wall extrudes a point instead of a profile (IFC++ cannot make
+  /// it; the other elements are whole).
+  bool brokenNorthWall = false;
 };
 
 namespace ifc_house_detail {
@@ -156,11 +159,12 @@ inline std::string ifcBoxHouse(IfcSchema schema, const IfcHouseParams& p) {
   struct Box {
     double x0, y0, z0, dx, dy, dz;
   };
-  const auto shapeOf = [&](const std::vector<Box>& boxes) {
+  const auto shapeOf = [&](const std::vector<Box>& boxes, bool broken = false) {
     std::string items;
     for (const Box& b : boxes) {
       const int position = w.add("IFCAXIS2PLACEMENT2D(" + ref(point2(b.dx / 2, b.dy / 2)) + ",$)");
-      const int profile = w.add("IFCRECTANGLEPROFILEDEF(.AREA.,$," + ref(position) + "," + len(b.dx) + "," + len(b.dy) + ")");
+      const int profile = broken ? position  // not a profile: IFC++ reads the reference as none
+                                 : w.add("IFCRECTANGLEPROFILEDEF(.AREA.,$," + ref(position) + "," + len(b.dx) + "," + len(b.dy) + ")");
       const int solid =
           w.add("IFCEXTRUDEDAREASOLID(" + ref(profile) + "," + ref(axes(b.x0, b.y0, b.z0)) + "," + ref(zAxis) + "," + len(b.dz) + ")");
       items += (items.empty() ? "" : ",") + ref(solid);
@@ -193,7 +197,8 @@ inline std::string ifcBoxHouse(IfcSchema schema, const IfcHouseParams& p) {
                                  {"Wall east", L, t, true, W - 2 * t}};
       for (const WallSpec& ws : walls) {
         const int place = placement(storeyPlacements[s], ws.x, ws.y, 0, ws.rotated);
-        const int wall = w.add(cls + "(" + head(std::string(ws.name) + floor, place, shapeOf({{0, 0, 0, ws.length, t, H}})) + tail);
+        const bool broken = p.brokenNorthWall && s == 0 && std::string(ws.name) == "Wall north";
+        const int wall = w.add(cls + "(" + head(std::string(ws.name) + floor, place, shapeOf({{0, 0, 0, ws.length, t, H}}, broken)) + tail);
         contained[s].push_back(ref(wall));
         if (s == 0 && std::string(ws.name) == "Wall south") {
           // The door: an opening through the wall (10 cm beyond both faces), the leaf in it.

@@ -264,6 +264,20 @@ TEST(IfcImport, StoreyElevationFromPlacementWhenMissing) {
   EXPECT_NEAR(model.storeys[1].elevation, 3.0, 1e-9);
 }
 
+TEST(IfcImport, AnElementIfcppCannotMakeIsAWarningNamingIt) {
+  test::TempDir dir;
+  IfcHouseParams p;
+  p.brokenNorthWall = true;
+  const IfcModel model = readIfc(writeIfcHouse(dir, "house.ifc", IfcSchema::Ifc2x3, p));
+  EXPECT_EQ(model.elements.size(), 11u);
+  for (const auto& e : model.elements) EXPECT_NE(e.name, "Wall north (ground)");
+  ASSERT_FALSE(model.warnings.empty());
+  const bool named = std::any_of(model.warnings.begin(), model.warnings.end(), [](const std::string& w) {
+    return w.rfind("IfcWallStandardCase #", 0) == 0 && w.find("'Wall north (ground)': ") != std::string::npos;
+  });
+  EXPECT_TRUE(named) << model.warnings.front();
+}
+
 TEST(IfcImport, BadFilesThrowInputErrorNamingTheFile) {
   test::TempDir dir;
   const std::string missing = dir.file("missing.ifc");

@@ -203,10 +203,12 @@ struct MessageSink {
     auto& sink = *static_cast<MessageSink*>(self);
     std::string text = utf8(m->m_message_text);
     while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-    if (m->m_entity != nullptr) {
-      sink.add(describeEntity(*m->m_entity) + ": " + text);
-    } else if (!sink.current.empty()) {
-      sink.add(sink.current + ": " + text);
+    // During an element's conversion the message is the element's, whatever item it names.
+    const std::string about = m->m_entity != nullptr ? describeEntity(*m->m_entity) : std::string();
+    if (!sink.current.empty()) {
+      sink.add(sink.current + ": " + text + (about.empty() || about == sink.current ? "" : " (" + about + ")"));
+    } else if (!about.empty()) {
+      sink.add(about + ": " + text);
     } else {
       sink.add("IFC++: " + text);
     }
@@ -349,15 +351,18 @@ bool isFallbackBodyRepresentation(const RepresentationData& r) {
   return id.empty() || id == L"Body-FallBack" || id == L"Facetation";
 }
 
-/// The world-frame triangles of a converted product's body.
-TriangleMesh bodyMesh(ProductShapeData& shape) {
+/// The world-frame triangles of a converted product's body; `hadBody` says whether it has a
+/// body representation at all (an element with an axis or a footprint only has none).
+TriangleMesh bodyMesh(ProductShapeData& shape, bool& hadBody) {
   const carve::math::Matrix toWorld = shape.getTransform();
   const bool hasBody = std::any_of(shape.m_vec_representations.begin(), shape.m_vec_representations.end(),
                                    [](const auto& r) { return r && isBodyRepresentation(*r); });
+  hadBody = false;
   TriangleMesh mesh;
   for (const auto& representation : shape.m_vec_representations) {
     if (!representation) continue;
     if (hasBody ? !isBodyRepresentation(*representation) : !isFallbackBodyRepresentation(*representation)) continue;
+    hadBody = true;
     for (const auto& item : representation->m_vec_item_data) {
       if (!item) continue;
       for (const auto& meshset : item->m_meshsets) {
@@ -503,8 +508,17 @@ IfcModel readIfc(const std::string& path, const IfcReadOptions& options) {
   for (const auto& element : elements) {
     auto& shape = converter.getShapeInputData()[element->m_entity_id];
     io::IfcElement out;
-    out.mesh = bodyMesh(*shape);
-    if (out.mesh.empty()) continue;
+    bool hadBody = false;
+    out.mesh = bodyMesh(*shape, hadBody);
+    if (out.mesh.empty()) {
+      if (hadBody) {
+        const std::string who = describeEntity(*element);
+        const bool reported = std::any_of(sink.messages.begin(), sink.messages.end(),
+                                          [&](const std::string& m) { return m.rfind(who + ":", 0) == 0; });
+        if (!reported) sink.add(who + ": its Body representation gave no triangle");
+      }
+      continue;
+    }
     out.ifcClass = element->className();
     out.baseClass = baseClassOf(*element);
     out.name = nameOf(*element);
