@@ -278,6 +278,29 @@ TEST(IfcImport, AnElementIfcppCannotMakeIsAWarningNamingIt) {
   EXPECT_TRUE(named) << model.warnings.front();
 }
 
+// IFC++'s reader messages (an unknown entity, a wrong attribute count) land in warnings; nothing
+// is printed, and the rest of the file is read.
+TEST(IfcImport, ReaderMessagesAreWarningsNotPrinted) {
+  test::TempDir dir;
+  std::string text = test::ifcBoxHouse(IfcSchema::Ifc4, {});
+  text.insert(text.find("ENDSEC;\nEND-ISO"), "#99999=IFCNOSUCHENTITY('x',1.);\n#99998=IFCWALL(#77777);\n");
+  const std::string path = dir.file("house.ifc");
+  test::writeText(path, text);
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const IfcModel model = readIfc(path);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");
+  EXPECT_EQ(model.elements.size(), 12u);
+  const auto warned = [&](const std::string& what) {
+    return std::any_of(model.warnings.begin(), model.warnings.end(), [&](const std::string& w) { return w.find(what) != std::string::npos; });
+  };
+  EXPECT_TRUE(warned("IFCNOSUCHENTITY"));
+  EXPECT_TRUE(warned("Entity ID: 99998"));
+}
+
 TEST(IfcImport, BadFilesThrowInputErrorNamingTheFile) {
   test::TempDir dir;
   const std::string missing = dir.file("missing.ifc");

@@ -80,6 +80,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <mutex>
 #include <regex>
 #include <set>
