@@ -198,8 +198,8 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
     ctx.summary["solid_classes"] = source.solidClasses;
     ctx.summary["warnings"] = source.ifc->warnings;
     std::string storeys;
-    for (const io::IfcStorey& st : source.ifc->storeys)
-      storeys += (storeys.empty() ? "" : ", ") + st.name + " at " + formatted("%.2f", st.elevation) + " m";
+    for (const io::IfcStorey& storey : source.ifc->storeys)
+      storeys += (storeys.empty() ? "" : ", ") + storey.name + " at " + formatted("%.2f", storey.elevation) + " m";
     ctx.say(source.ifc->schema + ": " + std::to_string(source.elements) + " solid elements; storeys " + storeys);
     if (!source.ifc->warnings.empty())
       ctx.say("note: " + std::to_string(source.ifc->warnings.size()) + " IFC warnings (the JSON summary lists them)");

@@ -120,8 +120,7 @@ void runIfcInfo(Context& ctx, const std::string& path) {
   if (ctx.json || ctx.quiet) return;
   std::size_t products = 0;
   for (const auto& [c, n] : ifc.classCounts) products += n;
-  std::printf("%s: %s, length unit %g m, %zu products
-", path.c_str(), ifc.schema.c_str(), ifc.lengthUnitInMetres,
+  std::printf("%s: %s, length unit %g m, %zu products\n", path.c_str(), ifc.schema.c_str(), ifc.lengthUnitInMetres,
               products);
   for (const io::IfcStorey& s : ifc.storeys) std::printf("  storey '%s' at %.3f m\n", s.name.c_str(), s.elevation);
   for (const auto& [c, n] : ifc.classCounts) std::printf("  %-34s %zu\n", c.c_str(), n);

@@ -16,7 +16,7 @@ namespace {
 struct NavigateArgs {
   std::string model, outDir;
   std::vector<std::string> exits, exitNames, from;
-  std::string actor = "pedestrian", mode = "actor", keep = "largest", seedPoint, metric = "chamfer";
+  std::string actor = "pedestrian", mode = "actor", keep = "exits", seedPoint, metric = "chamfer";
   double height = NAN, clearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0, snap = 1.0;
   int connectivity = 6;
   std::size_t randomSources = 0;
@@ -36,9 +36,10 @@ NavigationOptions toOptions(const NavigateArgs& a) {
   if (o.mode == NavigableSpace::Mode::AirLayer && !std::isfinite(a.maxStep)) o.actor.maxStep = 0.0;
   o.actor.validate();
   o.connectivity = static_cast<Connectivity>(a.connectivity);
-  o.keep = a.keep == "seed"  ? pipeline::KeepComponents::Containing
-           : a.keep == "all" ? pipeline::KeepComponents::AllAbove
-                             : pipeline::KeepComponents::Largest;
+  o.keep = a.keep == "seed"      ? pipeline::KeepComponents::Containing
+           : a.keep == "all"     ? pipeline::KeepComponents::AllAbove
+           : a.keep == "largest" ? pipeline::KeepComponents::Largest
+                                 : pipeline::KeepComponents::Exits;
   if (a.keep == "seed") {
     if (a.seedPoint.empty()) throw std::invalid_argument("--keep seed needs --seed-point X,Y,Z");
     o.seedPoint = parseVec3(a.seedPoint, "--seed-point");
@@ -112,8 +113,10 @@ Command addNavigateCommand(CLI::App& app) {
   c->add_option("--connectivity", a->connectivity, "Layer components: 6 (faces), 18 (edges) or 26 (corners)")
       ->check(CLI::IsMember({6, 18, 26}))
       ->capture_default_str();
-  c->add_option("--keep", a->keep, "Layer components kept: largest, seed (the one at --seed-point) or all (above --min-area)")
-      ->check(CLI::IsMember({"largest", "seed", "all"}))
+  c->add_option("--keep", a->keep,
+                "Layer components kept: exits (every one holding an --exit), largest, seed (the one at --seed-point) or "
+                "all (above --min-area)")
+      ->check(CLI::IsMember({"exits", "largest", "seed", "all"}))
       ->capture_default_str();
   c->add_option("--seed-point", a->seedPoint, "With --keep seed: X,Y,Z (m) in the component to keep");
   c->add_option("--min-area", a->minArea, "With --keep all: smallest floor area kept (m^2)")->capture_default_str();

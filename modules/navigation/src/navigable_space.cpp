@@ -148,9 +148,12 @@ void NavigableSpace::validate() const {
     badParameter("actor", "'" + actor_.name + "' is not usable at " + number(inputVoxelSize()) + " m voxels: " + e.what());
   }
   if (keep_ == Keep::ContainingSeed) {
-    if (!seed_.allFinite()) {
-      badParameter("seed", "must be a finite point, got (" + number(seed_.x()) + ", " + number(seed_.y()) + ", " +
-                               number(seed_.z()) + ")");
+    if (seeds_.empty()) badParameter("seed", "needs at least one point");
+    for (const Eigen::Vector3d& seed : seeds_) {
+      if (!seed.allFinite()) {
+        badParameter("seed", "must be a finite point, got (" + number(seed.x()) + ", " + number(seed.y()) + ", " +
+                                 number(seed.z()) + ")");
+      }
     }
     if (!(seedTolerance_ >= 0.0)) badParameter("seedTolerance", "must be >= 0 m, got " + number(seedTolerance_));
   }
@@ -208,31 +211,34 @@ void NavigableSpace::compute(NavigableSpaceResult& result) {
   } else if (keep_ == Keep::AllAboveSize) {
     for (auto& c : comps) c.kept = static_cast<double>(c.floorVoxels) * cellArea >= minArea_;
   } else {
-    // The component of the floor or layer voxel nearest to the seed, within the tolerance.
-    const Eigen::Vector3i sv = g.voxelOf(seed_);
-    const int reach = static_cast<int>(std::ceil(seedTolerance_ / g.voxelSize)) + 1;
-    double best = std::numeric_limits<double>::infinity();
-    std::uint32_t bestRun = ColumnRuns::npos;
-    for (int y = std::max(0, sv.y() - reach); y <= std::min(g.dims.y() - 1, sv.y() + reach); ++y) {
-      for (int x = std::max(0, sv.x() - reach); x <= std::min(g.dims.x() - 1, sv.x() + reach); ++x) {
-        for (std::uint32_t r = layers.columnBegin(x, y); r < layers.columnEnd(x, y); ++r) {
-          const auto& run = layers.runs()[r];
-          const int z = std::clamp(sv.z(), floorZ[r], run.z1 - 1);
-          const double d = (g.center({x, y, z}) - seed_).norm();
-          if (d < best) {
-            best = d;
-            bestRun = r;
+    // The component of the floor or layer voxel nearest to each seed, within the tolerance.
+    for (std::size_t k = 0; k < seeds_.size(); ++k) {
+      const Eigen::Vector3d& seed = seeds_[k];
+      const Eigen::Vector3i sv = g.voxelOf(seed);
+      const int reach = static_cast<int>(std::ceil(seedTolerance_ / g.voxelSize)) + 1;
+      double best = std::numeric_limits<double>::infinity();
+      std::uint32_t bestRun = ColumnRuns::npos;
+      for (int y = std::max(0, sv.y() - reach); y <= std::min(g.dims.y() - 1, sv.y() + reach); ++y) {
+        for (int x = std::max(0, sv.x() - reach); x <= std::min(g.dims.x() - 1, sv.x() + reach); ++x) {
+          for (std::uint32_t r = layers.columnBegin(x, y); r < layers.columnEnd(x, y); ++r) {
+            const auto& run = layers.runs()[r];
+            const int z = std::clamp(sv.z(), floorZ[r], run.z1 - 1);
+            const double d = (g.center({x, y, z}) - seed).norm();
+            if (d < best) {
+              best = d;
+              bestRun = r;
+            }
           }
         }
       }
+      if (bestRun == ColumnRuns::npos || best > seedTolerance_ + 0.5 * std::sqrt(3.0) * g.voxelSize) {
+        const std::string what = k < seedNames_.size() ? seedNames_[k] + " at" : "the seed point";
+        throw std::invalid_argument("NavigableSpace: " + what + " (" + number(seed.x()) + ", " + number(seed.y()) +
+                                    ", " + number(seed.z()) + ") is not within " + number(seedTolerance_) +
+                                    " m of any navigable floor or layer voxel");
+      }
+      comps[runLabel[bestRun] - 1].kept = true;
     }
-    if (bestRun == ColumnRuns::npos || best > seedTolerance_ + 0.5 * std::sqrt(3.0) * g.voxelSize) {
-      throw std::invalid_argument("NavigableSpace: the seed point (" + std::to_string(seed_.x()) + ", " +
-                                  std::to_string(seed_.y()) + ", " + std::to_string(seed_.z()) +
-                                  ") is not within " + std::to_string(seedTolerance_) +
-                                  " m of any navigable floor or layer voxel");
-    }
-    comps[runLabel[bestRun] - 1].kept = true;
   }
 
   // The kept and the rejected space: floor voxel + layer per run.

@@ -33,7 +33,15 @@ NavigationRun navigate(const VoxelModel& model, ClassScheme scheme, const Naviga
   nav.setActor(s.actor);
   nav.setMode(s.mode);
   nav.setConnectivity(s.connectivity);
-  if (s.keep == KeepComponents::Containing) nav.keepContaining(s.seedPoint);
+  if (s.keep == KeepComponents::Exits) {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<std::string> names;
+    for (const auto& e : s.exits) {
+      names.push_back("exit " + std::to_string(points.size()) + (e.name.empty() ? "" : " '" + e.name + "'"));
+      points.push_back(e.position);
+    }
+    nav.keepContaining(points, s.snap, names);
+  } else if (s.keep == KeepComponents::Containing) nav.keepContaining(s.seedPoint);
   else if (s.keep == KeepComponents::AllAbove) nav.keepAllAbove(s.minArea);
   else nav.keepLargest();
   run.space = std::make_shared<NavigableSpaceResult>();

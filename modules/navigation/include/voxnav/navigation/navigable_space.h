@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <voxnav/core/column_runs.h>
@@ -128,9 +129,16 @@ class NavigableSpace : public GridOperator {
   /// Keep the largest layer component (default).
   void keepLargest() { keep_ = Keep::Largest; }
   /// Keep the component holding the layer or floor voxel at (or nearest within `tolerance` m of) `point` (m).
-  void keepContaining(const Eigen::Vector3d& point, double tolerance = 0.5) {
+  void keepContaining(const Eigen::Vector3d& point, double tolerance = 0.5) { keepContaining(std::vector{point}, tolerance); }
+  /// Keep the components holding any of `points` (each within `tolerance` m of a layer or floor
+  /// voxel): e.g. every component with an exit, so that a building of two dwellings keeps both
+  /// and not its roof, the largest flat area. `names` (one per point, optional) name a point
+  /// that is too far in the error ("exit 0 'main door'").
+  void keepContaining(const std::vector<Eigen::Vector3d>& points, double tolerance = 0.5,
+                      std::vector<std::string> names = {}) {
     keep_ = Keep::ContainingSeed;
-    seed_ = point;
+    seeds_ = points;
+    seedNames_ = std::move(names);
     seedTolerance_ = tolerance;
   }
   /// Keep every component whose navigable floor is at least `minArea` m^2.
@@ -145,7 +153,7 @@ class NavigableSpace : public GridOperator {
   /// 'mode', 'connectivity', 'seed' finite, 'seedTolerance' >= 0 m, 'minArea' >= 0 m^2); throws
   /// std::logic_error / std::invalid_argument naming the class and the parameter. compute() calls it.
   void validate() const;
-  /// Validates, then computes; `result` is overwritten. Throws std::invalid_argument when the seed
+  /// Validates, then computes; `result` is overwritten. Throws std::invalid_argument when a seed
   /// point is not within the tolerance of any layer component.
   void compute(NavigableSpaceResult& result);
   [[nodiscard]] const char* className() const override { return "NavigableSpace"; }
@@ -155,7 +163,8 @@ class NavigableSpace : public GridOperator {
   Mode mode_ = Mode::Actor;
   Connectivity conn_ = Connectivity::Face6;
   Keep keep_ = Keep::Largest;
-  Eigen::Vector3d seed_{0, 0, 0};
+  std::vector<Eigen::Vector3d> seeds_;
+  std::vector<std::string> seedNames_;
   double seedTolerance_ = 0.5;
   double minArea_ = 0.0;
 };

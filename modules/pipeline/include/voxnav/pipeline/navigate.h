@@ -18,6 +18,7 @@ namespace voxnav::pipeline {
 
 /// Which layer components NavigableSpace keeps.
 enum class KeepComponents {
+  Exits,       ///< every one holding an exit (keepContaining the exits; default): a house, not its roof
   Largest,     ///< the largest (keepLargest)
   Containing,  ///< the one holding NavigationSettings::seedPoint (keepContaining)
   AllAbove     ///< every one of at least NavigationSettings::minArea (keepAllAbove)
@@ -28,7 +29,7 @@ struct NavigationSettings {
   Actor actor = Actor::pedestrian();
   NavigableSpace::Mode mode = NavigableSpace::Mode::Actor;
   Connectivity connectivity = Connectivity::Face6;
-  KeepComponents keep = KeepComponents::Largest;
+  KeepComponents keep = KeepComponents::Exits;
   Eigen::Vector3d seedPoint{0, 0, 0};  ///< KeepComponents::Containing (m)
   double minArea = 1.0;                ///< KeepComponents::AllAbove (m^2)
   DistanceMetric metric = DistanceMetric::Chamfer345;
