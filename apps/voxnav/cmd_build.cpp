@@ -165,6 +165,7 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   voxelizer.setInputMesh(mesh);
   voxelizer.setVoxelSize(o.voxelSize);
   voxelizer.setPadding(o.padding);
+  voxelizer.setTriangleParts(source.parts);
   voxelizer.setFill(o.fill == "none" ? MeshFill::None : MeshFill::Closed);
   VoxelModel model;
   voxelizer.compute(model);

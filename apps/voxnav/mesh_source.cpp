@@ -71,11 +71,11 @@ MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& o) {
   ro.mesh = [&filter](const std::string& base, const std::string& own) { return filter.solid(base, own); };
   io::IfcModel ifc = io::readIfc(path, ro);
   for (io::IfcElement& e : ifc.elements) {
+    out.parts.insert(out.parts.end(), e.mesh.triangles.size(), static_cast<std::uint32_t>(out.elements++));
     out.mesh.append(e.mesh);
     ++out.solidClasses[e.baseClass];
     e.mesh = TriangleMesh{};
   }
-  out.elements = ifc.elements.size();
   if (out.mesh.empty()) throw InputError(path, "no element of a solid class has geometry (see voxnav info " + path + ")");
   out.scale = ifc.lengthUnitInMetres;
   out.ifc = std::move(ifc);

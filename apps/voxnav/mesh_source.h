@@ -4,6 +4,8 @@
 ///        them: IFC through io::readIfc with a BimElementFilter (doors open by default), any other
 ///        mesh through io::readMesh with its unit and up axis.
 
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +40,7 @@ void addMeshSourceOptions(CLI::App& command, MeshSourceOptions& options);
 
 struct MeshSource {
   TriangleMesh mesh;
+  std::vector<std::uint32_t> parts;  ///< IFC: the element of each triangle (MeshVoxelizer's closed parts); else empty
   double scale = 1.0;           ///< metres per file unit applied (IFC: its length unit)
   std::optional<io::IfcModel> ifc;  ///< for an IFC file: schema, storeys, counts, warnings (elements' meshes moved out)
   std::size_t elements = 0;     ///< IFC: the elements kept solid

@@ -329,6 +329,24 @@ TEST(MeshVoxelizer, CavitiesAndInwardShellsStayAirOpenShellsAreNotFilled) {
   const VoxelModel openModel = voxelizeMesh(open, g, {}, &stats);
   EXPECT_GT(stats.unclosedColumns, 0u);
   EXPECT_EQ(openModel.at(12, 12, 12), kAir);
+  // An open sheet over a closed box (a covering over a slab) leaves the box's filling alone,
+  // whether the parts come from shared vertices or are given.
+  TriangleMesh boxAndSheet;
+  appendBox(boxAndSheet, Vec3::Constant(0.3), Vec3(2.1, 2.1, 1.0));
+  const int base = static_cast<int>(boxAndSheet.vertices.size());
+  boxAndSheet.vertices.insert(boxAndSheet.vertices.end(), {{0.1f, 0.1f, 1.5f}, {2.2f, 0.1f, 1.5f}, {2.2f, 2.2f, 1.5f}});
+  boxAndSheet.triangles.emplace_back(base, base + 1, base + 2);
+  for (bool given : {false, true}) {
+    MeshVoxelizeOptions options;
+    if (given) {
+      options.parts.assign(boxAndSheet.triangles.size(), 0);
+      options.parts.back() = 1;
+    }
+    const VoxelModel m = voxelizeMesh(boxAndSheet, g, options, &stats);
+    EXPECT_EQ(m.at(12, 12, 6), kHard) << "parts given: " << given;  // inside the box (0.65 m)
+    EXPECT_EQ(m.at(12, 12, 12), kAir) << "parts given: " << given;  // between the box and the sheet
+    EXPECT_GT(stats.unclosedColumns, 0u);
+  }
 }
 
 TEST(MeshVoxelizer, SameBytesForAnyThreadCount) {

@@ -34,9 +34,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -89,7 +91,7 @@ inline int lastVoxel(double b) { return static_cast<int>(std::floor(b)); }
 
 /// Per-chunk counters, summed after the parallel loop.
 struct SurfaceCounters {
-  std::size_t tests = 0, overlaps = 0;
+  std::size_t tests = 0, overlaps = 0, marked = 0;
 };
 
 /// The b-range of triangle `tri` inside the strip a in [s, s + 1]; false when they do not meet.
@@ -134,29 +136,58 @@ void rasterizeSurface(const std::array<Vec3, 3>& tri, const Eigen::Vector3i& cli
   const int a = (d + 1) % 3, b = (d + 2) % 3;
   const double planeOffset = n.dot(tri[0]);
   const GridGeometry& g = model.geometry();
+  // The projection on (a, b), counter-clockwise: (a, b, d) is a cyclic order, so its signed area
+  // has the sign of n[d].
+  const double orient = n[d] > 0 ? 1.0 : -1.0;
+  auto edge = [&](int e, double pa, double pb) {
+    const Vec3& p = tri[static_cast<std::size_t>(e)];
+    const Vec3& q = tri[static_cast<std::size_t>((e + 1) % 3)];
+    return orient * ((q[a] - p[a]) * (pb - p[b]) - (q[b] - p[b]) * (pa - p[a]));
+  };
+  auto covers = [&](double pa, double pb) { return edge(0, pa, pb) > 0 && edge(1, pa, pb) > 0 && edge(2, pa, pb) > 0; };
+  constexpr double eta = kTieShift;
   Eigen::Vector3i v;
   for (int i = lo[a]; i <= hi[a]; ++i) {
     double bLo = 0.0, bHi = 0.0;
     if (!stripRange(tri, a, b, i, bLo, bHi)) continue;
     const int j0 = std::max(lo[b], firstVoxel(bLo)), j1 = std::min(hi[b], lastVoxel(bHi));
     for (int j = j0; j <= j1; ++j) {
+      v[a] = i;
+      v[b] = j;
+      // A cell whose (shrunk) square the projection covers: the triangle over it is its plane,
+      // so a box overlaps exactly when the plane's d-range over the square meets the box's.
+      const double a0 = i + eta, a1 = i + 1 - eta, b0 = j + eta, b1 = j + 1 - eta;
+      const bool covered = covers(a0, b0) && covers(a1, b0) && covers(a1, b1) && covers(a0, b1);
+      const double ea = eta * (covered ? 1.0 : 0.0);
       // The plane's d over the cell's corners: linear, so the extremes are at corners.
       const double base = planeOffset / n[d];
-      const double da0 = -n[a] / n[d] * i, da1 = -n[a] / n[d] * (i + 1);
-      const double db0 = -n[b] / n[d] * j, db1 = -n[b] / n[d] * (j + 1);
+      const double da0 = -n[a] / n[d] * (i + ea), da1 = -n[a] / n[d] * (i + 1 - ea);
+      const double db0 = -n[b] / n[d] * (j + ea), db1 = -n[b] / n[d] * (j + 1 - ea);
       double dLo = base + std::min(da0, da1) + std::min(db0, db1);
       double dHi = base + std::max(da0, da1) + std::max(db0, db1);
+      if (covered) {
+        const int k0 = std::max(lo[d], static_cast<int>(std::ceil(dLo - 1 + eta))),
+                  k1 = std::min(hi[d], static_cast<int>(std::floor(dHi - eta)));
+        for (int k = k0; k <= k1; ++k) {
+          v[d] = k;
+          ++counters.overlaps;
+          std::uint8_t& voxel = model[g.index(v)];
+          counters.marked += voxel != kHard;
+          voxel = kHard;
+        }
+        continue;
+      }
       dLo = std::max(dLo, bmin[d]);
       dHi = std::min(dHi, bmax[d]);
       const int k0 = std::max(lo[d], firstVoxel(dLo)), k1 = std::min(hi[d], lastVoxel(dHi));
       for (int k = k0; k <= k1; ++k) {
-        v[a] = i;
-        v[b] = j;
         v[d] = k;
         ++counters.tests;
         if (triangleOverlapsBox(v.cast<double>(), tri[0], tri[1], tri[2], kTieShift)) {
           ++counters.overlaps;
-          model[g.index(v)] = kHard;
+          std::uint8_t& voxel = model[g.index(v)];
+          counters.marked += voxel != kHard;
+          voxel = kHard;
         }
       }
     }
@@ -222,14 +253,15 @@ inline bool ownsEdge(const PlanPoint& p, const PlanPoint& q) { return q.y < p.y 
 
 struct Crossing {
   std::uint32_t column;  ///< x + nx * (y - first row of the chunk)
+  std::uint32_t part;    ///< the closed part the triangle belongs to
   float z;               ///< height in grid units
   std::int8_t weight;    ///< +1 entering a solid going up, -1 leaving
-  bool operator<(const Crossing& o) const { return column != o.column ? column < o.column : z < o.z; }
 };
 
 /// Appends the crossings of one triangle with the vertical lines through the column centres of
 /// rows [row0, row1).
-void rasterizePlan(const std::array<Vec3, 3>& tri, int nx, int row0, int row1, std::vector<Crossing>& out) {
+void rasterizePlan(const std::array<Vec3, 3>& tri, std::uint32_t part, int nx, int row0, int row1,
+                   std::vector<Crossing>& out) {
   std::array<PlanPoint, 3> p{};
   for (std::size_t k = 0; k < 3; ++k)
     p[k] = {std::llround(tri[k].x() * kFixed), std::llround(tri[k].y() * kFixed)};
@@ -286,8 +318,8 @@ void rasterizePlan(const std::array<Vec3, 3>& tri, int nx, int row0, int row1, s
       if (!inside) continue;
       const double x = i + 0.5, y = j + 0.5;
       const double z = tri[0].z() - (n.x() * (x - tri[0].x()) + n.y() * (y - tri[0].y())) / n.z();
-      out.push_back({static_cast<std::uint32_t>(i + static_cast<std::int64_t>(nx) * (j - row0)), static_cast<float>(z),
-                     weight});
+      out.push_back({static_cast<std::uint32_t>(i + static_cast<std::int64_t>(nx) * (j - row0)), part,
+                     static_cast<float>(z), weight});
     }
   }
 }
@@ -296,42 +328,97 @@ struct FillCounters {
   std::size_t filled = 0, unclosed = 0;
 };
 
-/// Fills the voxels of rows [row0, row1) whose centres have a positive winding number.
-void fillRows(const GridTriangles& tris, const Buckets& buckets, std::size_t chunk, int row0, int row1,
-              VoxelModel& model, FillCounters& counters) {
+/// Fills the voxels of rows [row0, row1) whose centres have a positive winding number, counted
+/// over the parts that are closed along the column.
+void fillRows(const GridTriangles& tris, const std::vector<std::uint32_t>& parts, const Buckets& buckets,
+              std::size_t chunk, int row0, int row1, VoxelModel& model, FillCounters& counters) {
   const GridGeometry& g = model.geometry();
   const int nx = g.dims.x(), nz = g.dims.z();
   std::vector<Crossing> crossings;
-  for (std::size_t t = buckets.begin[chunk]; t < buckets.begin[chunk + 1]; ++t)
-    rasterizePlan(tris.corners[buckets.items[t]], nx, row0, row1, crossings);
-  std::sort(crossings.begin(), crossings.end());
-  for (std::size_t s = 0; s < crossings.size();) {
-    std::size_t e = s;
-    int balance = 0;
-    while (e < crossings.size() && crossings[e].column == crossings[s].column) balance += crossings[e++].weight;
-    if (balance != 0) {
-      ++counters.unclosed;
+  for (std::size_t t = buckets.begin[chunk]; t < buckets.begin[chunk + 1]; ++t) {
+    const std::uint32_t tri = buckets.items[t];
+    rasterizePlan(tris.corners[tri], parts[tri], nx, row0, row1, crossings);
+  }
+  // Counting sort by column, then each column's few crossings by (part, height).
+  const std::size_t columns = static_cast<std::size_t>(nx) * static_cast<std::size_t>(row1 - row0);
+  std::vector<std::uint32_t> start(columns + 1, 0);
+  for (const Crossing& c : crossings) ++start[c.column + 1];
+  for (std::size_t c = 1; c <= columns; ++c) start[c] += start[c - 1];
+  std::vector<Crossing> sorted(crossings.size());
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (const Crossing& c : crossings) sorted[next[c.column]++] = c;
+  }
+  auto byPart = [](const Crossing& a, const Crossing& b) { return a.part < b.part; };
+  std::vector<Crossing> closed;
+  for (std::size_t col = 0; col < columns; ++col) {
+    Crossing* first = sorted.data() + start[col];
+    Crossing* last = sorted.data() + start[col + 1];
+    if (first == last) continue;
+    std::sort(first, last, byPart);
+    const int x = static_cast<int>(col % static_cast<std::size_t>(nx));
+    const int y = row0 + static_cast<int>(col / static_cast<std::size_t>(nx));
+    // The crossings of the parts that are closed along this column (balanced), by height.
+    closed.clear();
+    for (Crossing* s = first; s != last;) {
+      Crossing* e = s;
+      int balance = 0;
+      while (e != last && e->part == s->part) balance += (e++)->weight;
+      if (balance != 0) ++counters.unclosed;
+      else closed.insert(closed.end(), s, e);
       s = e;
-      continue;
     }
-    const int x = static_cast<int>(crossings[s].column % static_cast<std::uint32_t>(nx));
-    const int y = row0 + static_cast<int>(crossings[s].column / static_cast<std::uint32_t>(nx));
+    if (closed.empty()) continue;
+    std::sort(closed.begin(), closed.end(), [](const Crossing& a, const Crossing& b) { return a.z < b.z; });
     int winding = 0;
-    std::size_t c = s;
-    const int kFirst = std::max(0, static_cast<int>(std::floor(crossings[s].z - 0.5f)));
-    for (int k = kFirst; k < nz && c < e; ++k) {
+    std::size_t c = 0;
+    for (int k = std::max(0, static_cast<int>(std::floor(closed[0].z - 0.5f))); k < nz && c < closed.size(); ++k) {
       const float centre = static_cast<float>(k) + 0.5f;
-      while (c < e && crossings[c].z < centre) winding += crossings[c++].weight;
+      while (c < closed.size() && closed[c].z < centre) winding += closed[c++].weight;
       if (winding > 0) {
         std::uint8_t& voxel = model[g.index(x, y, k)];
-        if (voxel != kHard) {
-          voxel = kHard;
-          ++counters.filled;
-        }
+        counters.filled += voxel != kHard;
+        voxel = kHard;
       }
     }
-    s = e;
   }
+}
+
+/// Closed parts when the caller names none: triangles joined by vertices at the same position
+/// (not index: many exporters repeat a vertex per face), by union-find.
+std::vector<std::uint32_t> connectedParts(const TriangleMesh& mesh) {
+  std::vector<std::uint32_t> parent(mesh.triangles.size());
+  for (std::uint32_t t = 0; t < parent.size(); ++t) parent[t] = t;
+  auto root = [&](std::uint32_t t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  struct Key {
+    float x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint32_t b[3];
+      std::memcpy(b, &k, sizeof b);
+      return (static_cast<std::size_t>(b[0]) * 73856093u) ^ (static_cast<std::size_t>(b[1]) * 19349663u) ^
+             (static_cast<std::size_t>(b[2]) * 83492791u);
+    }
+  };
+  std::unordered_map<Key, std::uint32_t, KeyHash> firstTriangle;
+  firstTriangle.reserve(mesh.vertices.size());
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f& v = mesh.vertices[static_cast<std::size_t>(mesh.triangles[t][k])];
+      const auto [it, inserted] = firstTriangle.emplace(Key{v.x(), v.y(), v.z()}, t);
+      if (!inserted) {
+        const std::uint32_t a = root(t), b = root(it->second);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  for (std::uint32_t t = 0; t < parent.size(); ++t) parent[t] = root(t);
+  return parent;
 }
 
 }  // namespace
@@ -432,20 +519,24 @@ VoxelModel voxelizeMesh(const TriangleMesh& mesh, const GridGeometry& geometry, 
     for (const SurfaceCounters& c : counters) {
       st.overlapTests += c.tests;
       st.overlaps += c.overlaps;
+      st.surfaceVoxels += c.marked;
     }
-    st.surfaceVoxels = model.count(kHard);
   }
   st.secondsSurface = secondsSince(t0);
 
   if (options.fill == MeshFill::Closed) {
     const auto t1 = std::chrono::steady_clock::now();
+    if (!options.parts.empty() && options.parts.size() != mesh.triangles.size())
+      throw std::invalid_argument("voxelizeMesh: " + std::to_string(options.parts.size()) + " parts for " +
+                                  std::to_string(mesh.triangles.size()) + " triangles");
+    const std::vector<std::uint32_t> parts = options.parts.empty() ? connectedParts(mesh) : options.parts;
     const int chunk = chunkLayers(dims.y(), threads);
     const Buckets buckets = bucketTriangles(tris.corners, 1, dims.y(), chunk);
     const std::size_t chunks = buckets.begin.size() - 1;
     std::vector<FillCounters> counters(chunks);
     detail::parallelFor(chunks, threads, [&](std::size_t c) {
       const int row0 = static_cast<int>(c) * chunk, row1 = std::min(dims.y(), row0 + chunk);
-      fillRows(tris, buckets, c, row0, row1, model, counters[c]);
+      fillRows(tris, parts, buckets, c, row0, row1, model, counters[c]);
     });
     for (const FillCounters& c : counters) {
       st.filledVoxels += c.filled;
@@ -468,6 +559,9 @@ void MeshVoxelizer::validate() const {
     if (padding_ < 0) badParameter("padding", "must be >= 0 voxels, got " + std::to_string(padding_));
   }
   if (options_.threads < 0) badParameter("threads", "must be >= 0 (0: all), got " + std::to_string(options_.threads));
+  if (!options_.parts.empty() && options_.parts.size() != mesh_->triangles.size())
+    badParameter("triangleParts", "must hold one part per triangle (" + std::to_string(mesh_->triangles.size()) +
+                                      "), got " + std::to_string(options_.parts.size()));
 }
 
 void MeshVoxelizer::compute(VoxelModel& model) {

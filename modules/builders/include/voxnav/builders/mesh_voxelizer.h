@@ -27,13 +27,17 @@
 ///
 /// **Filling** (MeshFill::Closed, the default). A voxel whose centre is inside the mesh is hard
 /// too: inside means a positive winding number, counted along the vertical line through the
-/// voxel centre (each triangle crossed adds the sign of its normal's z). A solid with outward
+/// voxel centre (each triangle crossed adds the sign of its normal's z), over the parts of the
+/// mesh that are closed along that line. The parts are the caller's (MeshVoxelizeOptions::parts:
+/// one per IFC element, say) or else the sets of triangles joined by shared vertex positions; a
+/// part is closed along a line when its crossings there sum to zero. So an open surface (a
+/// covering, a chair modelled as faces) does not spoil the filling of the solids it overlaps in
+/// plan, and a cavity (an inward shell inside an outward one) stays air. A solid with outward
 /// normals (a wall, a slab, an IFC element) is filled; a room's cavity (winding 0) and a
 /// surface with inward normals (a room modelled from inside) are not; overlapping solids are
 /// filled once. The crossings are found by rasterising the triangles' plan projections on a
 /// fixed-point lattice with a top-left rule, so a line through a shared edge or vertex is
-/// counted once. A column whose crossings do not sum to zero (the mesh is not closed there) is
-/// not filled; MeshVoxelizerStats::unclosedColumns counts them.
+/// counted once. MeshVoxelizerStats::unclosedColumns counts the (column, part) pairs left out.
 ///
 /// **Parallel and deterministic.** Triangles are bucketed by z slabs of the grid (surface) and
 /// by y rows (filling); each thread owns whole slabs or rows, so the model is the same bytes for
@@ -42,8 +46,10 @@
 /// The cost is in the essay at the top of mesh_voxelizer.cpp.
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <voxnav/core/grid_geometry.h>
 #include <voxnav/core/operator.h>
@@ -64,6 +70,8 @@ inline constexpr double kTieShift = 1e-4;
 struct MeshVoxelizeOptions {
   MeshFill fill = MeshFill::Closed;
   int threads = 0;  ///< 0: every hardware thread
+  /// The closed part of each triangle (empty: triangles joined by shared vertex positions).
+  std::vector<std::uint32_t> parts;
 };
 
 /// What one voxelization did.
@@ -71,11 +79,11 @@ struct MeshVoxelizerStats {
   std::size_t triangles = 0;            ///< triangles of the input
   std::size_t degenerateTriangles = 0;  ///< of zero area (skipped)
   std::size_t outsideTriangles = 0;     ///< entirely outside the grid
-  std::size_t overlapTests = 0;         ///< triangle/voxel separating-axis tests run
-  std::size_t overlaps = 0;             ///< tests that found an overlap (a voxel may count several times)
+  std::size_t overlapTests = 0;  ///< triangle/voxel separating-axis tests run (cells the triangle only partly covers)
+  std::size_t overlaps = 0;      ///< triangle/voxel overlaps found (a voxel may count several times)
   std::size_t surfaceVoxels = 0;        ///< distinct voxels hard from the surface
   std::size_t filledVoxels = 0;         ///< voxels hard from filling only
-  std::size_t unclosedColumns = 0;      ///< columns left unfilled: their crossings do not balance
+  std::size_t unclosedColumns = 0;      ///< (column, part) pairs left unfilled: their crossings do not balance
   double secondsSurface = 0.0, secondsFill = 0.0;
 };
 
@@ -111,6 +119,8 @@ class MeshVoxelizer : public Operator {
   void setGeometry(const GridGeometry& geometry) { geometry_ = geometry; }
   void setFill(MeshFill fill) { options_.fill = fill; }
   void setThreads(int threads) { options_.threads = threads; }
+  /// The closed part of each triangle (MeshVoxelizeOptions::parts); empty: by shared vertices.
+  void setTriangleParts(std::vector<std::uint32_t> parts) { options_.parts = std::move(parts); }
 
   /// std::logic_error without a mesh; std::invalid_argument naming 'voxelSize', 'padding',
   /// 'threads' or 'geometry', or for an empty mesh.
