@@ -15,7 +15,8 @@
 ///   BM_Recast/<mm>               RecastWalkable from the triangles (copy, mark, rasterize, filters, erode)
 /// The report (first; --report-only / --no-report) prints, per storey, our navigable floor and
 /// Recast's walkable area, both pipelines' median times over the same repetitions in one run
-/// and their ratio, and the peak memory of the 2.5 cm model in a forked child.
+/// and their ratio, and the peak memory of the 2.5 cm model in a forked child; `--pictures DIR`
+/// also writes a plan per level of where the two disagree.
 
 #include <benchmark/benchmark.h>
 
@@ -34,7 +35,9 @@
 #include <voxnav/builders/bim_elements.h>
 #include <voxnav/builders/mesh_voxelizer.h>
 #include <voxnav/core/memory.h>
+#include <voxnav/core/image.h>
 #include <voxnav/io/ifc_import.h>
+#include <voxnav/io/image_file.h>
 #include <voxnav/navigation/navigable_space.h>
 
 #include "bench_memory.h"
@@ -47,6 +50,7 @@ using voxnav::TriangleMesh;
 using voxnav::VoxelModel;
 
 std::string g_ifc = std::string(VOXNAV_SOURCE_DIR) + "/../shared/data/ifc/duplex.ifc";
+std::string g_pictures;  ///< --pictures DIR: the report's difference plans
 
 struct Building {
   voxnav::io::IfcModel ifc;
@@ -86,9 +90,12 @@ VoxelModel voxelize(double voxelSize, int threads, voxnav::MeshVoxelizerStats* s
   return model;
 }
 
-voxnav::NavigableSpaceResult navigable(const VoxelModel& model) {
+/// Our navigable space; `everything`: every layer component (Recast keeps every walkable span),
+/// else the largest (NavigableSpace's default).
+voxnav::NavigableSpaceResult navigable(const VoxelModel& model, bool everything = false) {
   voxnav::NavigableSpace nav;
   nav.setInputGrid(model);
+  if (everything) nav.keepAllAbove(0.0);
   voxnav::NavigableSpaceResult r;
   nav.compute(r);
   return r;
@@ -150,7 +157,7 @@ void comparisonReport(double cs) {
   const Building& b = building();
   voxnav::MeshVoxelizerStats st;
   const VoxelModel model = voxelize(cs, 0, &st);
-  const auto ours = navigable(model);
+  const auto ours = navigable(model, true);
   const auto rc = recast(cs, true);
   const GridGeometry& g = model.geometry();
   const GridGeometry rb = rc.bounds;
@@ -169,7 +176,7 @@ void comparisonReport(double cs) {
   };
   const std::size_t nb = levels.size() + 1;
   std::vector<std::size_t> nOurs(nb, 0), nRecast(nb, 0), nBoth(nb, 0);
-  std::vector<std::map<long, char>> oursCells(nb);
+  std::vector<std::map<long, char>> oursCells(nb), recastCells(nb);
   for (const Eigen::Vector3i& v : ours.floor()) {
     const int l = levelOf(g.origin.z() + (v.z() + 1) * cs);
     ++nOurs[static_cast<std::size_t>(l)];
@@ -181,7 +188,9 @@ void comparisonReport(double cs) {
     const int l = levelOf(rc.floorZ(sp.floorCell));
     ++nRecast[static_cast<std::size_t>(l)];
     const auto& cells = oursCells[static_cast<std::size_t>(l)];
-    nBoth[static_cast<std::size_t>(l)] += cells.count(static_cast<long>(sp.x) + static_cast<long>(rb.dims.x()) * sp.y);
+    const long column = static_cast<long>(sp.x) + static_cast<long>(rb.dims.x()) * sp.y;
+    nBoth[static_cast<std::size_t>(l)] += cells.count(column);
+    recastCells[static_cast<std::size_t>(l)][column] = 1;
   }
   std::printf("%s at %.3g m: %zu triangles of %zu elements; ours %s; Recast walkableHeight %d, climb %d, radius %d\n",
               std::filesystem::path(g_ifc).filename().c_str(), cs, b.mesh.triangles.size(), b.ifc.elements.size(),
@@ -209,11 +218,38 @@ void comparisonReport(double cs) {
                 r > 0 ? 100.0 * (o - r) / r : 0.0);
   }
   std::printf("  %-34s %10.2f %10.2f\n", "total", ours.floorArea(), rc.area());
-  std::size_t rejected = 0;
-  for (const auto& c : ours.components) rejected += c.kept ? 0 : c.floorVoxels;
-  std::printf("  ours: %zu layer components, kept the largest; not kept: %.2f m^2 of floor (Recast keeps every "
-              "walkable span)\n",
-              ours.components.size(), static_cast<double>(rejected) * cell);
+  std::printf("  ours: every one of %zu layer components kept, as Recast keeps every walkable span\n",
+              ours.components.size());
+  // Plans of the differences, one picture per level (grey both, blue ours only, red Recast only,
+  // the model's hard columns light): where people would rather look than read.
+  if (!g_pictures.empty()) {
+    std::filesystem::create_directories(g_pictures);
+    const int scale = 4;
+    for (std::size_t l = 0; l < nb; ++l) {
+      voxnav::Image img(g.dims.x() * scale, g.dims.y() * scale, voxnav::Rgb{255, 255, 255});
+      for (int y = 0; y < g.dims.y(); ++y)
+        for (int x = 0; x < g.dims.x(); ++x) {
+          const long c = static_cast<long>(x) + static_cast<long>(g.dims.x()) * y;
+          const bool o = oursCells[l].count(c) != 0, r = recastCells[l].count(c) != 0;
+          voxnav::Rgb colour{235, 235, 235};
+          if (o && r) colour = {150, 150, 150};
+          else if (o) colour = {40, 90, 220};
+          else if (r) colour = {220, 40, 40};
+          else {
+            bool hard = false;
+            for (int z = 0; z < g.dims.z() && !hard; ++z) hard = model.at(x, y, z) == voxnav::kHard;
+            if (!hard) colour = {255, 255, 255};
+          }
+          for (int dy = 0; dy < scale; ++dy)
+            for (int dx = 0; dx < scale; ++dx)
+              img.pixels[static_cast<std::size_t>(x * scale + dx) +
+                         static_cast<std::size_t>(img.width) * static_cast<std::size_t>((g.dims.y() - 1 - y) * scale + dy)] = colour;
+        }
+      const std::string file = g_pictures + "/recast_vs_ours_level" + std::to_string(l) + ".png";
+      voxnav::io::writePng(file, img);
+      std::printf("  picture: %s (grey both, blue ours only, red Recast only)\n", file.c_str());
+    }
+  }
 
   // Times: the same number of runs of each, interleaved, medians.
   const int runs = 5;
@@ -244,13 +280,17 @@ void BM_Voxelize(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   (void)building();
   voxnav::MeshVoxelizerStats st;
-  double surfaceSeconds = 0.0;
-  std::size_t overlaps = 0;
+  double surfaceSeconds = 0.0, fillSeconds = 0.0;
+  std::size_t overlaps = 0, runs = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(voxelize(cs, threads, &st));
     surfaceSeconds += st.secondsSurface;
+    fillSeconds += st.secondsFill;
     overlaps += st.overlaps;
+    ++runs;
   }
+  state.counters["surface_ms"] = 1e3 * surfaceSeconds / static_cast<double>(runs);
+  state.counters["fill_ms"] = 1e3 * fillSeconds / static_cast<double>(runs);
   const int used = threads == 0 ? static_cast<int>(std::thread::hardware_concurrency()) : threads;
   state.counters["overlaps"] = static_cast<double>(st.overlaps);
   state.counters["overlaps_per_s_per_thread"] =
@@ -281,6 +321,8 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < flags.rest.size(); ++i) {
     if (std::strcmp(flags.rest[i], "--ifc") == 0 && i + 1 < flags.rest.size()) {
       g_ifc = flags.rest[++i];
+    } else if (std::strcmp(flags.rest[i], "--pictures") == 0 && i + 1 < flags.rest.size()) {
+      g_pictures = flags.rest[++i];
     } else {
       args.push_back(flags.rest[i]);
     }

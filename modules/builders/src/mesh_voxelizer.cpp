@@ -144,25 +144,63 @@ void rasterizeSurface(const std::array<Vec3, 3>& tri, const Eigen::Vector3i& cli
     const Vec3& q = tri[static_cast<std::size_t>((e + 1) % 3)];
     return orient * ((q[a] - p[a]) * (pb - p[b]) - (q[b] - p[b]) * (pa - p[a]));
   };
-  auto covers = [&](double pa, double pb) { return edge(0, pa, pb) > 0 && edge(1, pa, pb) > 0 && edge(2, pa, pb) > 0; };
   constexpr double eta = kTieShift;
+  // A triangle in a plane of constant d (most faces of a building) needs only a 2D test.
+  const bool flat = n[a] == 0.0 && n[b] == 0.0;
+  const double triLoA = std::min({tri[0][a], tri[1][a], tri[2][a]}), triHiA = std::max({tri[0][a], tri[1][a], tri[2][a]});
+  const double triLoB = std::min({tri[0][b], tri[1][b], tri[2][b]}), triHiB = std::max({tri[0][b], tri[1][b], tri[2][b]});
+  auto squareOverlaps = [&](double sa0, double sa1, double sb0, double sb1) {
+    if (triLoA > sa1 || triHiA < sa0 || triLoB > sb1 || triHiB < sb0) return false;
+    for (int e = 0; e < 3; ++e) {
+      // The edge's outward normal: the square is outside when all its corners are.
+      const double m = std::max({edge(e, sa0, sb0), edge(e, sa1, sb0), edge(e, sa1, sb1), edge(e, sa0, sb1)});
+      if (m < 0.0) return false;
+    }
+    return true;
+  };
+  // The triangle's chord [lo, hi] in b on the line a = value (false: the line misses it).
+  auto chord = [&](double value, double& cLo, double& cHi) {
+    cLo = std::numeric_limits<double>::infinity();
+    cHi = -cLo;
+    for (int e = 0; e < 3; ++e) {
+      const Vec3& p = tri[static_cast<std::size_t>(e)];
+      const Vec3& q = tri[static_cast<std::size_t>((e + 1) % 3)];
+      if ((p[a] - value) * (q[a] - value) > 0.0) continue;
+      if (p[a] == q[a]) {
+        cLo = std::min({cLo, p[b], q[b]});
+        cHi = std::max({cHi, p[b], q[b]});
+      } else {
+        const double t = (value - p[a]) / (q[a] - p[a]);
+        const double at = p[b] + t * (q[b] - p[b]);
+        cLo = std::min(cLo, at);
+        cHi = std::max(cHi, at);
+      }
+    }
+    return cLo <= cHi;
+  };
+  const double base = planeOffset / n[d], ca = -n[a] / n[d], cb = -n[b] / n[d];
   Eigen::Vector3i v;
   for (int i = lo[a]; i <= hi[a]; ++i) {
     double bLo = 0.0, bHi = 0.0;
     if (!stripRange(tri, a, b, i, bLo, bHi)) continue;
     const int j0 = std::max(lo[b], firstVoxel(bLo)), j1 = std::min(hi[b], lastVoxel(bHi));
+    // Cells whose (shrunk) square the projection covers: those inside the chords at both of the
+    // strip's (shrunk) sides, the projection being convex.
+    const double a0 = i + eta, a1 = i + 1 - eta;
+    double c0Lo = 0, c0Hi = 0, c1Lo = 0, c1Hi = 0;
+    const bool chords = chord(a0, c0Lo, c0Hi) && chord(a1, c1Lo, c1Hi);
+    const double coverLo = std::max(c0Lo, c1Lo), coverHi = std::min(c0Hi, c1Hi);
     for (int j = j0; j <= j1; ++j) {
       v[a] = i;
       v[b] = j;
-      // A cell whose (shrunk) square the projection covers: the triangle over it is its plane,
-      // so a box overlaps exactly when the plane's d-range over the square meets the box's.
-      const double a0 = i + eta, a1 = i + 1 - eta, b0 = j + eta, b1 = j + 1 - eta;
-      const bool covered = covers(a0, b0) && covers(a1, b0) && covers(a1, b1) && covers(a0, b1);
+      // A covered cell: the triangle over it is its plane, so a box overlaps exactly when the
+      // plane's d-range over the square meets the box's.
+      const double b0 = j + eta, b1 = j + 1 - eta;
+      const bool covered = chords && b0 > coverLo && b1 < coverHi;
       const double ea = eta * (covered ? 1.0 : 0.0);
       // The plane's d over the cell's corners: linear, so the extremes are at corners.
-      const double base = planeOffset / n[d];
-      const double da0 = -n[a] / n[d] * (i + ea), da1 = -n[a] / n[d] * (i + 1 - ea);
-      const double db0 = -n[b] / n[d] * (j + ea), db1 = -n[b] / n[d] * (j + 1 - ea);
+      const double da0 = ca * (i + ea), da1 = ca * (i + 1 - ea);
+      const double db0 = cb * (j + ea), db1 = cb * (j + 1 - ea);
       double dLo = base + std::min(da0, da1) + std::min(db0, db1);
       double dHi = base + std::max(da0, da1) + std::max(db0, db1);
       if (covered) {
@@ -180,6 +218,21 @@ void rasterizeSurface(const std::array<Vec3, 3>& tri, const Eigen::Vector3i& cli
       dLo = std::max(dLo, bmin[d]);
       dHi = std::min(dHi, bmax[d]);
       const int k0 = std::max(lo[d], firstVoxel(dLo)), k1 = std::min(hi[d], lastVoxel(dHi));
+      if (flat) {
+        // In a plane of constant d: the separating axes are the square's two and the three edge
+        // normals in (a, b), and the box's d-range must hold the plane.
+        ++counters.tests;
+        if (!squareOverlaps(a0, a1, b0, b1)) continue;
+        for (int k = std::max(k0, static_cast<int>(std::ceil(tri[0][d] - 1 + eta)));
+             k <= std::min(k1, static_cast<int>(std::floor(tri[0][d] - eta))); ++k) {
+          v[d] = k;
+          ++counters.overlaps;
+          std::uint8_t& voxel = model[g.index(v)];
+          counters.marked += voxel != kHard;
+          voxel = kHard;
+        }
+        continue;
+      }
       for (int k = k0; k <= k1; ++k) {
         v[d] = k;
         ++counters.tests;
@@ -510,11 +563,13 @@ VoxelModel voxelizeMesh(const TriangleMesh& mesh, const GridGeometry& geometry, 
     detail::parallelFor(chunks, threads, [&](std::size_t c) {
       const Eigen::Vector3i clipLo(0, 0, static_cast<int>(c) * chunk);
       const Eigen::Vector3i clipHi(dims.x() - 1, dims.y() - 1, std::min(dims.z(), (static_cast<int>(c) + 1) * chunk) - 1);
+      SurfaceCounters local;  // not counters[c] in the loop: neighbours share a cache line
       for (std::size_t i = buckets.begin[c]; i < buckets.begin[c + 1]; ++i) {
         const auto& t = tris.surface[buckets.items[i]];
         if ((t[1] - t[0]).cross(t[2] - t[0]).squaredNorm() == 0.0) continue;
-        rasterizeSurface(t, clipLo, clipHi, model, counters[c]);
+        rasterizeSurface(t, clipLo, clipHi, model, local);
       }
+      counters[c] = local;
     });
     for (const SurfaceCounters& c : counters) {
       st.overlapTests += c.tests;
@@ -536,7 +591,9 @@ VoxelModel voxelizeMesh(const TriangleMesh& mesh, const GridGeometry& geometry, 
     std::vector<FillCounters> counters(chunks);
     detail::parallelFor(chunks, threads, [&](std::size_t c) {
       const int row0 = static_cast<int>(c) * chunk, row1 = std::min(dims.y(), row0 + chunk);
-      fillRows(tris, parts, buckets, c, row0, row1, model, counters[c]);
+      FillCounters local;
+      fillRows(tris, parts, buckets, c, row0, row1, model, local);
+      counters[c] = local;
     });
     for (const FillCounters& c : counters) {
       st.filledVoxels += c.filled;

@@ -61,28 +61,41 @@ std::vector<Eigen::Vector3i> actorCandidates(const VoxelModel& model, const Clas
   std::vector<std::uint8_t> axisOk(columns, 0);
   for (int z = nz - 1; z >= 0; --z) {
     const std::uint8_t* s = v + slice * static_cast<std::size_t>(z);
-    bool any = false;
-    for (std::size_t c = 0; c < columns; ++c) {
-      const bool ok = cls.floor(s[c]) && nbAxis[c] > z + S;
-      axisOk[c] = ok ? 1 : 0;
-      any = any || ok;
+    // The candidates of this slice whose axis is free, and their bounding rectangle: the disk
+    // sums are needed only there (floors are a few slices, and small in most of them).
+    int minX = nx, maxX = -1, minY = ny, maxY = -1;
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t rowStart = static_cast<std::size_t>(nx) * static_cast<std::size_t>(y);
+      for (int x = 0; x < nx; ++x) {
+        const std::size_t c = rowStart + static_cast<std::size_t>(x);
+        const bool ok = cls.floor(s[c]) && nbAxis[c] > z + S;
+        axisOk[c] = ok ? 1 : 0;
+        if (ok) {
+          minX = std::min(minX, x);
+          maxX = std::max(maxX, x);
+          minY = std::min(minY, y);
+          maxY = std::max(maxY, y);
+        }
+      }
     }
-    if (any) {
+    if (maxX >= 0) {
       const int limit = z + top;  // the cylinder spans z + S + 1 .. z + top
-      for (int py = 0; py < ph; ++py) {
+      // Padded rows py = y + R for y in [minY - R, maxY + R]; in each, prefix sums over padded
+      // columns px in [minX, maxX + 2R] (x = px - R), stored from index minX (row[minX] = 0).
+      for (int py = minY; py <= maxY + 2 * R; ++py) {
         const int y = py - R;
         std::int32_t* row = prefix.data() + static_cast<std::size_t>(py) * static_cast<std::size_t>(pw);
-        row[0] = 0;
-        for (int px = 0; px + 1 < pw; ++px) {
+        row[minX] = 0;
+        const bool rowOutside = y < 0 || y >= ny;
+        const int* nb = rowOutside ? nullptr : nbCyl.data() + static_cast<std::size_t>(nx) * static_cast<std::size_t>(y);
+        for (int px = minX; px <= maxX + 2 * R; ++px) {
           const int x = px - R;
-          std::int32_t flag;
-          if (x < 0 || y < 0 || x >= nx || y >= ny) flag = outsideFlag;
-          else flag = nbCyl[static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(y)] <= limit ? 1 : 0;
+          const std::int32_t flag = rowOutside || x < 0 || x >= nx ? outsideFlag : (nb[x] <= limit ? 1 : 0);
           row[px + 1] = row[px] + flag;
         }
       }
-      for (int y = 0; y < ny; ++y) {
-        for (int x = 0; x < nx; ++x) {
+      for (int y = minY; y <= maxY; ++y) {
+        for (int x = minX; x <= maxX; ++x) {
           const std::size_t c = static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(y);
           if (!axisOk[c]) continue;
           bool blocked = false;
