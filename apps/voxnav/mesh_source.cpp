@@ -7,6 +7,7 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
@@ -19,7 +20,7 @@ double unitScale(const std::string& units) {
   static const std::map<std::string, double> scales{{"m", 1.0},   {"dm", 0.1},    {"cm", 0.01},
                                                     {"mm", 0.001}, {"ft", 0.3048}, {"in", 0.0254}};
   const auto it = scales.find(units);
-  if (it == scales.end()) throw CLI::ValidationError("--units", "must be one of m dm cm mm ft in, got '" + units + "'");
+  if (it == scales.end()) throw std::invalid_argument("--units must be one of m dm cm mm ft in, got '" + units + "'");
   return it->second;
 }
 
@@ -49,10 +50,10 @@ bool isIfcFile(const std::string& path) {
 
 MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& o) {
   MeshSource out;
-  if (!o.units.empty() && o.scale > 0.0) throw CLI::ValidationError("--scale", "give --units or --scale, not both");
+  if (!o.units.empty() && o.scale > 0.0) throw std::invalid_argument("give --units or --scale, not both");
   if (!isIfcFile(path)) {
     if (o.doors != "open" || !o.include.empty() || !o.exclude.empty())
-      throw CLI::ValidationError("--doors/--include/--exclude", "apply to IFC files; " + path + " is a mesh");
+      throw std::invalid_argument("--doors, --include and --exclude apply to IFC files; " + path + " is a mesh");
     io::MeshImportOptions mo;
     mo.scale = o.scale > 0.0 ? o.scale : (o.units.empty() ? 1.0 : unitScale(o.units));
     mo.fileUnits = o.units.empty() && !(o.scale > 0.0);
@@ -62,7 +63,8 @@ MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& o) {
     return out;
   }
   if (!o.units.empty() || o.scale > 0.0 || o.up != "auto")
-    throw CLI::ValidationError("--units/--scale/--up", "an IFC file states its unit and is z up; " + path + " is IFC");
+    throw std::invalid_argument("--units, --scale and --up do not apply to " + path +
+                                ": an IFC file states its unit and is z up");
   BimElementFilter filter;
   filter.doors = o.doors == "closed" ? DoorPolicy::Closed : DoorPolicy::Open;
   for (const std::string& c : o.include) filter.include(c);

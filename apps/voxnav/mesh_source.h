@@ -48,8 +48,8 @@ struct MeshSource {
 };
 
 /// Reads the triangles of `path`. Throws InputError naming the file when it cannot be read, holds
-/// no triangle or (IFC) no solid element; CLI::ValidationError for an option that does not apply
-/// (a unit or up axis for IFC, which states both).
+/// no triangle or (IFC) no solid element; std::invalid_argument (bad usage) for an option that does
+/// not apply (a unit or up axis for IFC, which states both).
 [[nodiscard]] MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& options);
 
 /// The JSON of an IFC file's storeys ([{name, elevation}]).

@@ -140,6 +140,13 @@ TEST(MeshVoxelizer, SurfaceEqualsEveryTriangleAgainstEveryVoxelOnRandomSoups) {
         if (t % 7 == 0) p = (p / 0.1).array().round().matrix() * 0.1;
         mesh.vertices.push_back(p.cast<float>());
       }
+      // Every fifth triangle flat in x, y or z (the faces of a building), some on a voxel plane.
+      if (t % 5 == 1) {
+        const int axis = t % 3;
+        const float value = t % 2 == 0 ? mesh.vertices[static_cast<std::size_t>(base)][axis]
+                                       : static_cast<float>(g.origin[axis] + 0.1 * (3 + t % 4));
+        for (int k = 0; k < 3; ++k) mesh.vertices[static_cast<std::size_t>(base + k)][axis] = value;
+      }
       mesh.triangles.emplace_back(base, base + 1, base + 2);
     }
     MeshVoxelizeOptions none;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include <voxnav/io/nrrd.h>
 
+#include "../common/ifc_house.h"
 #include "../common/temp_dir.h"
 #include "cli_runner.h"
 
@@ -98,4 +100,54 @@ TEST(CliMesh, ImplausibleExtentsEmptyMeshesAndGarbageExitThree) {
   EXPECT_EQ(r.exitCode, 3) << r.output;
   EXPECT_NE(r.output.find("garbage.stl"), std::string::npos) << r.output;
   EXPECT_EQ(dir.entries(), 3u);  // no model written, no temporary left
+}
+
+// IFC through `build mesh` and `info`: the box house of tests/common/ifc_house.h in both schemas.
+
+TEST(CliMesh, IfcHouseInBothSchemasBuildsWithItsStoreysAndInfoListsThem) {
+  TempDir dir;
+  for (const auto schema : {voxnav::test::IfcSchema::Ifc2x3, voxnav::test::IfcSchema::Ifc4}) {
+    const std::string name = schema == voxnav::test::IfcSchema::Ifc2x3 ? "house2x3.ifc" : "house4.ifc";
+    const std::string ifc = write(dir, name, voxnav::test::ifcBoxHouse(schema, {}));
+    auto r = runCli("--json build mesh " + ifc + " -o " + dir.file(name + ".nrrd"), true);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["schema"], schema == voxnav::test::IfcSchema::Ifc2x3 ? "IFC2X3" : "IFC4");
+    ASSERT_EQ(j["storeys"].size(), 2u);
+    EXPECT_EQ(j["storeys"][0]["name"], "Ground floor");
+    EXPECT_EQ(j["storeys"][1]["name"], "First floor");
+    EXPECT_NEAR(j["storeys"][1]["elevation"].get<double>(), 3.0, 1e-9);
+    EXPECT_EQ(j["unclosed_columns"], 0);
+    EXPECT_EQ(j["solid_classes"].count("IfcDoor"), 0u);  // doors open by default
+    const std::size_t openHard = j["hard_voxels"].get<std::size_t>();
+    // Doors closed: the 5 cm leaf in the middle of the 0.2 m wall (y in [0.075, 0.125] m, so in
+    // two voxel layers) fills the 0.9 x 2.1 m doorway: 2 x 18 x 42 voxels more.
+    r = runCli("--json build mesh " + ifc + " --doors closed -o " + dir.file(name + "_closed.nrrd"), true);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["hard_voxels"].get<std::size_t>(), openHard + 2 * 18 * 42);
+    r = runCli("--json info " + ifc, true);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["storeys"].size(), 2u);
+    EXPECT_EQ(j["classes"]["IfcDoor"], 1);
+    EXPECT_EQ(j["classes"]["IfcStairFlight"], 1);
+  }
+  // A unit or up axis for an IFC file is bad usage: IFC states both.
+  EXPECT_EQ(runCli("build mesh " + dir.file("house4.ifc") + " --units mm -o " + dir.file("x.nrrd")).exitCode, 2);
+}
+
+TEST(CliMesh, IfcWithoutGeometryExitsThreeNamingTheFile) {
+  TempDir dir;
+  voxnav::test::IfcHouseParams p;
+  p.elements = false;
+  const std::string ifc = write(dir, "empty.ifc", voxnav::test::ifcBoxHouse(voxnav::test::IfcSchema::Ifc4, p));
+  const auto r = runCli("build mesh " + ifc + " -o " + dir.file("e.nrrd"));
+  EXPECT_EQ(r.exitCode, 3) << r.output;
+  EXPECT_NE(r.output.find("empty.ifc"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("e.nrrd")));
+  // info still lists what it has: the storeys.
+  const auto info = runCli("--json info " + ifc, true);
+  ASSERT_EQ(info.exitCode, 0) << info.output;
+  EXPECT_EQ(nlohmann::json::parse(info.output)["storeys"].size(), 2u);
 }
