@@ -82,7 +82,6 @@
 #include <cctype>
 #include <cstdint>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <string_view>
 #include <unordered_set>
@@ -240,13 +239,22 @@ std::string checkedSchema(const std::string& path, const std::string& text, std:
   if (at == std::string::npos || at > headerEnd) {
     throw InputError(path, "not an IFC STEP file: its header has no FILE_SCHEMA", lineOf(text, std::min(headerEnd, text.size())));
   }
-  static const std::regex schemaPattern(R"(^FILE_SCHEMA\s*\(\s*\(\s*'([^']*)')");
-  std::smatch m;
-  const std::string clause = text.substr(at, 256);
-  if (!std::regex_search(clause, m, schemaPattern)) {
+  // FILE_SCHEMA ( ( 'NAME' ...: the first quoted name after two opening brackets.
+  std::size_t i = at + 11;
+  const auto skipSpace = [&] {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  };
+  bool shaped = true;
+  for (char expected : {'(', '(', '\''}) {
+    skipSpace();
+    shaped = shaped && i < text.size() && text[i] == expected;
+    if (shaped) ++i;
+  }
+  const std::size_t close = shaped ? text.find('\'', i) : std::string::npos;
+  if (close == std::string::npos || close - i > 64) {
     throw InputError(path, "cannot read FILE_SCHEMA (expected FILE_SCHEMA(('IFC...')))", lineOf(text, at));
   }
-  std::string schema = m[1].str();
+  std::string schema = text.substr(i, close - i);
   std::transform(schema.begin(), schema.end(), schema.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   const auto startsWith = [&](const char* p) { return schema.rfind(p, 0) == 0; };
   if (startsWith("IFC4X")) {
