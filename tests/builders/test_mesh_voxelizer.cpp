@@ -416,3 +416,35 @@ TEST(MeshVoxelizer, BadParameterNamesClassAndParameter) {
 
 }  // namespace
 }  // namespace voxnav
+
+namespace voxnav {
+namespace {
+
+TEST(MeshVoxelizer, NearlyVerticalFacesNeverFillBeyondTheirHeight) {
+  // Walls leaning by a fraction of the plan lattice (their faces' plan projections are slivers
+  // a column centre can fall into): the filling stays within the walls' height, wherever they are.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> pos(0.6, 1.4), lean(0.00005, 0.0005), angle(0.0, 3.14);
+  const GridGeometry g(Eigen::Vector3i(40, 40, 30), Vec3(0, 0, -0.25), 0.05);
+  for (int n = 0; n < 300; ++n) {
+    TriangleMesh wall;
+    appendBox(wall, Vec3(0, 0, 0), Vec3(0.2, 0.8, 1.0));
+    const double l = lean(rng);
+    for (std::size_t v = 4; v < 8; ++v) wall.vertices[v].x() += static_cast<float>(l);  // the top
+    const Eigen::Matrix3d r = rotation(0, 0, angle(rng));
+    const Vec3 at(pos(rng), pos(rng), 0.0);
+    for (Eigen::Vector3f& v : wall.vertices) v = (r * v.cast<double>() + at).cast<float>();
+    const VoxelModel model = voxelizeMesh(wall, g);
+    std::size_t outside = 0;
+    for (int z = 0; z < g.dims.z(); ++z) {
+      const double zc = g.center(Eigen::Vector3i(0, 0, z)).z();
+      if (zc > -0.05 && zc < 1.05) continue;
+      for (int y = 0; y < g.dims.y(); ++y)
+        for (int x = 0; x < g.dims.x(); ++x) outside += model.at(x, y, z) == kHard;
+    }
+    ASSERT_EQ(outside, 0u) << "wall " << n << " leaning " << l << " m";
+  }
+}
+
+}  // namespace
+}  // namespace voxnav

@@ -326,6 +326,7 @@ void rasterizePlan(const std::array<Vec3, 3>& tri, std::uint32_t part, int nx, i
   const PlanPoint a = p[order[0]], b = p[order[1]], c = p[order[2]];
   const bool ownAB = ownsEdge(a, b), ownBC = ownsEdge(b, c), ownCA = ownsEdge(c, a);
   const Vec3 n = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
+  const double zMin = std::min({tri[0].z(), tri[1].z(), tri[2].z()}), zMax = std::max({tri[0].z(), tri[1].z(), tri[2].z()});
   const std::int64_t minX = std::min({a.x, b.x, c.x}), maxX = std::max({a.x, b.x, c.x});
   const std::int64_t minY = std::min({a.y, b.y, c.y}), maxY = std::max({a.y, b.y, c.y});
   // Centres (kFixed * i + kFixed / 2) inside [min, max].
@@ -369,8 +370,11 @@ void rasterizePlan(const std::array<Vec3, 3>& tri, std::uint32_t part, int nx, i
       const bool inside = (e0 > 0 || (e0 == 0 && ownAB)) && (e1 > 0 || (e1 == 0 && ownBC)) &&
                           (e2 > 0 || (e2 == 0 && ownCA));
       if (!inside) continue;
+      // The height on the plane, kept within the triangle's own heights: the centre is inside the
+      // triangle on the snapped lattice, and for a nearly vertical face (|n_z| tiny) the plane
+      // extrapolated to a centre just outside the true triangle could be anywhere.
       const double x = i + 0.5, y = j + 0.5;
-      const double z = tri[0].z() - (n.x() * (x - tri[0].x()) + n.y() * (y - tri[0].y())) / n.z();
+      const double z = std::clamp(tri[0].z() - (n.x() * (x - tri[0].x()) + n.y() * (y - tri[0].y())) / n.z(), zMin, zMax);
       out.push_back({static_cast<std::uint32_t>(i + static_cast<std::int64_t>(nx) * (j - row0)), part,
                      static_cast<float>(z), weight});
     }
