@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -54,7 +55,8 @@ std::string g_pictures;  ///< --pictures DIR: the report's difference plans
 
 struct Building {
   voxnav::io::IfcModel ifc;
-  TriangleMesh mesh;  ///< the solid elements' triangles
+  TriangleMesh mesh;                 ///< the solid elements' triangles
+  std::vector<std::uint32_t> parts;  ///< the element of each triangle (MeshVoxelizer's closed parts)
 };
 
 /// The default element filter as the reader's predicate.
@@ -73,7 +75,10 @@ const Building& building() {
     }
     auto out = std::make_unique<Building>();
     out->ifc = voxnav::io::readIfc(g_ifc, solidElements());
-    for (const auto& e : out->ifc.elements) out->mesh.append(e.mesh);
+    for (std::size_t i = 0; i < out->ifc.elements.size(); ++i) {
+      out->parts.insert(out->parts.end(), out->ifc.elements[i].mesh.triangles.size(), static_cast<std::uint32_t>(i));
+      out->mesh.append(out->ifc.elements[i].mesh);
+    }
     return out;
   }();
   return *b;
@@ -84,6 +89,7 @@ VoxelModel voxelize(double voxelSize, int threads, voxnav::MeshVoxelizerStats* s
   v.setInputMesh(building().mesh);
   v.setVoxelSize(voxelSize);
   v.setThreads(threads);
+  v.setTriangleParts(building().parts);
   VoxelModel model;
   v.compute(model);
   if (stats != nullptr) *stats = v.stats();
