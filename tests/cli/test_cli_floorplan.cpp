@@ -77,9 +77,10 @@ TEST(CliFloorplan, BadConfigsAndImagesAreExitCode3NamingTheFile) {
 
 TEST(CliFloorplan, WallsCommandKeepsThickStrokesAndScoresAgainstATruth) {
   TempDir dir;
-  // A drawing at 100 px/m: a 20 px wall stroke and a 2 px dimension line.
-  writePgm(dir.file("d.pgm"), 200, 100, [](int c, int r) { return (r >= 20 && r < 40 && c >= 10 && c < 190) || (r == 70 && c >= 10) ? 0 : 255; });
-  writePgm(dir.file("t.pgm"), 200, 100, [](int c, int r) { return r >= 20 && r < 40 && c >= 10 && c < 190 ? 0 : 255; });
+  // A drawing at 100 px/m: a 20 px wall stroke and a 1 px dimension line 0.6 m below it (farther
+  // than the thickest wall, so the measured closing does not take the two for a wall's outlines).
+  writePgm(dir.file("d.pgm"), 200, 120, [](int c, int r) { return (r >= 20 && r < 40 && c >= 10 && c < 190) || (r == 100 && c >= 10) ? 0 : 255; });
+  writePgm(dir.file("t.pgm"), 200, 120, [](int c, int r) { return r >= 20 && r < 40 && c >= 10 && c < 190 ? 0 : 255; });
   // One straight stroke encloses no room: --force writes it anyway (the plausibility check is tested below).
   const auto r = runCli("--json floorplan walls " + dir.file("d.pgm") + " --pixels-per-metre 100 --min-wall-thickness 0.1 --force -o " +
                             dir.file("w.png") + " --truth " + dir.file("t.pgm") + " --overlay " + dir.file("o.png"),
