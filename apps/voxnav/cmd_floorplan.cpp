@@ -31,6 +31,7 @@ struct ExtractionArgs {
   double maxThickness = buildingWallOptions(100.0).maxWallThickness;
   double minThickness = buildingWallOptions(100.0).minWallThickness;
   double minArea = buildingWallOptions(100.0).minArea;
+  bool wallLikeOnly = buildingWallOptions(100.0).wallLikeOnly;
   bool force = false;
 };
 
@@ -58,6 +59,9 @@ void addExtractionOptions(CLI::App* c, ExtractionArgs& a) {
       ->capture_default_str();
   c->add_option("--min-area", a.minArea, "Drop wall pieces smaller than this (m^2): symbols drawn in the wall colour; 0 = none")
       ->capture_default_str();
+  c->add_flag("!--keep-blocks", a.wallLikeOnly,
+              "Keep solid blocks too (by default pieces neither three times as long as thick nor open go: merged stair "
+              "treads, hatching, columns)");
   c->add_flag("--force", a.force,
               "Write the walls even when they look implausible (no ink, almost nothing or everything, no room)");
 }
@@ -72,6 +76,7 @@ WallExtractionOptions toOptions(const ExtractionArgs& a, double pixelsPerMetre) 
   o.maxWallThickness = a.maxThickness;
   o.minWallThickness = a.minThickness;
   o.minArea = a.minArea;
+  o.wallLikeOnly = a.wallLikeOnly;
   return o;
 }
 

@@ -174,9 +174,10 @@ double outlineSpacing(const cv::Mat& mask, double ppm, double minT, double maxT)
 
 /// The 8-connected pieces of a walls mask (CV_8U, 255 wall) and, per label, whether the piece is
 /// wall-like: at least `minLength` pixels across its bounding box, and elongated (second moments'
-/// ratio >= 16: a straight wall at least four times as long as thick) or open (covering at most
-/// 35 % of its bounding box: a network of walls). Label 0 (background) is false.
-std::vector<std::uint8_t> wallLikeLabels(const cv::Mat& mask, double minLength, cv::Mat& labels, cv::Mat& stats) {
+/// ratio >= `minElongation`: 16 for a straight piece four times as long as thick) or open (covering
+/// at most 35 % of its bounding box: a network of walls). Label 0 (background) is false.
+std::vector<std::uint8_t> wallLikeLabels(const cv::Mat& mask, double minLength, double minElongation, cv::Mat& labels,
+                                         cv::Mat& stats) {
   cv::Mat centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   std::vector<std::array<double, 3>> second(static_cast<std::size_t>(n), {0.0, 0.0, 0.0});  // xx, yy, xy about the centroid
@@ -200,7 +201,7 @@ std::vector<std::uint8_t> wallLikeLabels(const cv::Mat& mask, double minLength, 
     const double tr = m[0] + m[1], det = m[0] * m[1] - m[2] * m[2];
     const double disc = std::sqrt(std::max(0.0, tr * tr / 4.0 - det));
     const double l1 = tr / 2.0 + disc, l2 = std::max(tr / 2.0 - disc, 1e-9);
-    wallLike[static_cast<std::size_t>(k)] = l1 / l2 >= 16.0 || area <= 0.35 * w * h;
+    wallLike[static_cast<std::size_t>(k)] = l1 / l2 >= minElongation || area <= 0.35 * w * h;
   }
   return wallLike;
 }
@@ -208,7 +209,7 @@ std::vector<std::uint8_t> wallLikeLabels(const cv::Mat& mask, double minLength, 
 /// Area (pixels) of the wall-like pieces of a walls mask (wallLikeLabels).
 double wallLikePixels(const cv::Mat& mask, double minLength) {
   cv::Mat labels, stats;
-  const std::vector<std::uint8_t> keep = wallLikeLabels(mask, minLength, labels, stats);
+  const std::vector<std::uint8_t> keep = wallLikeLabels(mask, minLength, 16.0, labels, stats);
   double total = 0.0;
   for (std::size_t k = 1; k < keep.size(); ++k) total += keep[k] ? stats.at<int>(static_cast<int>(k), cv::CC_STAT_AREA) : 0;
   return total;
@@ -280,7 +281,9 @@ GreyImage finish(cv::Mat mask, double ppm, const WallExtractionOptions& o, WallE
   }
   if (o.wallLikeOnly) {
     cv::Mat labels, stats;
-    const std::vector<std::uint8_t> keep = wallLikeLabels(mask, 1.5 * ppm, labels, stats);
+    // Solid blocks (a stair's treads or hatching merged by the closing, a column) go; any piece at
+    // least three times as long as thick, or open (walls meeting), stays, however short.
+    const std::vector<std::uint8_t> keep = wallLikeLabels(mask, 0.0, 9.0, labels, stats);
     for (int r = 0; r < labels.rows; ++r) {
       const int* l = labels.ptr<int>(r);
       std::uint8_t* m = mask.ptr<std::uint8_t>(r);

@@ -25,10 +25,10 @@
 ///     furniture outlines (thin) disappear and walls (thick, or filled in step 4) remain;
 ///  6. *drop specks* (optional): 8-connected wall pieces smaller than `minArea` (m^2) are removed
 ///     (symbols such as pipes and columns drawn as small closed outlines in the wall colour);
-///  7. *wall-like pieces only* (optional, `wallLikeOnly`): a piece stays when it is at least
-///     1.5 m long (its bounding box's diagonal) and elongated or open (chooseWallInks): text and
-///     symbols in the wall colour that the closing made solid, a stair's treads merged into a
-///     block, go. (A wall piece shorter than 1.5 m standing alone goes too; walls meet walls.)
+///  7. *no solid blocks* (optional, `wallLikeOnly`): a piece stays when it is at least three
+///     times as long as thick (second moments' ratio >= 9) or open (covering at most 35 % of its
+///     bounding box: walls meeting walls), however short: a stair's treads or hatching that the
+///     closing merged into a block, a column, go; wall stubs stay.
 /// Closing and opening are exact Euclidean disc operations computed with distance transforms
 /// (cost independent of the disc size): a disc of diameter D pixels is {v : |v| <= (D - 1) / 2},
 /// so a straight stroke of width >= D pixels survives the opening and one of width < D - 1 does not.
@@ -64,12 +64,12 @@ struct WallExtractionOptions {
   double maxWallThickness = 0.0;   ///< m: fill enclosed pockets up to this width (0: no filling)
   double minWallThickness = 0.10;  ///< m: opening disc diameter (0: no opening)
   double minArea = 0.0;            ///< m^2: smaller wall pieces are dropped (0: keep all)
-  bool wallLikeOnly = false;       ///< step 7: keep only wall-like pieces (chooseWallInks' test)
+  bool wallLikeOnly = false;       ///< step 7: drop solid blocks (neither elongated nor open)
 };
 
 /// The options a building implies, whatever the drawing (the closing measured from it): walls are 0.10 to 0.45 m thick (thinner
 /// strokes are annotation; pockets up to 0.45 m wide between two outlines are wall interiors), a
-/// wall piece is at least 0.05 m^2 and wall-like (step 7), and pixels of about 1 cm (reduce = the scale / 100 px/m,
+/// wall piece is at least 0.05 m^2 and no solid block (step 7), and pixels of about 1 cm (reduce = the scale / 100 px/m,
 /// rounded, at least 1) resolve the thinnest wall ten times over. A pixel is ink from a quarter's
 /// coverage on: a one-pixel outline that straddles two pixels covers each by half, which rounding
 /// can put just under one half, and a broken outline would leave its wall unfilled. No colour:
@@ -81,7 +81,7 @@ struct WallExtractionReport {
   double pixelsPerMetre = 0.0;      ///< of the output (input scale / reduce)
   std::size_t inkPixels = 0;        ///< ink after the reduction
   std::size_t filledPixels = 0;     ///< added by filling outlined walls
-  std::size_t droppedPixels = 0;    ///< removed by step 7 (not wall-like)
+  std::size_t droppedPixels = 0;    ///< removed by step 7 (solid blocks)
   double outlineSpacing = 0.0;      ///< m: the measured spacing of outline pairs (kCloseMeasured; 0: none found)
   double closeGap = 0.0;            ///< m: the closing used
   std::size_t wallPixels = 0;       ///< in the result
