@@ -447,7 +447,7 @@ Command addFloorplanCommand(CLI::App& app) {
       "walls", "A walls image (black wall, white not) from a CAD plan drawing, by ink colour and stroke thickness");
   cw->add_option("image", w->image, "The drawing (any image OpenCV reads; transparency = white paper)")->required()->check(CLI::ExistingFile);
   cw->add_option("-o,--output", w->output, "The walls image to write (.png)")->required();
-  cw->add_option("--pixels-per-metre", w->ppm, "The drawing's scale (pixels per metre)");
+  cw->add_option("--pixels-per-metre,--scale", w->ppm, "The drawing's scale (pixels per metre)");
   cw->add_option("--pixels-per-foot", w->ppf, "The drawing's scale (pixels per foot)");
   cw->add_option("--reference", w->reference,
                  "The drawing's scale from a measured reference X1,Y1,X2,Y2,METRES: two pixels (column, row) and "

@@ -110,7 +110,7 @@ TEST(CliFloorplanStyles, TheScaleGivenTwoWaysGivesTheSameWalls) {
   TempDir dir;
   const voxnav::test::PlanDrawing d = voxnav::test::drawPlan(voxnav::test::planStyles()[3]);  // 80 px/m
   voxnav::io::writePng(dir.file("d.png"), d.image);
-  ASSERT_EQ(runCli("-q floorplan walls " + dir.file("d.png") + " --pixels-per-metre 80 -o " + dir.file("a.png")).exitCode, 0);
+  ASSERT_EQ(runCli("-q floorplan walls " + dir.file("d.png") + " --scale 80 -o " + dir.file("a.png")).exitCode, 0);
   // Two pixels 800 apart along a diagonal (480, 640: 3-4-5), 10 m apart.
   ASSERT_EQ(runCli("-q floorplan walls " + dir.file("d.png") + " --reference 100,50,580,690,10 -o " + dir.file("b.png")).exitCode, 0);
   EXPECT_EQ(voxnav::test::readText(dir.file("a.png")), voxnav::test::readText(dir.file("b.png")));
