@@ -94,8 +94,9 @@ struct SurfaceCounters {
   std::size_t tests = 0, overlaps = 0, marked = 0;
 };
 
-/// The b-range of triangle `tri` inside the strip a in [s, s + 1]; false when they do not meet.
-bool stripRange(const std::array<Vec3, 3>& tri, int a, int b, double s, double& bLo, double& bHi) {
+/// The b-range of triangle `tri` inside the strip a in [lo, hi] (a line when lo == hi: the chord);
+/// false when they do not meet.
+bool stripRange(const std::array<Vec3, 3>& tri, int a, int b, double lo, double hi, double& bLo, double& bHi) {
   bLo = std::numeric_limits<double>::infinity();
   bHi = -bLo;
   for (int e = 0; e < 3; ++e) {
@@ -104,9 +105,9 @@ bool stripRange(const std::array<Vec3, 3>& tri, int a, int b, double s, double& 
     const double pa = p[a], qa = q[a];
     double t0 = 0.0, t1 = 1.0;
     if (pa == qa) {
-      if (pa < s || pa > s + 1.0) continue;
+      if (pa < lo || pa > hi) continue;
     } else {
-      double u0 = (s - pa) / (qa - pa), u1 = (s + 1.0 - pa) / (qa - pa);
+      double u0 = (lo - pa) / (qa - pa), u1 = (hi - pa) / (qa - pa);
       if (u0 > u1) std::swap(u0, u1);
       t0 = std::max(t0, u0);
       t1 = std::min(t1, u1);
@@ -158,37 +159,24 @@ void rasterizeSurface(const std::array<Vec3, 3>& tri, const Eigen::Vector3i& cli
     }
     return true;
   };
-  // The triangle's chord [lo, hi] in b on the line a = value (false: the line misses it).
-  auto chord = [&](double value, double& cLo, double& cHi) {
-    cLo = std::numeric_limits<double>::infinity();
-    cHi = -cLo;
-    for (int e = 0; e < 3; ++e) {
-      const Vec3& p = tri[static_cast<std::size_t>(e)];
-      const Vec3& q = tri[static_cast<std::size_t>((e + 1) % 3)];
-      if ((p[a] - value) * (q[a] - value) > 0.0) continue;
-      if (p[a] == q[a]) {
-        cLo = std::min({cLo, p[b], q[b]});
-        cHi = std::max({cHi, p[b], q[b]});
-      } else {
-        const double t = (value - p[a]) / (q[a] - p[a]);
-        const double at = p[b] + t * (q[b] - p[b]);
-        cLo = std::min(cLo, at);
-        cHi = std::max(cHi, at);
-      }
-    }
-    return cLo <= cHi;
-  };
   const double base = planeOffset / n[d], ca = -n[a] / n[d], cb = -n[b] / n[d];
+  // One overlap found: the voxel becomes hard (counted once when it was air).
+  const auto mark = [&](const Eigen::Vector3i& voxelIndex) {
+    ++counters.overlaps;
+    std::uint8_t& voxel = model[g.index(voxelIndex)];
+    counters.marked += voxel != kHard;
+    voxel = kHard;
+  };
   Eigen::Vector3i v;
   for (int i = lo[a]; i <= hi[a]; ++i) {
     double bLo = 0.0, bHi = 0.0;
-    if (!stripRange(tri, a, b, i, bLo, bHi)) continue;
+    if (!stripRange(tri, a, b, i, i + 1.0, bLo, bHi)) continue;
     const int j0 = std::max(lo[b], firstVoxel(bLo)), j1 = std::min(hi[b], lastVoxel(bHi));
     // Cells whose (shrunk) square the projection covers: those inside the chords at both of the
     // strip's (shrunk) sides, the projection being convex.
     const double a0 = i + eta, a1 = i + 1 - eta;
     double c0Lo = 0, c0Hi = 0, c1Lo = 0, c1Hi = 0;
-    const bool chords = chord(a0, c0Lo, c0Hi) && chord(a1, c1Lo, c1Hi);
+    const bool chords = stripRange(tri, a, b, a0, a0, c0Lo, c0Hi) && stripRange(tri, a, b, a1, a1, c1Lo, c1Hi);
     const double coverLo = std::max(c0Lo, c1Lo), coverHi = std::min(c0Hi, c1Hi);
     for (int j = j0; j <= j1; ++j) {
       v[a] = i;
@@ -208,10 +196,7 @@ void rasterizeSurface(const std::array<Vec3, 3>& tri, const Eigen::Vector3i& cli
                   k1 = std::min(hi[d], static_cast<int>(std::floor(dHi - eta)));
         for (int k = k0; k <= k1; ++k) {
           v[d] = k;
-          ++counters.overlaps;
-          std::uint8_t& voxel = model[g.index(v)];
-          counters.marked += voxel != kHard;
-          voxel = kHard;
+          mark(v);
         }
         continue;
       }
@@ -226,22 +211,14 @@ void rasterizeSurface(const std::array<Vec3, 3>& tri, const Eigen::Vector3i& cli
         for (int k = std::max(k0, static_cast<int>(std::ceil(tri[0][d] - 1 + eta)));
              k <= std::min(k1, static_cast<int>(std::floor(tri[0][d] - eta))); ++k) {
           v[d] = k;
-          ++counters.overlaps;
-          std::uint8_t& voxel = model[g.index(v)];
-          counters.marked += voxel != kHard;
-          voxel = kHard;
+          mark(v);
         }
         continue;
       }
       for (int k = k0; k <= k1; ++k) {
         v[d] = k;
         ++counters.tests;
-        if (triangleOverlapsBox(v.cast<double>(), tri[0], tri[1], tri[2], kTieShift)) {
-          ++counters.overlaps;
-          std::uint8_t& voxel = model[g.index(v)];
-          counters.marked += voxel != kHard;
-          voxel = kHard;
-        }
+        if (triangleOverlapsBox(v.cast<double>(), tri[0], tri[1], tri[2], kTieShift)) mark(v);
       }
     }
   }
