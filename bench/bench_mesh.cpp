@@ -75,10 +75,7 @@ const Building& building() {
     }
     auto out = std::make_unique<Building>();
     out->ifc = voxnav::io::readIfc(g_ifc, solidElements());
-    for (std::size_t i = 0; i < out->ifc.elements.size(); ++i) {
-      out->parts.insert(out->parts.end(), out->ifc.elements[i].mesh.triangles.size(), static_cast<std::uint32_t>(i));
-      out->mesh.append(out->ifc.elements[i].mesh);
-    }
+    out->mesh = voxnav::io::mergedMesh(out->ifc, &out->parts);
     return out;
   }();
   return *b;
@@ -340,10 +337,5 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   if (!flags.benchmarks) return 0;
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return voxnav::bench::runBenchmarks(args);
 }

@@ -72,11 +72,11 @@ MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& o) {
   io::IfcReadOptions ro;
   ro.mesh = [&filter](const std::string& base, const std::string& own) { return filter.solid(base, own); };
   io::IfcModel ifc = io::readIfc(path, ro);
+  out.mesh = io::mergedMesh(ifc, &out.parts);
+  out.elements = ifc.elements.size();
   for (io::IfcElement& e : ifc.elements) {
-    out.parts.insert(out.parts.end(), e.mesh.triangles.size(), static_cast<std::uint32_t>(out.elements++));
-    out.mesh.append(e.mesh);
     ++out.solidClasses[e.baseClass];
-    e.mesh = TriangleMesh{};
+    e.mesh = TriangleMesh{};  // held once, in out.mesh
   }
   if (out.mesh.empty()) throw InputError(path, "no element of a solid class has geometry (see voxnav info " + path + ")");
   out.scale = ifc.lengthUnitInMetres;

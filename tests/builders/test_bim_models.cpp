@@ -29,13 +29,6 @@ namespace {
 using test::IfcHouseParams;
 using test::IfcSchema;
 
-/// The solid elements of an IFC file (the default filter, or doors closed), as one mesh.
-TriangleMesh solidMesh(const io::IfcModel& ifc) {
-  TriangleMesh mesh;
-  for (const io::IfcElement& e : ifc.elements) mesh.append(e.mesh);
-  return mesh;
-}
-
 io::IfcModel readSolid(const std::string& path, DoorPolicy doors = DoorPolicy::Open) {
   BimElementFilter filter;
   filter.doors = doors;
@@ -89,7 +82,7 @@ TEST_P(BimHouse, VoxelizesToExactlyItsBoxesWithStoreysNamed) {
   EXPECT_NEAR(ifc.storeys[1].elevation, p.storeyHeight, 1e-9);
 
   MeshVoxelizer voxelizer;
-  const TriangleMesh mesh = solidMesh(ifc);
+  const TriangleMesh mesh = io::mergedMesh(ifc);
   voxelizer.setInputMesh(mesh);
   voxelizer.setVoxelSize(0.05);
   VoxelModel model;
@@ -126,7 +119,7 @@ TEST_P(BimHouse, BothStoreysAreNavigableAndJoinedByTheStair) {
   test::TempDir dir;
   const IfcHouseParams p;
   std::ofstream(dir.file("house.ifc")) << test::ifcBoxHouse(GetParam(), p);
-  const TriangleMesh mesh = solidMesh(readSolid(dir.file("house.ifc")));
+  const TriangleMesh mesh = io::mergedMesh(readSolid(dir.file("house.ifc")));
   MeshVoxelizer voxelizer;
   voxelizer.setInputMesh(mesh);
   voxelizer.setVoxelSize(0.05);
@@ -190,7 +183,7 @@ TEST(BimDuplex, BothStoreysNavigableJoinedByTheStairsAndReachedFromTheEntrances)
   for (const io::IfcStorey& s : ifc.storeys)
     if (s.name == "Level 2") level2 = s.elevation;
   ASSERT_NEAR(level2, 3.1, 0.01);
-  const TriangleMesh mesh = solidMesh(ifc);
+  const TriangleMesh mesh = io::mergedMesh(ifc);
   MeshVoxelizer voxelizer;
   voxelizer.setInputMesh(mesh);
   voxelizer.setVoxelSize(0.05);

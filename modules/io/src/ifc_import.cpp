@@ -188,6 +188,21 @@ struct MessageSink {
     if (seen.insert(text).second) messages.push_back(std::move(text));
   }
 
+  /// Runs one geometry step of the current element: what carve or IFC++ throws becomes a message
+  /// naming the element (out of memory is not a message: it propagates).
+  template <class Step>
+  void guard(Step&& step) {
+    try {
+      step();
+    } catch (const OutOfMemoryException&) {
+      throw;
+    } catch (const carve::exception& e) {
+      add(current + ": " + e.str());
+    } catch (const std::exception& e) {
+      add(current + ": " + e.what());
+    }
+  }
+
   static void receive(void* self, shared_ptr<StatusCallback::Message> m) {
     if (!m) return;
     switch (m->m_message_type) {
@@ -389,19 +404,22 @@ TriangleMesh bodyMesh(ProductShapeData& shape, bool& hadBody) {
 void convertElement(GeometryConverter& converter, const shared_ptr<::IfcElement>& element, MessageSink& sink) {
   auto shape = std::make_shared<ProductShapeData>(element->m_entity_id);
   shape->m_ifc_object_definition = element;
-  try {
-    converter.convertIfcProductShape(shape);
-  } catch (const OutOfMemoryException&) {
-    throw;
-  } catch (const carve::exception& e) {
-    sink.add(sink.current + ": " + e.str());
-  } catch (const std::exception& e) {
-    sink.add(sink.current + ": " + e.what());
-  }
+  sink.guard([&] { converter.convertIfcProductShape(shape); });
   converter.getShapeInputData()[element->m_entity_id] = shape;
 }
 
 }  // namespace
+
+TriangleMesh mergedMesh(const IfcModel& model, std::vector<std::uint32_t>* elementOfTriangle) {
+  TriangleMesh mesh;
+  if (elementOfTriangle != nullptr) elementOfTriangle->clear();
+  for (std::size_t i = 0; i < model.elements.size(); ++i) {
+    const TriangleMesh& m = model.elements[i].mesh;
+    if (elementOfTriangle != nullptr) elementOfTriangle->insert(elementOfTriangle->end(), m.triangles.size(), static_cast<std::uint32_t>(i));
+    mesh.append(m);
+  }
+  return mesh;
+}
 
 const std::vector<std::string>& ifcBaseClasses() {
   static const std::vector<std::string> names = [] {
@@ -502,15 +520,7 @@ IfcModel readIfc(const std::string& path, const IfcReadOptions& options) {
     const auto definition = shape->m_ifc_object_definition.lock();
     if (!definition) continue;
     sink.current = describeEntity(*definition);
-    try {
-      converter.subtractOpeningsInRelatedObjects(shape);
-    } catch (const OutOfMemoryException&) {
-      throw;
-    } catch (const carve::exception& e) {
-      sink.add(sink.current + ": " + e.str());
-    } catch (const std::exception& e) {
-      sink.add(sink.current + ": " + e.what());
-    }
+    sink.guard([&] { converter.subtractOpeningsInRelatedObjects(shape); });
   }
   sink.current.clear();
 

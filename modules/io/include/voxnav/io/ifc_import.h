@@ -36,6 +36,7 @@
 /// serialised inside readIfc.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -102,6 +103,10 @@ struct IfcReadOptions {
 ///         (IFC2X3 and IFC4, IFC4X1..IFC4X3 read as IFC4 with a warning), or, with geometry asked
 ///         for, yields no meshed element ("holds no geometry").
 [[nodiscard]] IfcModel readIfc(const std::string& path, const IfcReadOptions& options = {});
+
+/// The elements' meshes as one (in element order) and, when `elementOfTriangle` is not null, the
+/// index of the element each triangle comes from (MeshVoxelizer's closed parts).
+[[nodiscard]] TriangleMesh mergedMesh(const IfcModel& model, std::vector<std::uint32_t>* elementOfTriangle = nullptr);
 
 /// The base classes IfcElement::baseClass is chosen from, in the order they are tried (a class
 /// matches the first it derives from), "IfcElement" excluded.
