@@ -80,12 +80,6 @@ WallExtractionOptions toOptions(const ExtractionArgs& a, double pixelsPerMetre) 
   return o;
 }
 
-std::string hex(const Rgb& c) {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
-  return buf;
-}
-
 /// The walls of one drawing: the ink chosen from it unless --colour gave it, the extraction, and
 /// the plausibility check (InputError naming the drawing, exit 3, unless --force). `summary` gets
 /// "ink" and "plausibility".
@@ -98,9 +92,9 @@ GreyImage extractCheckedWalls(Context& ctx, const std::string& path, const Image
     const InkChoice choice = chooseWallInks(drawing, ppm, o);
     nlohmann::json list = nlohmann::json::array();
     for (const InkCandidate& c : choice.candidates) {
-      list.push_back({{"colour", hex(c.colour)}, {"pixels", c.pixels}, {"wall_m2", c.wallArea},
+      list.push_back({{"colour", formatColour(c.colour)}, {"pixels", c.pixels}, {"wall_m2", c.wallArea},
                       {"wall_like_m2", c.wallLikeArea}, {"rooms", c.rooms}, {"chosen", c.chosen}});
-      candidates += (candidates.empty() ? "" : ", ") + hex(c.colour);
+      candidates += (candidates.empty() ? "" : ", ") + formatColour(c.colour);
     }
     ink = {{"chosen_by", "drawing"}, {"why", choice.why}, {"candidates", list}};
     ctx.say(path + ": " + choice.why);
@@ -115,7 +109,7 @@ GreyImage extractCheckedWalls(Context& ctx, const std::string& path, const Image
     ink = {{"chosen_by", "--colour"}};
   }
   nlohmann::json colours = nlohmann::json::array();
-  for (const Rgb& c : o.colours) colours.push_back(hex(c));
+  for (const Rgb& c : o.colours) colours.push_back(formatColour(c));
   ink["colours"] = colours;
   summary["ink"] = ink;
   const GreyImage walls = extractWalls(drawing, ppm, o, &rep);

@@ -525,12 +525,23 @@ Eigen::AlignedBox2i inkBoundingBox(const Image& image, int reduce) {
   return box;
 }
 
-namespace {
-
-std::string hexColour(const Rgb& c) {
+std::string formatColour(const Rgb& c) {
   char buf[8];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
   return buf;
+}
+
+namespace {
+
+/// A walls image (0 wall) as a mask (CV_8U, 255 wall).
+cv::Mat wallMask(const GreyImage& walls) {
+  cv::Mat mask(walls.height, walls.width, CV_8U);
+  for (int r = 0; r < walls.height; ++r) {
+    const std::uint8_t* w = walls.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(walls.width);
+    std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < walls.width; ++c) m[c] = w[c] < 128 ? 255 : 0;
+  }
+  return mask;
 }
 
 }  // namespace
@@ -574,12 +585,7 @@ InkChoice chooseWallInks(const Image& image, double pixelsPerMetre, const WallEx
     o.colours = colours;
     WallExtractionReport rep;
     const GreyImage walls = extractWalls(image, pixelsPerMetre, o, &rep);
-    cv::Mat mask(walls.height, walls.width, CV_8U);
-    for (int r = 0; r < walls.height; ++r) {
-      const std::uint8_t* w = walls.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(walls.width);
-      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
-      for (int c = 0; c < walls.width; ++c) m[c] = w[c] < 128 ? 255 : 0;
-    }
+    const cv::Mat mask = wallMask(walls);
     wallArea = static_cast<double>(rep.wallPixels) / (ppm * ppm);
     wallLike = wallLikePixels(mask, 1.5 * ppm) / (ppm * ppm);
     rooms = judgeWalls(walls, ppm).rooms;
@@ -627,13 +633,13 @@ InkChoice chooseWallInks(const Image& image, double pixelsPerMetre, const WallEx
   for (const InkCandidate& c : out.candidates) {
     if (!c.chosen) continue;
     std::snprintf(line, sizeof line, "%s%s (%d rooms, %.1f m^2 of long strokes)", chosen.empty() ? "" : ", ",
-                  hexColour(c.colour).c_str(), c.rooms, c.wallLikeArea);
+                  formatColour(c.colour).c_str(), c.rooms, c.wallLikeArea);
     chosen += line;
   }
   std::string next = "no other ink";
   for (const InkCandidate& c : out.candidates) {
     if (c.chosen) continue;
-    std::snprintf(line, sizeof line, "next %s with %d rooms, %.1f m^2", hexColour(c.colour).c_str(), c.rooms, c.wallLikeArea);
+    std::snprintf(line, sizeof line, "next %s with %d rooms, %.1f m^2", formatColour(c.colour).c_str(), c.rooms, c.wallLikeArea);
     next = line;
     break;
   }
@@ -643,16 +649,8 @@ InkChoice chooseWallInks(const Image& image, double pixelsPerMetre, const WallEx
 
 WallPlausibility judgeWalls(const GreyImage& walls, double pixelsPerMetre, const Eigen::AlignedBox2i& inkBox) {
   WallPlausibility j;
-  cv::Mat mask(walls.height, walls.width, CV_8U);
-  std::size_t wallPixels = 0;
-  for (int r = 0; r < walls.height; ++r) {
-    const std::uint8_t* w = walls.pixels.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(walls.width);
-    std::uint8_t* m = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < walls.width; ++c) {
-      m[c] = w[c] < 128 ? 255 : 0;
-      wallPixels += w[c] < 128;
-    }
-  }
+  const cv::Mat mask = wallMask(walls);
+  const auto wallPixels = static_cast<std::size_t>(cv::countNonZero(mask));
   const double px2 = pixelsPerMetre * pixelsPerMetre;
   j.wallArea = static_cast<double>(wallPixels) / px2;
   const Eigen::AlignedBox2i box = inkBox.isEmpty() ? Eigen::AlignedBox2i(Eigen::Vector2i(0, 0), Eigen::Vector2i(walls.width - 1, walls.height - 1)) : inkBox;

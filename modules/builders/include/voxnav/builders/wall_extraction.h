@@ -50,6 +50,8 @@ namespace voxnav {
 /// "#00ff00", "00FF00" or a name (black, red, green, blue, cyan, magenta, yellow) -> RGB;
 /// std::invalid_argument otherwise.
 [[nodiscard]] Rgb parseColour(const std::string& text);
+/// "#rrggbb" (lower case), as parseColour reads it back.
+[[nodiscard]] std::string formatColour(const Rgb& colour);
 
 /// WallExtractionOptions::closeGap: measured from the drawing (the spacing of its outline pairs).
 inline constexpr double kCloseMeasured = -1.0;
