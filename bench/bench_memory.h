@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <benchmark/benchmark.h>
+
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -34,6 +36,17 @@ inline ReportFlags parseReportFlags(int argc, char** argv) {
     else f.rest.push_back(argv[i]);
   }
   return f;
+}
+
+/// Runs the registered benchmarks with `args` (argv[0] first; Google Benchmark's flags): 1 when an
+/// argument is not recognised, else 0.
+inline int runBenchmarks(std::vector<char*> args) {
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
 }
 
 /// Resets VmHWM to the current RSS (Linux >= 4.0). False when the kernel refuses.

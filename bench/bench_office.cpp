@@ -299,10 +299,5 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   if (!benchmarks) return 0;
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return voxnav::bench::runBenchmarks(args);
 }

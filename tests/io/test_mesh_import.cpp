@@ -147,15 +147,27 @@ TEST(MeshImport, YUpTurnsTheFileYAxisIntoWorldZ) {
   EXPECT_NEAR(signedVolume(m), 6.0, 1e-5) << "a rotation keeps the winding";
 }
 
-TEST(MeshImport, ColladaZUpComesBackZUp) {
-  // assimp turns a Z_UP Collada file y up; readMesh turns it back (MeshUpAxis::Auto).
-  TempDir dir;
-  std::ofstream(dir.file("box.dae"))
-      << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-         "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
-         "<asset><unit name=\"meter\" meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
+namespace {
+
+/// A Z_UP Collada file of the box [0,1] x [0,2] x [0,3] m, its coordinates in units of
+/// `metresPerUnit` (stated by <unit meter>).
+std::string colladaBox(double metresPerUnit, const std::string& unitName) {
+  std::string positions;
+  for (const double c : {0., 0., 0., 1., 0., 0., 1., 2., 0., 0., 2., 0., 0., 0., 3., 1., 0., 3., 1., 2., 3., 0., 2., 3.}) {
+    char v[32];
+    std::snprintf(v, sizeof v, "%s%g", positions.empty() ? "" : " ", c / metresPerUnit);
+    positions += v;
+  }
+  char unit[96];
+  std::snprintf(unit, sizeof unit, "<unit name=\"%s\" meter=\"%g\"/>", unitName.c_str(), metresPerUnit);
+  return std::string("<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+                     "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+                     "<asset>") +
+         unit +
+         "<up_axis>Z_UP</up_axis></asset>\n"
          "<library_geometries><geometry id=\"box\"><mesh>\n"
-         "<source id=\"pos\"><float_array id=\"pos-a\" count=\"24\">0 0 0 1 0 0 1 2 0 0 2 0 0 0 3 1 0 3 1 2 3 0 2 3"
+         "<source id=\"pos\"><float_array id=\"pos-a\" count=\"24\">" +
+         positions +
          "</float_array><technique_common><accessor source=\"#pos-a\" count=\"8\" stride=\"3\">"
          "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/>"
          "</accessor></technique_common></source>\n"
@@ -165,6 +177,14 @@ TEST(MeshImport, ColladaZUpComesBackZUp) {
          "</mesh></geometry></library_geometries>\n"
          "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><instance_geometry url=\"#box\"/></node>"
          "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#s\"/></scene></COLLADA>\n";
+}
+
+}  // namespace
+
+TEST(MeshImport, ColladaZUpComesBackZUp) {
+  // assimp turns a Z_UP Collada file y up; readMesh turns it back (MeshUpAxis::Auto).
+  TempDir dir;
+  std::ofstream(dir.file("box.dae")) << colladaBox(1.0, "meter");
   const TriangleMesh m = readMesh(dir.file("box.dae"));
   const Eigen::AlignedBox3f b = bounds(m);
   EXPECT_TRUE(b.min().isApprox(Eigen::Vector3f(0, 0, 0)) || b.min().norm() < 1e-6f) << b.min().transpose();
@@ -175,21 +195,7 @@ TEST(MeshImport, ColladaZUpComesBackZUp) {
 TEST(MeshImport, ColladaUnitIsHonoured) {
   // The same box in millimetres, stated by <unit meter="0.001">: read back in metres.
   TempDir dir;
-  std::ofstream(dir.file("mm.dae"))
-      << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-         "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
-         "<asset><unit name=\"millimetre\" meter=\"0.001\"/><up_axis>Z_UP</up_axis></asset>\n"
-         "<library_geometries><geometry id=\"box\"><mesh>\n"
-         "<source id=\"pos\"><float_array id=\"pos-a\" count=\"24\">0 0 0 1000 0 0 1000 2000 0 0 2000 0 0 0 3000 "
-         "1000 0 3000 1000 2000 3000 0 2000 3000</float_array><technique_common><accessor source=\"#pos-a\" count=\"8\" "
-         "stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" "
-         "type=\"float\"/></accessor></technique_common></source>\n"
-         "<vertices id=\"vtx\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
-         "<triangles count=\"12\"><input semantic=\"VERTEX\" source=\"#vtx\" offset=\"0\"/>"
-         "<p>0 3 2 0 2 1 4 5 6 4 6 7 0 1 5 0 5 4 1 2 6 1 6 5 2 3 7 2 7 6 3 0 4 3 4 7</p></triangles>\n"
-         "</mesh></geometry></library_geometries>\n"
-         "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><instance_geometry url=\"#box\"/></node>"
-         "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#s\"/></scene></COLLADA>\n";
+  std::ofstream(dir.file("mm.dae")) << colladaBox(0.001, "millimetre");
   const Eigen::AlignedBox3f b = bounds(readMesh(dir.file("mm.dae")));
   EXPECT_LT(b.min().norm(), 1e-5f) << b.min().transpose();
   EXPECT_TRUE(b.max().isApprox(Eigen::Vector3f(1, 2, 3), 1e-5f)) << b.max().transpose();
