@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -31,8 +33,14 @@ struct Context {
   /// The exit code of a command that completed but did not fully succeed (register: NotConverged).
   ExitCode exitCode = ExitCode::Success;
 
+  /// Warnings of this run, in order (printed by warn(), and kept for the JSON summary).
+  std::vector<std::string> warnings;
+
   /// Prints a line for people on stderr (unless --quiet or --json).
   void say(const std::string& line) const;
+  /// A warning: "voxnav: warning: LINE" on stderr (also with --json, not with --quiet), and kept
+  /// in `warnings`.
+  void warn(const std::string& line);
 };
 
 /// A stopwatch for the per-step timings of the JSON summaries.
@@ -45,6 +53,22 @@ class Stopwatch {
 
  private:
   std::chrono::steady_clock::time_point start_;
+};
+
+/// A step of a command, shown on a terminal while it runs: once it has taken a second,
+/// "voxnav: LABEL... 3.2 s" is redrawn every quarter second by a background thread (the step
+/// itself needs no progress calls), and finished with its time when the step ends. Silent when
+/// stderr is not a terminal, and with --quiet or --json, so logs and pipes stay clean.
+class StepProgress {
+ public:
+  StepProgress(const Context& ctx, std::string label);
+  ~StepProgress();
+  StepProgress(const StepProgress&) = delete;
+  StepProgress& operator=(const StepProgress&) = delete;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Each command registers itself on the app and gives back the function that runs it.
@@ -79,7 +103,19 @@ class MarkdownReport {
 /// "X,Y,Z" in metres -> vector; throws std::invalid_argument naming the option.
 [[nodiscard]] Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);
 
-/// The directory for outputs: created when missing; throws std::runtime_error when impossible.
-void ensureDirectory(const std::string& dir);
+/// The directory for outputs: created (with its parents) when missing, and probed for writing.
+/// Throws std::invalid_argument naming `option` when a file is in the way or nothing can be
+/// written there (exit 2). Commands call it before any long work.
+void ensureDirectory(const std::string& dir, const std::string& option = "-o");
+/// Warns (Context::warn) before a run writes more than kLargeOutputBytes into `dir`, with the
+/// estimate and `howToReduce`; throws std::invalid_argument when the estimate exceeds the free
+/// space of the file system holding `dir` (nothing is written then).
+void warnAboutOutputSize(Context& ctx, std::size_t estimatedBytes, const std::string& dir, const std::string& howToReduce);
+/// 300 MB: beyond this a run says how much it is about to write.
+inline constexpr std::size_t kLargeOutputBytes = std::size_t{300} << 20;
+
+/// An output file: its folder is created when missing and must be writable, and the path must not
+/// be a folder; throws std::invalid_argument naming `option` (exit 2). Called before any long work.
+void prepareOutputFile(const std::string& path, const std::string& option = "-o");
 
 }  // namespace voxnav::cli

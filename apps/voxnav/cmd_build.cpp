@@ -44,6 +44,7 @@ void summarizeModel(Context& ctx, const VoxelModel& model, const std::string& ou
 
 void runBuildBoxes(Context& ctx, const BuildBoxesOptions& o) {
   io::refuseToOverwriteInput(o.output, {o.script});
+  prepareOutputFile(o.output);
   Stopwatch sw;
   BoxScriptBuilder builder;
   builder.setInputFile(o.script, io::tryReadTextFile);
@@ -83,8 +84,12 @@ void runBuildFloorplan(Context& ctx, const BuildFloorplanOptions& o) {
   for (const std::string* out : {&o.output, &o.surface, &o.cloud}) {
     if (!out->empty()) io::refuseToOverwriteInput(*out, inputs);
   }
-  if (!o.surface.empty()) (void)io::AtomicFile(o.surface);  // a missing directory fails now, not after the build
-  if (!o.cloud.empty()) (void)io::cloudFormatFromPath(o.cloud);
+  prepareOutputFile(o.output);  // a folder in the way fails now, not after the build
+  if (!o.surface.empty()) prepareOutputFile(o.surface, "--surface");
+  if (!o.cloud.empty()) {
+    prepareOutputFile(o.cloud, "--cloud");
+    (void)io::cloudFormatFromPath(o.cloud);
+  }
   builder.setConfig(config);
   builder.setImageReader(io::readGreyImage);
   if (o.downscale != 0) builder.setDownscale(o.downscale);
@@ -153,8 +158,12 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   for (const std::string* out : {&o.output, &o.surface, &o.cloud}) {
     if (!out->empty()) io::refuseToOverwriteInput(*out, {o.mesh});
   }
-  if (!o.surface.empty()) (void)io::AtomicFile(o.surface);
-  if (!o.cloud.empty()) (void)io::cloudFormatFromPath(o.cloud);
+  prepareOutputFile(o.output);
+  if (!o.surface.empty()) prepareOutputFile(o.surface, "--surface");
+  if (!o.cloud.empty()) {
+    prepareOutputFile(o.cloud, "--cloud");
+    (void)io::cloudFormatFromPath(o.cloud);
+  }
   Stopwatch rs;
   MeshSource source = readMeshSource(o.mesh, o.source);
   const TriangleMesh& mesh = source.mesh;

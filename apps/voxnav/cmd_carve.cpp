@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include <voxnav/carving/carving_evaluation.h>
 #include <voxnav/carving/evidence_completion.h>
@@ -44,6 +45,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   if (!a.like.empty()) inputs.push_back(a.like);
   if (!a.truth.empty()) inputs.push_back(a.truth);
   io::refuseToOverwriteInput(a.output, inputs);
+  prepareOutputFile(a.output);  // the folder is made (or refused) before minutes of reading and carving
   if (!a.like.empty() && std::isfinite(a.voxelSize)) {
     throw std::invalid_argument("give --like MODEL or --voxel-size M, not both");
   }
@@ -66,12 +68,20 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   if (!a.poses.empty()) poses = io::readStations(a.poses);
   Stopwatch readClock;
   double readSeconds = 0.0;
+  std::set<std::string> warnedPose;  // the files already warned about (the bounds pass reads them too)
   // Scans stream: each file is read, its scans carved and dropped (one file's scans in memory).
-  auto forEachScan = [&](auto&& fn) {
-    for (const std::string& path : a.scans) {
+  auto forEachScan = [&](const std::string& doing, auto&& fn) {
+    for (std::size_t file = 0; file < a.scans.size(); ++file) {
+      const std::string& path = a.scans[file];
+      const StepProgress step(ctx, doing + " " + path + " (" + std::to_string(file + 1) + " of " +
+                                       std::to_string(a.scans.size()) + ")");
       readClock = Stopwatch();
       std::vector<ScanCloud> scans = io::readScans(path);
       for (ScanCloud& s : scans) {
+        if (a.poses.empty() && !s.poseStated && warnedPose.insert(path).second) {
+          ctx.warn("scan '" + s.name + "' in " + path + " states no pose (a PLY, or a PCD without VIEWPOINT): it is carved "
+                   "as seen from (0, 0, 0), which is most likely wrong; give the poses with --poses FILE.csv");
+        }
         if (!a.poses.empty()) {
           const auto it = std::find_if(poses.begin(), poses.end(), [&](const Station& st) { return st.name == s.name; });
           if (it == poses.end()) throw InputError(a.poses, "no pose for scan '" + s.name + "' (from " + path + ")");
@@ -98,7 +108,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     // Room for the clearance disk of an actor in a doorway at the scans' edge.
     const int padding = a.padding >= 0 ? a.padding : pipeline::doorwayPadding(Actor::pedestrian(), a.voxelSize);
     PointSet corners;
-    forEachScan([&](const std::string&, const ScanCloud& s) {
+    forEachScan("reading the bounds of", [&](const std::string&, const ScanCloud& s) {
       Eigen::Vector3f lo = s.origin(), hi = lo;
       for (const Eigen::Vector3f& p : s.points) {
         lo = lo.cwiseMin(p);
@@ -122,13 +132,16 @@ void runCarve(Context& ctx, const CarveArgs& a) {
 
   pipeline::ScanCarving carving(geometry, settings);
   nlohmann::json perScan = nlohmann::json::array();
-  forEachScan([&](const std::string& path, ScanCloud& s) {
+  forEachScan("carving", [&](const std::string& path, ScanCloud& s) {
     perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
                        {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}}});
     carving.add(s);
   });
   if (carving.scans() == 0) throw std::invalid_argument("the scan files hold no scans");
+  std::optional<StepProgress> step(std::in_place, ctx, settings.completes() ? "completing the model with the stations' evidence"
+                                                                             : "finishing the carving");
   const pipeline::CarvedScans result = std::move(carving).finish();
+  step.emplace(ctx, "writing " + a.output);
   const CarvedModel& carved = result.carved;
   const CompletedModel& completed = result.completed;
   const bool complete = settings.completes();
@@ -138,6 +151,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
                  {{"voxnav_source", std::to_string(carved.stats.scans) + " scans carved" +
                                         (complete ? std::string(", with the evidence of the stations") : std::string())}});
   const double writeSeconds = sw.seconds();
+  step.reset();
 
   ctx.summary = carvingJson(carved);
   if (complete) ctx.summary["evidence"] = evidenceJson(completed.stats);
@@ -164,6 +178,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
 
   if (truth) {
     sw = Stopwatch();
+    const StepProgress comparing(ctx, "comparing with " + a.truth);
     std::optional<Eigen::Vector3d> seed;
     if (!a.keepAt.empty()) seed = parseVec3(a.keepAt, "--keep-at");
     const pipeline::TruthComparison cmp = pipeline::compareWithTruth(model, truth->grid, seed);
@@ -179,6 +194,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   }
   if (!a.noPictures) {
     sw = Stopwatch();
+    const StepProgress drawing(ctx, "drawing the pictures");
     const fs::path outPath(a.output);
     const std::string dir = outPath.has_parent_path() ? outPath.parent_path().string() : ".";
     std::string stem = outPath.filename().string();

@@ -2,6 +2,8 @@
 /// \brief `voxnav navigate MODEL --exit X,Y,Z ... -o DIR`: navigable space, distances to the exits,
 ///        nearest-exit labels and routes (the paper's section 3).
 
+#include <optional>
+
 #include <voxnav/io/atomic_file.h>
 #include <voxnav/io/nrrd.h>
 
@@ -19,6 +21,8 @@ struct NavigateArgs {
   std::string actor = "pedestrian", mode = "actor", keep = "exits", seedPoint, metric = "chamfer";
   double height = NAN, clearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0, snap = 1.0;
   int connectivity = 6;
+  std::string georef;
+  int epsg = 0;
   std::size_t randomSources = 0;
   std::uint64_t seed = 1;
   bool noPictures = false;
@@ -55,6 +59,12 @@ NavigationOptions toOptions(const NavigateArgs& a) {
     o.exits.push_back({parseVec3(a.exits[i], "--exit"), a.exitNames.empty() ? "exit " + std::to_string(i) : a.exitNames[i]});
   }
   for (const auto& f : a.from) o.from.push_back(parseVec3(f, "--from"));
+  if (!a.georef.empty()) o.georef = io::parseGeoReference(a.georef, "--georef");
+  if (a.epsg != 0) {
+    if (a.epsg < 1024 || a.epsg > 999999) throw std::invalid_argument("--epsg expects an EPSG code of a projected system (e.g. 25832), got " + std::to_string(a.epsg));
+    if (!o.georef) o.georef = io::GeoReference{};
+    o.georef->epsg = a.epsg;
+  }
   o.randomSources = a.randomSources;
   o.seed = a.seed;
   o.pictures = !a.noPictures;
@@ -65,9 +75,11 @@ void runNavigate(Context& ctx, const NavigateArgs& a) {
   const NavigationOptions o = toOptions(a);
   ensureDirectory(a.outDir);
   Stopwatch sw;
+  std::optional<StepProgress> reading(std::in_place, ctx, "reading " + a.model);
   const io::ModelFile model = io::readModel(a.model);
+  reading.reset();
   const double readSeconds = sw.seconds();
-  NavigationOutcome res = runNavigation(model.grid, model.scheme, o, a.outDir);
+  NavigationOutcome res = runNavigation(model.grid, model.scheme, o, a.outDir, &ctx);
   ctx.summary = res.summary;
   ctx.summary["model"] = a.model;
   ctx.summary["output_dir"] = a.outDir;
@@ -82,7 +94,15 @@ void runNavigate(Context& ctx, const NavigateArgs& a) {
                 a.metric.c_str(), res.field->reachable, res.field->unreachable, res.field->maxDistance);
   ctx.say(line);
   std::size_t reached = 0;
-  for (const auto& r : res.routes) reached += r.reached ? 1 : 0;
+  for (std::size_t k = 0; k < res.routes.size(); ++k) {
+    const Route& r = res.routes[k];
+    reached += r.reached ? 1 : 0;
+    if (!r.reached) {
+      std::snprintf(line, sizeof line, "route %zu from (%.3f, %.3f, %.3f) reaches no exit: ", k, r.from.x(), r.from.y(),
+                    r.from.z());
+      ctx.warn(line + r.why);
+    }
+  }
   ctx.say(std::to_string(reached) + " of " + std::to_string(res.routes.size()) + " routes reach an exit; files in " + a.outDir);
 }
 
@@ -124,6 +144,12 @@ Command addNavigateCommand(CLI::App& app) {
       ->check(CLI::IsMember({"chamfer", "accurate"}))
       ->capture_default_str();
   c->add_option("--snap", a->snap, "Exits and route starts snap to navigable voxels within this distance (m)")->capture_default_str();
+  c->add_option("--georef", a->georef,
+                "routes.geojson in a projected system: EAST,NORTH[,HEIGHT[,ROTATION_DEG]] of the model origin (m; "
+                "the rotation of the model's x axis from east, counter-clockwise); default: the local frame, stated "
+                "as such in the file (docs/formats.md)");
+  c->add_option("--epsg", a->epsg, "With --georef: the EPSG code of that projected system (metres, e.g. 25832 for "
+                                   "ETRS89 / UTM 32N), written as the file's crs");
   c->add_flag("--no-pictures", a->noPictures, "Write the data files only");
   return {c, [a](Context& ctx) { runNavigate(ctx, *a); }};
 }

@@ -49,6 +49,18 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
+std::size_t estimatedOutputBytes(const SimulationOptions& o, std::size_t stations, std::size_t beams) {
+  std::size_t perBeam = 0;
+  if (o.clouds) perBeam += o.normals ? 28 : 12;
+  if (o.ply) perBeam += 12;
+  if (o.merged) perBeam += 12;
+  if (o.e57) perBeam += 13;
+  if (o.rangeTiff) perBeam += 4;
+  if (o.rangePng16) perBeam += 2;
+  if (o.rangeColour) perBeam += 3;
+  return checkedBytes(checkedBytes(stations, beams, "the scans"), perBeam, "the scan files");
+}
+
 SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::AlignedBox3d& sceneBounds,
                                 const std::vector<Station>& stations, const ScannerModel& scanner,
                                 const SimulationOptions& o, const std::string& outDir) {
@@ -223,6 +235,7 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   const ScannerModel scanner = scannerFrom(a.scanner);
   const OutputFormats f = parseOutputFormats(a.formats, kSimulateFormats);  // a bad list fails before any work
   if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  ensureDirectory(a.outDir);  // before the scene is read and the scans simulated
   Stopwatch sw;
   const std::vector<Station> stations = io::readStations(a.stations);
   if (stations.empty()) throw InputError(a.stations, "no stations (the file has only its header)");
@@ -292,6 +305,8 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   o.rangeColour = !a.noPictures;
   o.pointViews = !a.noPictures;
   o.inputs = {a.scene, a.stations};
+  warnAboutOutputSize(ctx, estimatedOutputBytes(o, stations.size(), scanner.beams()), a.outDir,
+                      "--formats with fewer files, or a coarser --h-res / --v-res");
   ctx.say("simulating " + std::to_string(stations.size()) + " scans of " + withThousandsSeparators(scanner.beams()) + " beams (" +
           std::to_string(scanner.columns) + " x " + std::to_string(scanner.rows) + ") in " +
           sceneInfo["kind"].get<std::string>() + " of " + a.scene);

@@ -5,7 +5,9 @@
 /// names the file, and the line for text), 4 would exceed the memory limit, 5 a scan did not
 /// converge (`register`; its outputs are written and say so).
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <vector>
@@ -22,6 +24,36 @@ using voxnav::ExitCode;
 
 namespace {
 int code(ExitCode c) { return static_cast<int>(c); }
+
+/// Every number option of every command refuses NaN and infinities (exit 2 naming the option):
+/// CLI11 reads "nan" and "inf" as doubles, and several options use NaN for "the preset's value",
+/// so without this `--h-res nan` would silently mean the default.
+void requireFiniteNumbers(CLI::App& app) {
+  const CLI::Validator finite(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end != text.c_str() && !std::isfinite(v)) return "not a finite number: " + text;
+        return {};
+      },
+      "", "finite");
+  for (CLI::Option* o : app.get_options()) {
+    if (o->get_type_name().find("FLOAT") != std::string::npos) o->check(finite);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) requireFiniteNumbers(*sub);
+}
+
+/// --max-memory: a positive size; the message names the option.
+std::size_t memoryLimitOption(const std::string& text) {
+  std::size_t bytes = 0;
+  try {
+    bytes = voxnav::parseByteSize(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--max-memory: ") + e.what());
+  }
+  if (bytes == 0) throw std::invalid_argument("--max-memory must be positive (e.g. 512M, 8G), not '" + text + "'");
+  return bytes;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,6 +78,7 @@ int main(int argc, char** argv) {
       voxnav::cli::addCarveCommand(app), voxnav::cli::addPlanCommand(app),
       voxnav::cli::addStudyCommand(app)};
 
+  requireFiniteNumbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -60,7 +93,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (!ctx.maxMemory.empty()) voxnav::setMemoryLimit(voxnav::parseByteSize(ctx.maxMemory));
+    if (!ctx.maxMemory.empty()) voxnav::setMemoryLimit(memoryLimitOption(ctx.maxMemory));
     if (ctx.quiet || ctx.json) voxnav::Progress::setEnabled(false);
     for (auto& c : commands) {
       if (c.app->parsed()) {

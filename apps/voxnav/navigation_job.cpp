@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <iomanip>
 #include <sstream>
 
@@ -66,6 +67,7 @@ nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& 
     const Route& r = res.routes[k];
     rs.push_back({{"from", point(r.from)}, {"reached", r.reached}, {"exit", r.exit}, {"field_distance_m", r.fieldDistance},
                   {"length_m", r.length}, {"smoothed_length_m", r.smoothedLength}, {"voxels", r.voxels.size()}});
+    if (!r.reached) rs.back()["reason"] = r.why;
     if (k < res.reliability.size()) {
       rs.back()["border_unknown_voxels"] = res.reliability[k].borderUnknown;
       rs.back()["border_unknown_fraction"] = res.reliability[k].fraction();
@@ -87,7 +89,10 @@ io::RoutesData routesData(const std::vector<Route>& routes, const DistanceFieldR
   io::RoutesData data;
   for (std::size_t k = 0; k < routes.size(); ++k) {
     const Route& r = routes[k];
-    if (!r.reached) continue;
+    if (!r.reached) {
+      data.unrouted.push_back({k, r.from, r.why});
+      continue;
+    }
     io::RouteRecord rec;
     rec.index = k;
     rec.exit = r.exit;
@@ -110,13 +115,20 @@ io::RoutesData routesData(const std::vector<Route>& routes, const DistanceFieldR
   return data;
 }
 
-NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o, const std::string& outDir) {
+NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o, const std::string& outDir,
+                                const Context* ctx) {
+  std::optional<StepProgress> step;
+  auto show = [&](const std::string& label) {
+    step.reset();
+    if (ctx != nullptr) step.emplace(*ctx, label);
+  };
   namespace fs = std::filesystem;
   auto out = [&](const std::string& name) { return (fs::path(outDir) / (o.prefix + name)).string(); };
   nlohmann::json seconds = nlohmann::json::object();
   const GridGeometry& g = model.geometry();
 
   // 1.-3. Navigable space, distance field from the exits, routes.
+  show("navigable space, distance field and routes");
   pipeline::NavigationRun run = pipeline::navigate(model, scheme, o);
   NavigationOutcome res;
   res.space = run.space;
@@ -130,6 +142,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   seconds["routes"] = run.routesSeconds;
 
   // 4. Files.
+  show("writing the navigation files into " + outDir);
   Stopwatch sw;
   io::writeNrrd(out("navigable.nrrd"), space.labels(),
                 {{"voxnav_labels", "0 none, 1 rejected floor, 2 navigable floor, 3 navigable layer, 4 rejected layer"},
@@ -137,10 +150,15 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   PointSet floorPts;
   for (const auto& v : space.floor()) floorPts.push_back(g.center(v).cast<float>());
   io::writePointCloud(out("navigable_floor.pcd"), floorPts);
-  io::writeNrrd(out("distance.nrrd"), field.denseDistance(),
-                {{"voxnav_field", std::string("distance to the nearest exit (m), ") + distanceMetricName(o.metric)}});
+  // NaN where no exit is reached: VTK (ParaView, 3D Slicer) leaves NaN out of the scalar range, where
+  // +inf made the range (0, inf) and the first picture one colour.
+  io::writeNrrd(out("distance.nrrd"), field.denseDistance(std::numeric_limits<float>::quiet_NaN()),
+                {{"voxnav_field", std::string("distance to the nearest exit (m), ") + distanceMetricName(o.metric)},
+                 {"voxnav_unreached", "nan"},
+                 {"voxnav_range_m", formatted("0 %.3f", field.maxDistance)}});
   io::writeNrrd(out("nearest_exit.nrrd"), field.denseNearestExit(), {{"voxnav_labels", "0 none, k + 1 exit k"}});
-  const io::RoutesData routeFiles = routesData(res.routes, field, res.reliability.empty() ? nullptr : &res.reliability);
+  io::RoutesData routeFiles = routesData(res.routes, field, res.reliability.empty() ? nullptr : &res.reliability);
+  routeFiles.georef = o.georef;
   io::writeRoutesGeoJson(out("routes.geojson"), routeFiles);
   io::writeRoutesCsv(out("routes.csv"), routeFiles);
   res.files = {o.prefix + "navigable.nrrd", o.prefix + "navigable_floor.pcd", o.prefix + "distance.nrrd",
@@ -150,6 +168,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   // 5. Pictures like the paper's Figs. 1-3, one cut-away per storey.
   const std::vector<StoreyArea> storeys = space.storeys();
   if (o.pictures) {
+    show("drawing the pictures");
     sw = Stopwatch();
     for (const pipeline::NamedImage& p : pipeline::navigationPictures(model, scheme, run)) {
       io::writePng(out(p.name), p.image);
@@ -158,6 +177,7 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
     seconds["render"] = sw.seconds();
   }
 
+  step.reset();
   // 6. Summary.
   res.summary = summaryOf(res, o, storeys, seconds);
   return res;

@@ -3,6 +3,7 @@
 /// \brief The navigation job of `voxnav navigate` and the demos: pipeline::navigate() (navigable
 ///        space, distance field, routes) and its pictures, written as files, and the JSON summary.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,15 @@
 #include <voxnav/navigation/routes.h>
 #include <voxnav/pipeline/navigate.h>
 
+#include "cli.h"
+
 namespace voxnav::cli {
 
 /// The navigation settings (pipeline/navigate.h) plus what the app does with the results.
 struct NavigationOptions : pipeline::NavigationSettings {
   bool pictures = true;
   std::string prefix;  ///< file name prefix inside the output directory
+  std::optional<io::GeoReference> georef;  ///< routes.geojson in a projected system (--georef, --epsg)
 };
 
 struct NavigationOutcome {
@@ -34,9 +38,9 @@ struct NavigationOutcome {
 };
 
 /// Runs pipeline::navigate() on `model`, writes its files and (with o.pictures) its pictures into
-/// `outDir`, and summarises it.
+/// `outDir`, and summarises it. With `ctx`, its steps show on a terminal (StepProgress).
 [[nodiscard]] NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o,
-                                              const std::string& outDir);
+                                              const std::string& outDir, const Context* ctx = nullptr);
 
 /// The reached routes and the exits as the plain data io writes as GeoJSON and CSV
 /// (io/routes_file.h). With `reliability` (one per route), each route also carries how much of it

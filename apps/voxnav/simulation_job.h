@@ -43,6 +43,12 @@ struct SimulationOutcome {
   nlohmann::json summary;             ///< beams, hits, rays per second, per-station figures
 };
 
+/// About how many bytes runSimulation() writes for `stations` scans of `beams` beams each (an upper
+/// estimate from the encodings: PCD 12 or, with normals, 28 bytes a beam; PLY and merged PCD 12 a
+/// return, counted as a beam; E57 13; TIFF 4; 16-bit PNG at most 2; the colour range picture at
+/// most 3), so that a run can warn before filling a disk.
+[[nodiscard]] std::size_t estimatedOutputBytes(const SimulationOptions& o, std::size_t stations, std::size_t beams);
+
 /// Simulates every station in `scene` with `scanner` and writes the files of `o` into `outDir`,
 /// station by station: each scan is simulated, written and dropped before the next (unless
 /// keepScans), so the memory held does not grow with the number of stations.

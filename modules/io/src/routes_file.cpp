@@ -4,8 +4,10 @@
 
 #include <voxnav/io/routes_file.h>
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +17,16 @@
 namespace voxnav::io {
 namespace {
 
-nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+/// Millimetres: the routes' precision is a voxel; more digits are float noise (0.049999999999999996).
+double mm(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+nlohmann::json rounded(const Eigen::Vector3d& p) { return {mm(p.x()), mm(p.y()), mm(p.z())}; }
+
+/// The local frame as an engineering CRS in WKT 1, which OGRSpatialReference::SetFromUserInput
+/// (GDAL's GeoJSON driver) accepts as a crs name.
+constexpr const char* kLocalFrameWkt =
+    "LOCAL_CS[\"voxnav local frame\",LOCAL_DATUM[\"building\",0],UNIT[\"metre\",1],"
+    "AXIS[\"x\",EAST],AXIS[\"y\",NORTH]]";
 
 std::string num(double v, int digits = 4) {
   std::ostringstream s;
@@ -26,6 +37,13 @@ std::string num(double v, int digits = 4) {
 }  // namespace
 
 std::string routesGeoJson(const RoutesData& data) {
+  // Into the projected system of a GeoReference; the identity without one.
+  const GeoReference geo = data.georef.value_or(GeoReference{});
+  const double c = std::cos(geo.rotationDeg * M_PI / 180.0), s = std::sin(geo.rotationDeg * M_PI / 180.0);
+  auto point = [&](const Eigen::Vector3d& p) {
+    if (!data.georef) return rounded(p);
+    return rounded({geo.east + c * p.x() - s * p.y(), geo.north + s * p.x() + c * p.y(), geo.height + p.z()});
+  };
   nlohmann::json features = nlohmann::json::array();
   for (const RouteRecord& r : data.routes) {
     for (int smoothed = 0; smoothed < 2; ++smoothed) {
@@ -38,8 +56,8 @@ std::string routesGeoJson(const RoutesData& data) {
                             {"kind", smoothed ? "smoothed" : "descent"},
                             {"exit", r.exit},
                             {"exit_name", r.exitName},
-                            {"length_m", smoothed ? r.smoothedLength : r.descentLength},
-                            {"field_distance_m", r.fieldDistance},
+                            {"length_m", mm(smoothed ? r.smoothedLength : r.descentLength)},
+                            {"field_distance_m", mm(r.fieldDistance)},
                             {"from", point(r.from)}}}});
       if (r.borderUnknown) {
         features.back()["properties"]["border_unknown_voxels"] = r.borderUnknown->voxels;
@@ -55,8 +73,29 @@ std::string routesGeoJson(const RoutesData& data) {
                         {"geometry", {{"type", "Point"}, {"coordinates", point(x.position)}}},
                         {"properties", {{"exit", e}, {"name", x.name}, {"requested", point(x.requested)}}}});
   }
+  nlohmann::json unrouted = nlohmann::json::array();
+  for (const UnroutedRecord& u : data.unrouted) {
+    unrouted.push_back({{"route", u.index}, {"from", point(u.from)}, {"reason", u.reason}});
+  }
+  nlohmann::json frame = {{"units", "metre"}, {"up", "z"}};
+  nlohmann::json crs;
+  if (data.georef) {
+    frame["kind"] = "projected";
+    frame["origin"] = {geo.east, geo.north, geo.height};
+    frame["rotation_deg"] = geo.rotationDeg;
+    if (geo.epsg > 0) {
+      frame["epsg"] = geo.epsg;
+      crs = {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::" + std::to_string(geo.epsg)}}}};
+    }
+  } else {
+    frame["kind"] = "local";
+  }
+  if (crs.is_null()) crs = {{"type", "name"}, {"properties", {{"name", kLocalFrameWkt}}}};
   const nlohmann::json doc = {{"type", "FeatureCollection"},
-                              {"name", "voxnav routes (metres, z up, local frame)"},
+                              {"name", data.georef ? "voxnav routes (metres, z up)" : "voxnav routes (metres, z up, local frame)"},
+                              {"crs", crs},
+                              {"voxnav_frame", frame},
+                              {"voxnav_unrouted", unrouted},
                               {"features", features}};
   return doc.dump(1) + "\n";
 }
@@ -109,6 +148,30 @@ RoutesGeometry readRoutesGeoJson(const std::string& path, const std::string& kin
     throw InputError(path, std::string("malformed feature: ") + e.what());
   }
   return out;
+}
+
+GeoReference parseGeoReference(const std::string& text, const std::string& option) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  bool ok = !text.empty() && text.back() != ',';
+  for (std::string part; ok && std::getline(in, part, ',');) {
+    std::size_t used = 0;
+    try {
+      v.push_back(std::stod(part, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    ok = used > 0 && part.find_first_not_of(" \t", used) == std::string::npos && std::isfinite(v.back());
+  }
+  if (!ok || v.size() < 2 || v.size() > 4) {
+    throw std::invalid_argument(option + " expects EAST,NORTH[,HEIGHT[,ROTATION_DEG]] (metres, degrees), got '" + text + "'");
+  }
+  GeoReference g;
+  g.east = v[0];
+  g.north = v[1];
+  if (v.size() > 2) g.height = v[2];
+  if (v.size() > 3) g.rotationDeg = v[3];
+  return g;
 }
 
 void writeRoutesGeoJson(const std::string& path, const RoutesData& data) { writeTextFile(path, routesGeoJson(data)); }

@@ -35,10 +35,18 @@ ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options,
   Pose pose = cloud.viewpoint;
   const bool identity = pose.position.isZero() && pose.orientation.isApprox(Eigen::Quaterniond::Identity());
   if (ply && identity && options.plyPose) pose = *options.plyPose;
-  if (cloud.organised()) return scanCloudFromOrganised(cloud.points, cloud.width, cloud.height, pose, name);
+  // PCD's VIEWPOINT defaults to the identity and a PLY states none: an identity pose there most
+  // likely means "not stated", which the caller is told so it can warn.
+  const bool stated = !identity || (ply && options.plyPose);
+  if (cloud.organised()) {
+    ScanCloud out = scanCloudFromOrganised(cloud.points, cloud.width, cloud.height, pose, name);
+    out.poseStated = stated;
+    return out;
+  }
   ScanCloud out;
   out.name = name;
   out.pose = pose;
+  out.poseStated = stated;
   out.points.reserve(cloud.points.size());
   for (const auto& p : cloud.points) {
     if (p.allFinite()) out.points.push_back(p);

@@ -148,14 +148,39 @@ std::vector<std::uint32_t> snapExits(const NavigableSpaceResult& nav, const std:
       }
     }
     if (bestI == ColumnRuns::npos || best > tolerance) {
-      char buf[256];
+      char buf[512];
       std::snprintf(buf, sizeof buf,
                     "%s: exit %zu%s at (%.3f, %.3f, %.3f) is not within %.2f m of the navigable floor%s", who.c_str(), e,
                     exits[e].name.empty() ? "" : (" '" + exits[e].name + "'").c_str(), p.x(), p.y(), p.z(), tolerance,
                     bestI == ColumnRuns::npos ? " (there is no navigable floor)" : "");
       std::string msg = buf;
       if (bestI != ColumnRuns::npos) {
-        std::snprintf(buf, sizeof buf, " (the nearest floor voxel is %.2f m away)", best);
+        const Eigen::Vector3d c = g.center({coord[bestI].x, coord[bestI].y, coord[bestI].z});
+        std::snprintf(buf, sizeof buf, " (the nearest navigable floor voxel is %.2f m away, at (%.3f, %.3f, %.3f))", best,
+                      c.x(), c.y(), c.z());
+        msg += buf;
+      }
+      // A nearer floor voxel of a component that was not kept: keeping it would make the exit reachable.
+      double rejectedBest = std::numeric_limits<double>::infinity();
+      Eigen::Vector3d rejectedAt = Eigen::Vector3d::Zero();
+      nav.rejected.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+        for (int z = run.z0; z < run.z1; ++z) {
+          const std::uint32_t i = run.first + static_cast<std::uint32_t>(z - run.z0);
+          if (nav.rejectedKind[i] != static_cast<std::uint8_t>(NavLabel::RejectedFloor)) continue;
+          const Eigen::Vector3d c = g.center({x, y, z});
+          const double d = (c - p).norm();
+          if (d < rejectedBest) {
+            rejectedBest = d;
+            rejectedAt = c;
+          }
+        }
+      });
+      if (rejectedBest < best) {
+        std::snprintf(buf, sizeof buf,
+                      "; a floor component that was not kept lies %.2f m away, at (%.3f, %.3f, %.3f): keep the "
+                      "components holding the exits (voxnav navigate --keep exits, the default) or all of them "
+                      "(--keep all) to include it",
+                      rejectedBest, rejectedAt.x(), rejectedAt.y(), rejectedAt.z());
         msg += buf;
       }
       throw std::invalid_argument(msg);
@@ -356,10 +381,13 @@ void DistanceField::compute(DistanceFieldResult& result) {
   distanceField(*space_, exits_, metric_, tolerance_, className(), result);
 }
 
-DenseGrid<float> DistanceFieldResult::denseDistance() const {
-  DenseGrid<float> out(geometry, std::numeric_limits<float>::infinity());
+DenseGrid<float> DistanceFieldResult::denseDistance(float unreached) const {
+  DenseGrid<float> out(geometry, unreached);
   space.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
-    for (int z = run.z0; z < run.z1; ++z) out.at(x, y, z) = distance[run.first + static_cast<std::uint32_t>(z - run.z0)];
+    for (int z = run.z0; z < run.z1; ++z) {
+      const float d = distance[run.first + static_cast<std::uint32_t>(z - run.z0)];
+      out.at(x, y, z) = std::isfinite(d) ? d : unreached;
+    }
   });
   return out;
 }

@@ -245,10 +245,26 @@ void NavigableSpace::compute(NavigableSpaceResult& result) {
         }
       }
       if (bestRun == ColumnRuns::npos || best > seedTolerance_ + 0.5 * std::sqrt(3.0) * g.voxelSize) {
+        // Where the nearest floor is, over the whole model (only on this error path: O(runs)).
+        double nearest = std::numeric_limits<double>::infinity();
+        Eigen::Vector3d at = Eigen::Vector3d::Zero();
+        layers.forEachRun([&](int x, int y, const ColumnRuns::Run& run) {
+          const std::uint32_t i = static_cast<std::uint32_t>(&run - layers.runs().data());
+          const Eigen::Vector3d c = g.center({x, y, floorZ[i]});
+          const double d = (c - seed).norm();
+          if (d < nearest) {
+            nearest = d;
+            at = c;
+          }
+        });
         const std::string what = k < seedNames_.size() ? seedNames_[k] + " at" : "the seed point";
-        throw std::invalid_argument("NavigableSpace: " + what + " (" + number(seed.x()) + ", " + number(seed.y()) +
-                                    ", " + number(seed.z()) + ") is not within " + number(seedTolerance_) +
-                                    " m of any navigable floor or layer voxel");
+        throw std::invalid_argument(
+            "NavigableSpace: " + what + " (" + number(seed.x()) + ", " + number(seed.y()) + ", " + number(seed.z()) +
+            ") is not within " + number(seedTolerance_) + " m of any navigable floor or layer voxel" +
+            (std::isfinite(nearest) ? ": the nearest navigable floor voxel is " + number(nearest) + " m away, at (" +
+                                          number(at.x()) + ", " + number(at.y()) + ", " + number(at.z()) +
+                                          "); move the point there or allow a larger snap distance"
+                                    : ": the model has no navigable floor for this actor"));
       }
       comps[runLabel[bestRun] - 1].kept = true;
     }

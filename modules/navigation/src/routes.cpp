@@ -6,6 +6,7 @@
 
 #include <voxnav/navigation/routes.h>
 
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 
@@ -82,7 +83,23 @@ Route planRoute(const DistanceFieldResult& f, const Eigen::Vector3d& from, doubl
       }
     }
   }
-  if (start == ColumnRuns::npos || best > tolerance + 0.5 * std::sqrt(3.0) * g.voxelSize) return r;
+  if (start == ColumnRuns::npos || best > tolerance + 0.5 * std::sqrt(3.0) * g.voxelSize) {
+    char buf[160];
+    if (!g.contains(c)) {
+      r.why = "the start lies outside the model";
+    } else if (start != ColumnRuns::npos) {
+      std::snprintf(buf, sizeof buf, "the nearest navigable voxel connected to an exit is %.2f m away (more than the snap distance %.2f m)",
+                    best, tolerance);
+      r.why = buf;
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "no navigable voxel connected to an exit within the snap distance %.2f m (the start is off the "
+                    "navigable floor, or on a part that no exit reaches)",
+                    tolerance);
+      r.why = buf;
+    }
+    return r;
+  }
 
   const MoveSet& moves = MoveSet::of(f.metric);
   const bool exact = !f.chamfer.empty();

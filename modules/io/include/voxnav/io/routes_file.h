@@ -11,7 +11,13 @@
 /// a LineString of its descent points and one of its smoothed points (properties route, kind
 /// "descent" / "smoothed", exit, exit_name, length_m, field_distance_m, from, and
 /// border_unknown_voxels / border_unknown_fraction when known), then one Point per exit at its
-/// standing point (properties exit, name, requested).
+/// standing point (properties exit, name, requested). Coordinates are rounded to the millimetre.
+/// The frame is stated twice: a `crs` member (the 2008 GeoJSON form that GDAL/OGR, and so QGIS,
+/// read; RFC 7946 readers ignore it) and a `voxnav_frame` member. Without a GeoReference the crs is
+/// an engineering (local) system in WKT, `LOCAL_CS["voxnav local frame", ...]`, so that GIS tools
+/// do not take the metres for WGS 84 degrees; with one, the coordinates are transformed into it and
+/// the crs is `urn:ogc:def:crs:EPSG::CODE`. Starts without a route are listed in `voxnav_unrouted`
+/// (route, from, reason).
 /// CSV: the header `route,kind,exit,point,x,y,z`, then one line per point, descent points before
 /// smoothed ones per route, coordinates with 4 decimals.
 
@@ -53,10 +59,32 @@ struct ExitRecord {
   Eigen::Vector3d requested = Eigen::Vector3d::Zero();  ///< m: the position the user asked for
 };
 
+/// A requested route start that leads to no exit, and why.
+struct UnroutedRecord {
+  std::size_t index = 0;  ///< its number among all requested routes
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();  ///< m: the requested start
+  std::string reason;
+};
+
+/// Where the model's local frame (x, y, z in metres, z up) sits in a projected coordinate system,
+/// for GIS tools: E = east + cos(r) x - sin(r) y, N = north + sin(r) x + cos(r) y, H = height + z,
+/// r the rotation of the model's x axis from east, counter-clockwise.
+struct GeoReference {
+  double east = 0.0, north = 0.0, height = 0.0;  ///< m: the model origin in the projected system
+  double rotationDeg = 0.0;
+  int epsg = 0;  ///< the projected system's EPSG code (metres); 0: unknown (coordinates shifted only)
+};
+
 struct RoutesData {
   std::vector<RouteRecord> routes;  ///< the routes to write (e.g. the reached ones), in order
   std::vector<ExitRecord> exits;
+  std::vector<UnroutedRecord> unrouted;  ///< requested starts without a route
+  std::optional<GeoReference> georef;    ///< empty: coordinates stay in the local frame
 };
+
+/// Parses "EAST,NORTH[,HEIGHT[,ROTATION_DEG]]" (metres, degrees); std::invalid_argument naming
+/// `option` otherwise.
+[[nodiscard]] GeoReference parseGeoReference(const std::string& text, const std::string& option);
 
 /// The GeoJSON text of `data` (see the file comment).
 [[nodiscard]] std::string routesGeoJson(const RoutesData& data);

@@ -70,8 +70,10 @@ struct DistanceFieldResult {
     const std::uint32_t i = space.find(x, y, z);
     return i == ColumnRuns::npos ? std::numeric_limits<float>::infinity() : distance[i];
   }
-  /// Dense float32 grid of distances (m): +inf where undefined (4 bytes per grid voxel).
-  [[nodiscard]] DenseGrid<float> denseDistance() const;
+  /// Dense float32 grid of distances (m), 4 bytes per grid voxel: `unreached` (default +inf)
+  /// wherever no exit is reached, outside the navigable space and in the parts of it no exit
+  /// reaches. Files take NaN, which VTK-based tools leave out of the range.
+  [[nodiscard]] DenseGrid<float> denseDistance(float unreached = std::numeric_limits<float>::infinity()) const;
   /// Dense nearest-exit grid: 0 where undefined, exit k as k + 1.
   [[nodiscard]] DenseGrid<std::uint16_t> denseNearestExit() const;
   /// Calls f(z, slice) for z = 0 .. nz-1 with the distances of that slice (+inf where undefined),

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <voxnav/navigation/distance_field.h>
@@ -25,6 +26,7 @@ namespace voxnav {
 struct Route {
   Eigen::Vector3d from{0, 0, 0};        ///< the requested start (m)
   bool reached = false;                 ///< false when the start is not on reachable navigable space
+  std::string why;                      ///< when not reached: why not, in words (for files and messages)
   Eigen::Vector3i sourceVoxel{0, 0, 0};
   int exit = -1;                        ///< index of the exit reached
   float fieldDistance = 0.0f;           ///< the field's value at the source (m)

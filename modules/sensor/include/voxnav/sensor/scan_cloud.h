@@ -33,6 +33,9 @@ struct ScanCloud {
   std::vector<Eigen::Vector3f> misses;    ///< unit world directions of beams without a return (when known)
   double maxRange = 0.0;                  ///< the scanner's maximum range (m) when known, else 0
   ScanSampling sampling;                  ///< the scanner's angular steps and blind cone when the source states them
+  /// False when the file stated no pose and `pose` is the identity by default (a PLY, or a PCD
+  /// without VIEWPOINT): carving it from the origin is then most likely wrong.
+  bool poseStated = true;
 
   [[nodiscard]] Eigen::Vector3f origin() const { return pose.position.cast<float>(); }
   [[nodiscard]] std::size_t beams() const { return points.size() + misses.size(); }
