@@ -33,6 +33,7 @@ add_executable(voxnav
   cmd_render.cpp
   cmd_simulate.cpp
   scanner_options.cpp
+  actor_options.cpp
   output_formats.cpp
   cmd_plan.cpp
   cmd_study.cpp

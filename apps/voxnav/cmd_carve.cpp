@@ -260,7 +260,7 @@ Command addCarveCommand(CLI::App& app) {
       ->check(CLI::IsMember({"walk", "projection"}))
       ->capture_default_str();
   c->add_option("--threads", a->threads, "Threads (0: all cores); the result does not depend on it")->capture_default_str();
-  c->add_option("--cut-z", a->cutZ, "Pictures: cut the oblique views at this height (m)");
+  c->add_option("--cut-z", a->cutZ, "Pictures: cut the oblique views at this height (m; default: 1.2 m above the floor seen most)");
   c->add_flag("--no-pictures", a->noPictures, "Write the model only (else also <stem>_hard.png, _transparent.png, _hard_unknown.png)");
   return {c, [a](Context& ctx) { runCarve(ctx, *a); }};
 }

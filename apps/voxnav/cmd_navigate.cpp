@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "actor_options.h"
 #include "cli.h"
 #include "navigation_job.h"
 
@@ -18,8 +19,9 @@ namespace {
 struct NavigateArgs {
   std::string model, outDir;
   std::vector<std::string> exits, exitNames, from;
-  std::string actor = "pedestrian", mode = "actor", keep = "exits", seedPoint, metric = "chamfer";
-  double height = NAN, clearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0, snap = 1.0;
+  ActorArgs actor;
+  std::string mode = "actor", keep = "exits", seedPoint, metric = "chamfer";
+  double minArea = 1.0, snap = 1.0;
   int connectivity = 6;
   std::string georef;
   int epsg = 0;
@@ -30,14 +32,10 @@ struct NavigateArgs {
 
 NavigationOptions toOptions(const NavigateArgs& a) {
   NavigationOptions o;
-  o.actor = Actor::preset(a.actor);
-  if (std::isfinite(a.height)) o.actor.height = a.height;
-  if (std::isfinite(a.clearance)) o.actor.clearance = a.clearance;
-  if (std::isfinite(a.maxStep)) o.actor.maxStep = a.maxStep;
-  if (std::isfinite(a.layer)) o.actor.layerThickness = a.layer;
+  o.actor = actorFrom(a.actor, false);
   o.mode = a.mode == "air-layer" ? NavigableSpace::Mode::AirLayer : NavigableSpace::Mode::Actor;
   // The air-layer mode tests no steps (only the layer is used): do not hold the layer to the step.
-  if (o.mode == NavigableSpace::Mode::AirLayer && !std::isfinite(a.maxStep)) o.actor.maxStep = 0.0;
+  if (o.mode == NavigableSpace::Mode::AirLayer && !std::isfinite(a.actor.maxStep)) o.actor.maxStep = 0.0;
   o.actor.validate();
   o.connectivity = static_cast<Connectivity>(a.connectivity);
   o.keep = a.keep == "seed"      ? pipeline::KeepComponents::Containing
@@ -120,13 +118,7 @@ Command addNavigateCommand(CLI::App& app) {
   c->add_option("--from", a->from, "A route start X,Y,Z (m); repeat for several");
   c->add_option("--random-sources", a->randomSources, "Also route from N random navigable floor voxels")->capture_default_str();
   c->add_option("--seed", a->seed, "Seed of --random-sources (std::mt19937_64)")->capture_default_str();
-  c->add_option("--actor", a->actor, "Actor preset: pedestrian (1.80, 0.20, 0.25, 0.30 m), wheelchair, child")
-      ->check(CLI::IsMember(Actor::presetNames()))
-      ->capture_default_str();
-  c->add_option("--height", a->height, "Actor: air needed above the floor (m; overrides the preset)");
-  c->add_option("--clearance", a->clearance, "Actor: free radius around the vertical line (m)");
-  c->add_option("--max-step", a->maxStep, "Actor: highest climbable step (m)");
-  c->add_option("--layer", a->layer, "Actor: navigable layer thickness above the floor (m)");
+  addActorOptions(*c, a->actor, "--clearance");
   c->add_option("--mode", a->mode, "actor (headroom, clearance, steps) or air-layer (the paper's office variant: a layer of air above hard voxels)")
       ->check(CLI::IsMember({"actor", "air-layer"}))
       ->capture_default_str();

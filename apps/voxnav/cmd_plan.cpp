@@ -122,15 +122,7 @@ Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const V
 
 }  // namespace
 
-Actor actorFrom(const PlanArgs& a) {
-  Actor actor = Actor::preset(a.actor);
-  if (std::isfinite(a.height)) actor.height = a.height;
-  if (std::isfinite(a.actorClearance)) actor.clearance = a.actorClearance;
-  if (std::isfinite(a.maxStep)) actor.maxStep = a.maxStep;
-  if (std::isfinite(a.layer)) actor.layerThickness = a.layer;
-  actor.validate();
-  return actor;
-}
+Actor actorFrom(const PlanArgs& a) { return actorFrom(a.actor); }
 
 PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanArgs& a, const ScannerModel& scanner,
                      const std::string& modelName) {
@@ -489,14 +481,7 @@ Command addPlanCommand(CLI::App& app) {
   c->add_flag("--strict", a->strict,
               "Verify with the paper's strict rule (observed floor only, unknown blocks) instead of the evidence the "
               "stations leave (station prior, floor and air inference; docs/carving.md)");
-  c->add_option("--actor", a->actor, "Actor preset: pedestrian (1.80, 0.20, 0.25, 0.30 m), wheelchair, child")
-      ->check(CLI::IsMember(Actor::presetNames()))
-      ->capture_default_str();
-  c->add_option("--height", a->height, "Actor: air needed above the floor (m; overrides the preset)");
-  c->add_option("--actor-clearance", a->actorClearance,
-                "Actor: free radius around the vertical line (m; `navigate --clearance`)");
-  c->add_option("--max-step", a->maxStep, "Actor: highest climbable step (m)");
-  c->add_option("--layer", a->layer, "Actor: navigable layer thickness above the floor (m)");
+  addActorOptions(*c, a->actor, "--actor-clearance");
   c->add_option("--keep", a->keep, "Layer components planned for: largest, seed (the one at --seed-point) or all (above --min-area)")
       ->check(CLI::IsMember({"largest", "seed", "all"}))
       ->capture_default_str();

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <voxnav/navigation/actor.h>
+
+#include "actor_options.h"
 #include <voxnav/navigation/navigable_space.h>
 #include <voxnav/planning/candidates.h>
 #include <voxnav/planning/station_planner.h>
@@ -34,8 +36,9 @@ struct PlanArgs {
   int surfaceStride = 4;
   // The actor, as `voxnav navigate` has it (its --clearance is --actor-clearance here: --clearance
   // is the tripod's).
-  std::string actor = "pedestrian", keep = "largest", seedPoint;
-  double height = NAN, actorClearance = NAN, maxStep = NAN, layer = NAN, minArea = 1.0;
+  ActorArgs actor;
+  std::string keep = "largest", seedPoint;
+  double minArea = 1.0;
   bool noVerify = false, noImprove = false, strict = false;
   int threads = 0;
 };

@@ -450,8 +450,31 @@ TEST(NavigableSpace, StoreysListsEachFloorLevelAndTheStairsTogether) {
   EXPECT_TRUE(std::isnan(s[2].floorZ));  // the 9 treads, each 60 voxels < 5% of 3304
   EXPECT_EQ(s[2].voxels, kTreads);
   EXPECT_NEAR(s[2].area, 1.35, 1e-9);
-  // With a share small enough, every tread is a storey of its own.
-  EXPECT_EQ(r.storeys(0.01).size(), 11u);
+  // With a share small enough, the treads (4 voxels apart) are storeys too, but each within the
+  // pedestrian's 5-voxel step of a larger level joins it: the ground takes tread 1 and the upper
+  // floor tread 9; treads 2+3, 4+5, 6+7 and 8 are taken largest (here: lowest) first: 6 storeys.
+  EXPECT_EQ(r.storeys(0.01).size(), 6u);
+}
+
+TEST(NavigableSpace, StoreysMergeFloorLevelsWithinTheActorsStep) {
+  // One floor at three heights a voxel apart (a scanned floor): 20, 30 and 10 columns wide, its
+  // tops at z = 1, 0 and 2. Each holds more than 5 % of the floor, and all lie within the
+  // pedestrian's 5-voxel step of the largest (z = 0): one storey at its height, with every voxel.
+  World w(60, 20, 45);
+  w.slab(0).hard(0, 0, 1, 20, 20, 2).hard(50, 0, 1, 60, 20, 3);
+  const NavigableSpaceResult r = navigate(w);
+  const std::vector<StoreyArea> s = r.storeys();
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].floorZ, 0.05, 1e-9);
+  EXPECT_EQ(s[0].voxels, r.floorVoxels);
+  // The same levels for an actor whose step is below a voxel: three storeys.
+  const NavigableSpaceResult flat = navigate(w, [](NavigableSpace& n) {
+    Actor a = Actor::pedestrian();
+    a.maxStep = 0.02;
+    n.setActor(a);
+    n.keepAllAbove(0.0);  // the levels are three components for this actor
+  });
+  EXPECT_EQ(flat.storeys().size(), 3u);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -275,7 +275,11 @@ std::string checkedSchema(const std::string& path, const std::string& text, std:
   if (startsWith("IFC4X")) {
     warnings.push_back("schema " + schema + " is read as IFC4 (IFC++ 2019): its entities new since IFC4 are skipped");
   } else if (!startsWith("IFC2X3") && !startsWith("IFC4")) {
-    throw InputError(path, "schema '" + schema + "' is not one IFC++ reads (IFC2X3, IFC4)", lineOf(text, at));
+    throw InputError(path,
+                     "schema '" + schema + "' is not one IFC++ reads (IFC2X3, IFC4): export the model as IFC4 or "
+                     "IFC2X3 from the authoring tool, or as a mesh (OBJ, glTF, e.g. with IfcOpenShell's IfcConvert) "
+                     "for `voxnav build mesh`",
+                     lineOf(text, at));
   }
   return schema;
 }
@@ -458,7 +462,9 @@ IfcModel readIfc(const std::string& path, const IfcReadOptions& options) {
   const auto& entities = building->getMapIfcEntities();
   if (entities.empty()) {
     std::string why = sink.messages.empty() ? std::string() : " (" + sink.messages.front() + ")";
-    throw InputError(path, "holds no IFC entity IFC++ can read" + why);
+    throw InputError(path, "holds no IFC entity IFC++ can read" + why +
+                               "; an IFC file is ISO 10303-21 text (ISO-10303-21; HEADER; ... DATA; ...) of schema "
+                               "IFC2X3 or IFC4: re-export it, or export a mesh (OBJ, glTF) for `voxnav build mesh`");
   }
   const double lengthFactor = building->getUnitConverter()->getLengthInMeterFactor();
   model.lengthUnitInMetres = lengthFactor;

@@ -327,15 +327,30 @@ std::vector<StoreyArea> NavigableSpaceResult::storeys(double minShare) const {
   std::map<int, std::size_t> perZ;
   for (const auto& v : floor()) ++perZ[v.z()];
   const double cell = geometry.voxelSize * geometry.voxelSize;
-  std::vector<StoreyArea> out;
+  // The heights holding minShare of the floor, largest first; each joins the storey of a larger
+  // one within the actor's step (kernel.stick voxels), as the actor walks between them without
+  // stairs: a real floor, scanned, spreads over a few voxel heights.
+  std::vector<std::pair<int, std::size_t>> levels;
   StoreyArea rest{std::numeric_limits<double>::quiet_NaN(), 0, 0.0};
   for (const auto& [z, n] : perZ) {
     if (static_cast<double>(n) >= minShare * static_cast<double>(floorVoxels)) {
-      out.push_back({geometry.origin.z() + (z + 1) * geometry.voxelSize, n, static_cast<double>(n) * cell});
+      levels.emplace_back(z, n);
     } else {
       rest.voxels += n;
       rest.area += static_cast<double>(n) * cell;
     }
+  }
+  std::stable_sort(levels.begin(), levels.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::vector<std::pair<int, std::size_t>> groups;  // (the largest level's z, voxels)
+  for (const auto& [z, n] : levels) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& q) { return std::abs(q.first - z) <= kernel.stick; });
+    if (g == groups.end()) groups.emplace_back(z, n);
+    else g->second += n;
+  }
+  std::sort(groups.begin(), groups.end());
+  std::vector<StoreyArea> out;
+  for (const auto& [z, n] : groups) {
+    out.push_back({geometry.origin.z() + (z + 1) * geometry.voxelSize, n, static_cast<double>(n) * cell});
   }
   if (rest.voxels > 0) out.push_back(rest);
   return out;

@@ -4,7 +4,9 @@
 
 #include <voxnav/pipeline/carving_study.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <voxnav/core/format.h>
@@ -81,8 +83,26 @@ StationsStudyRow stationsStudyRow(const VoxelModel& carved, std::size_t stations
   return row;
 }
 
+double defaultCutHeight(const VoxelModel& carved) {
+  const GridGeometry& g = carved.geometry();
+  std::vector<std::size_t> floorsAt(static_cast<std::size_t>(std::max(g.dims.z(), 0)), 0);
+  for (int z = 0; z + 1 < g.dims.z(); ++z) {
+    for (int y = 0; y < g.dims.y(); ++y) {
+      for (int x = 0; x < g.dims.x(); ++x) {
+        const std::uint8_t v = carved.at(x, y, z), above = carved.at(x, y, z + 1);
+        floorsAt[static_cast<std::size_t>(z)] +=
+            (v == kCarvedHard || v == kInferredHard) && (above == kTransparent || above == kInferredTransparent);
+      }
+    }
+  }
+  const auto most = std::max_element(floorsAt.begin(), floorsAt.end());
+  if (most == floorsAt.end() || *most == 0) return std::numeric_limits<double>::quiet_NaN();
+  return g.origin.z() + static_cast<double>(most - floorsAt.begin() + 1) * g.voxelSize + kCutAboveFloor;
+}
+
 std::vector<NamedImage> carvedPictures(const VoxelModel& carved, double cutZ) {
   const GridGeometry& g = carved.geometry();
+  if (!std::isfinite(cutZ)) cutZ = defaultCutHeight(carved);
   // Each picture draws one derived air/hard model, coloured by class through a label grid.
   VoxelModel shown(g, kAir);
   DenseGrid<std::uint32_t> labels(g, 0u);

@@ -95,8 +95,10 @@ struct NavigableSpaceResult {
   /// A dense grid of NavLabel values (1 byte per voxel).
   [[nodiscard]] DenseGrid<std::uint8_t> labels() const;
   /// Floor area grouped by height: every height holding at least `minShare` of the navigable floor
-  /// is listed on its own (a storey); the rest (stairs, ramps) is summed into one entry with
-  /// floorZ = NaN, listed last when not empty.
+  /// is a storey, and storeys within the actor's step of a larger one are merged into it (a
+  /// scanned floor spreads over a few voxel heights; floorZ is then its largest level's), listed
+  /// by height; the rest (stairs, ramps) is summed into one entry with floorZ = NaN, listed last
+  /// when not empty.
   [[nodiscard]] std::vector<StoreyArea> storeys(double minShare = 0.05) const;
 };
 

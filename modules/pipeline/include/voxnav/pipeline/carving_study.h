@@ -52,7 +52,14 @@ struct StationsStudyRow {
 
 /// The carved model in pictures (the paper's Fig. 5): oblique views of its hard voxels
 /// ("hard.png"), its transparent voxels ("transparent.png") and hard + unknown ("hard_unknown.png",
-/// what blocks an actor), each class in its own colour, cut at `cutZ` m when finite.
+/// what blocks an actor), each class in its own colour, cut at `cutZ` m; NaN: at
+/// defaultCutHeight(carved), so that the unknown around a building does not hide it as a box.
 [[nodiscard]] std::vector<NamedImage> carvedPictures(const VoxelModel& carved, double cutZ);
+
+/// Where a cut shows the rooms of a carved model: kCutAboveFloor above its most observed floor
+/// (the height with the most hard voxels under a transparent one); NaN when no floor is seen.
+[[nodiscard]] double defaultCutHeight(const VoxelModel& carved);
+/// 1.2 m: a plan cut's height above the floor (below door heads, above furniture and sills).
+inline constexpr double kCutAboveFloor = 1.2;
 
 }  // namespace voxnav::pipeline
