@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "cli_validators.h"
 #include "mesh_source.h"
 
 namespace voxnav::cli {
@@ -238,7 +239,7 @@ Command addBuildCommand(CLI::App& app) {
   f->add_option("-o,--output", plan->output, "The model to write (.nrrd, gzip-encoded uint8)")->required();
   f->add_option("--downscale", plan->downscale,
                 "Image pixels per voxel (integer >= 1; default: the config's); voxel size = downscale / pixels per metre")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   f->add_option("--surface", plan->surface, "Also write the hard voxels' boundary surface (.ply mesh, metres)");
   f->add_option("--cloud", plan->cloud, "Also write the hard voxels' centres as a point cloud (.pcd or .ply)");
   auto mesh = std::make_shared<BuildMeshOptions>();
@@ -246,14 +247,14 @@ Command addBuildCommand(CLI::App& app) {
                                               "glTF/GLB, FBX, DAE and the other formats assimp reads (docs/meshes.md)");
   m->add_option("mesh", mesh->mesh, "The mesh or .ifc file")->required()->check(CLI::ExistingFile);
   m->add_option("-o,--output", mesh->output, "The model to write (.nrrd, gzip-encoded uint8)")->required();
-  m->add_option("--voxel-size", mesh->voxelSize, "Voxel edge (m)")->check(CLI::PositiveNumber)->capture_default_str();
+  m->add_option("--voxel-size", mesh->voxelSize, "Voxel edge (m)")->check(positiveNumber())->capture_default_str();
   addMeshSourceOptions(*m, mesh->source);
   m->add_option("--fill", mesh->fill,
                 "closed: also fill the inside of closed volumes (solids with outward normals); none: the surface only")
       ->check(CLI::IsMember({"closed", "none"}))
       ->capture_default_str();
   m->add_option("--padding", mesh->padding, "Voxels of air around the mesh's bounds")
-      ->check(CLI::NonNegativeNumber)
+      ->check(positiveNumber(true))
       ->capture_default_str();
   m->add_option("--surface", mesh->surface, "Also write the hard voxels' boundary surface (.ply mesh, metres)");
   m->add_option("--cloud", mesh->cloud, "Also write the hard voxels' centres as a point cloud (.pcd or .ply)");

@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "cli_validators.h"
 #include "simulation_job.h"
 #include "demo_carving.h"
 #include "demo_office.h"
@@ -369,7 +370,7 @@ Command addDemoCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--downscale", *downscale,
                 "office only: image pixels per voxel (default: the plans' 3 = 4.57 cm voxels; 6 = 9.14 cm, a quick run)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   return {c, [o, dataset, downscale](Context& ctx) {
             if (*dataset == "office") return runOfficeDemo(ctx, {o->outDir, *downscale});
             if (*downscale != 0) throw std::invalid_argument("demo: --downscale applies to --dataset office only");

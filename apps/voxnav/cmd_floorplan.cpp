@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "cli_validators.h"
 
 namespace voxnav::cli {
 namespace {
@@ -45,7 +46,7 @@ void addExtractionOptions(CLI::App* c, ExtractionArgs& a) {
   c->add_option("--min-coverage", a.coverage, "Fraction (0-1] of a pixel a --colour must cover to be ink")->capture_default_str();
   c->add_option("--reduce", a.reduce,
                 "Pixels per output pixel (a block is ink when any pixel is); 0: the scale / 100 px/m, rounded (1 cm pixels)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(positiveNumber(true))
       ->capture_default_str();
   c->add_option("--close", a.close,
                 "Closing disc diameter (m): bridges breaks in strokes and joins wall outline pairs; 0 = none; -1 = the "
@@ -185,6 +186,8 @@ void runWalls(Context& ctx, const WallsArgs& a) {
   if (!a.overlay.empty() && a.truth.empty()) throw std::invalid_argument("floorplan walls: --overlay needs --truth");
   io::refuseToOverwriteInput(a.output, {a.image, a.truth});
   if (!a.overlay.empty()) io::refuseToOverwriteInput(a.overlay, {a.image, a.truth});
+  prepareOutputFile(a.output);
+  if (!a.overlay.empty()) prepareOutputFile(a.overlay, "--overlay");
   const double ppm = a.ppm > 0 ? a.ppm : a.ppf > 0 ? a.ppf / 0.3048 : referenceScale(a.reference);
   WallExtractionReport rep;
   nlohmann::json checks = nlohmann::json::object();

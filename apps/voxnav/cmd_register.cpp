@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include <voxnav/core/errors.h>
@@ -247,9 +248,12 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   const std::vector<ScanCloud> placeholder(1);
   reg.setInputScans(placeholder);
   reg.validate();
+  ensureDirectory(a.outDir);  // before minutes of reading and registering
   Stopwatch sw;
   std::vector<ScanCloud> clouds;  // the downsampled scans: all that registration and levelling need
+  std::optional<StepProgress> step(std::in_place, ctx, "reading and downsampling " + std::to_string(a.scans.size()) + " scan files");
   const std::vector<InputScan> inputs = readInputs(a.scans, reg.voxelSize(), clouds);
+  step.reset();
   const double readSeconds = sw.seconds();
   if (inputs.size() < 2) {
     throw std::invalid_argument("register needs at least two scans, got " + std::to_string(inputs.size()));
@@ -279,7 +283,9 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   for (const char* f : {"poses.csv", "registration.json", "scans.e57"}) io::refuseToOverwriteInput(out(f), inputFiles);
 
   RegistrationResult result;
+  step.emplace(ctx, "registering " + std::to_string(clouds.size()) + " scans");
   reg.compute(result);
+  step.reset();
 
   // Levelling (levelling.h): each scan's own floor made horizontal by a rotation about its
   // scanner, which also removes the pitch and roll errors that registration leaves along a

@@ -41,6 +41,7 @@ void runRender(Context& ctx, const RenderOptions& o) {
   if (!o.labels.empty()) inputs.push_back(o.labels);
   if (!o.field.empty()) inputs.push_back(o.field);
   io::refuseToOverwriteInput(o.output, inputs);
+  prepareOutputFile(o.output);
 
   Stopwatch sw;
   const io::ModelFile model = io::readModel(o.model);

@@ -13,6 +13,8 @@
 
 #include <voxnav/core/errors.h>
 
+#include "cli_validators.h"
+
 namespace voxnav::cli {
 namespace {
 
@@ -30,7 +32,7 @@ void addMeshSourceOptions(CLI::App& c, MeshSourceOptions& o) {
   c.add_option("--units", o.units,
                "Mesh: the file's length unit, m dm cm mm ft in (default: metres, or the unit the file states: "
                "Collada, FBX; glTF is metres). IFC states its own");
-  c.add_option("--scale,--mesh-scale", o.scale, "Mesh: metres per file unit (instead of --units)")->check(CLI::PositiveNumber);
+  c.add_option("--scale,--mesh-scale", o.scale, "Mesh: metres per file unit (instead of --units)")->check(positiveNumber());
   c.add_option("--up,--mesh-up", o.up, "Mesh: which file axis is up: auto (y for glTF and Collada; z otherwise), y, z")
       ->check(CLI::IsMember({"auto", "y", "z"}))
       ->capture_default_str();

@@ -91,9 +91,12 @@ TEST_F(CliFailures, RenderOfABadModelOrRoutesFileOrIntoAMissingDirectoryWritesNo
   const std::string routes = write("bad.geojson", "{\"type\": \"Feature\"}");
   expectFailureLeavesNothing("render " + model + " --routes " + routes + " -o " + out("r.png"), 3);
   expectFailureLeavesNothing("render " + model + " --view sideways -o " + out("r.png"), 2);
-  // The picture is rendered, then its write fails: no temporary file may stay in out/.
-  const CliRun r = runCli("render " + model + " --width 200 -o " + out("missing/r.png"));
-  EXPECT_NE(r.exitCode, 0) << r.output;
+  // An output whose folder cannot be made (a file is in the way): refused before rendering (exit 2
+  // naming the option), nothing written. A missing folder is made (test_cli_hostile.cpp).
+  write("afile", "");
+  const CliRun r = runCli("render " + model + " --width 200 -o " + in("afile") + "/r.png");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("-o: cannot create the folder of"), std::string::npos) << r.output;
   EXPECT_TRUE(outputs().empty());
 }
 
