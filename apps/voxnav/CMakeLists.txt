@@ -42,6 +42,7 @@ add_executable(voxnav
   carving_job.cpp
   demo_carving.cpp
   render_inputs.cpp
+  json_summary.cpp
   ${embedded_cpp})
 target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE

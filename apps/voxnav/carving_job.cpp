@@ -6,6 +6,7 @@
 #include <voxnav/render/render.h>
 
 #include "cli.h"
+#include "json_summary.h"
 
 namespace voxnav::cli {
 
@@ -22,9 +23,9 @@ std::vector<std::string> writeCarvedPictures(const VoxelModel& carved, const std
 nlohmann::json carvingJson(const CarvedModel& c) {
   const ClassCounts n = countClasses(c.model);
   const CarvingStats& s = c.stats;
-  return {{"grid", c.model.geometry().describe()},
+  return {{"grid", gridJson(c.model.geometry())},
           {"voxels", {{"unknown", n.unknown}, {"transparent", n.transparent}, {"hard", n.hard}}},
-          {"scans", s.scans},
+          {"scan_count", s.scans},
           {"beams", s.beams()},
           {"returns", s.returns},
           {"returns_outside_grid", s.returnsOutside},
@@ -33,7 +34,6 @@ nlohmann::json carvingJson(const CarvedModel& c) {
           {"voxel_visits", s.voxelSteps},
           {"voxels_asked", s.voxelsAsked},
           {"voxel_tests", s.voxelTests},
-          {"seconds", s.seconds},
           {"beams_per_second", s.seconds > 0.0 ? static_cast<double>(s.beams()) / s.seconds : 0.0}};
 }
 
@@ -66,8 +66,7 @@ nlohmann::json evidenceJson(const EvidenceStats& stats) {
           {"fan_air_voxels", stats.fanAir},
           {"inference_candidates", stats.candidates},
           {"inferred_floor_voxels", stats.inferredFloor},
-          {"inferred_air_voxels", stats.inferredAir},
-          {"seconds", stats.seconds}};
+          {"inferred_air_voxels", stats.inferredAir}};
 }
 
 nlohmann::json truthJson(const pipeline::TruthComparison& c) {

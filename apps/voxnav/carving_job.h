@@ -22,10 +22,11 @@ namespace voxnav::cli {
 std::vector<std::string> writeCarvedPictures(const VoxelModel& carved, const std::string& outDir,
                                              const std::string& prefix, double cutZ);
 
-/// The class counts and carving statistics.
+/// The class counts and carving statistics (its time, carved.stats.seconds, is the caller's
+/// "seconds" step "carve").
 [[nodiscard]] nlohmann::json carvingJson(const CarvedModel& carved);
 
-/// What evidence completion did (per station and in all).
+/// What evidence completion did (per station and in all; its time is the caller's step "evidence").
 [[nodiscard]] nlohmann::json evidenceJson(const EvidenceStats& stats);
 
 /// The comparison of pipeline::compareWithTruth() as JSON.

@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "mesh_source.h"
 
 namespace voxnav::cli {
@@ -31,13 +32,11 @@ struct BuildBoxesOptions {
   bool raw = false;
 };
 
-/// The summary keys every build writes.
+/// The summary keys every build writes (docs/json.md).
 void summarizeModel(Context& ctx, const VoxelModel& model, const std::string& output, std::size_t hard) {
   const GridGeometry& g = model.geometry();
-  ctx.summary["output"] = output;
-  ctx.summary["dims"] = {g.dims.x(), g.dims.y(), g.dims.z()};
-  ctx.summary["origin"] = {g.origin.x(), g.origin.y(), g.origin.z()};
-  ctx.summary["voxel_size"] = g.voxelSize;
+  addOutput(ctx.summary, output, FileKind::Model);
+  ctx.summary["grid"] = gridJson(g);
   ctx.summary["voxels"] = g.voxelCount();
   ctx.summary["hard_voxels"] = hard;
 }
@@ -62,9 +61,9 @@ void runBuildBoxes(Context& ctx, const BuildBoxesOptions& o) {
   summarizeModel(ctx, model, o.output, hard);
   ctx.summary["boxes"] = builder.program().operations.size();
   ctx.summary["clipped_boxes"] = builder.clippedBoxes();
-  ctx.summary["files"] = builder.program().files;
-  ctx.summary["seconds_build"] = buildSeconds;
-  ctx.summary["seconds_write"] = ws.seconds();
+  for (const std::string& f : builder.program().files) addInput(ctx.summary, f, FileKind::BoxScript);
+  setSeconds(ctx.summary, "build", buildSeconds);
+  setSeconds(ctx.summary, "write", ws.seconds());
 }
 
 struct BuildFloorplanOptions {
@@ -104,22 +103,34 @@ void runBuildFloorplan(Context& ctx, const BuildFloorplanOptions& o) {
           std::to_string(r.imageHeight) + " pixel images, downscale " + std::to_string(builder.config().downscale) +
           "): " + std::to_string(r.hardVoxels) + " hard voxels -> " + o.output);
   summarizeModel(ctx, model, o.output, r.hardVoxels);
-  ctx.summary["name"] = builder.config().name;
-  ctx.summary["pixels_per_metre"] = builder.config().pixelsPerMetre;
-  ctx.summary["downscale"] = builder.config().downscale;
-  ctx.summary["image_size"] = {r.imageWidth, r.imageHeight};
-  ctx.summary["slabs"] = builder.config().slabs.size();
-  ctx.summary["storeys"] = builder.config().storeys.size();
+  const FloorplanConfig& fc = builder.config();
+  ctx.summary["name"] = fc.name;
+  ctx.summary["pixels_per_metre"] = fc.pixelsPerMetre;
+  ctx.summary["downscale"] = fc.downscale;
+  ctx.summary["image_size_px"] = {r.imageWidth, r.imageHeight};
+  nlohmann::json slabs = nlohmann::json::array(), storeys = nlohmann::json::array();
+  for (const FloorplanSlab& slab : fc.slabs) slabs.push_back({{"elevation_m", slab.elevation}, {"thickness_m", slab.thickness}});
+  for (std::size_t k = 0; k < fc.storeys.size(); ++k) {
+    const FloorplanStorey& st = fc.storeys[k];
+    const auto slab = static_cast<std::size_t>(st.slab);
+    nlohmann::json j = storeyJson("storey " + std::to_string(k), slab < fc.slabs.size() ? fc.slabs[slab].elevation : NAN);
+    j["height_m"] = st.height;
+    j["slab"] = st.slab;
+    storeys.push_back(j);
+  }
+  ctx.summary["slabs"] = slabs;
+  ctx.summary["storeys"] = storeys;
   ctx.summary["slab_columns"] = r.slabColumns;
   ctx.summary["step_columns"] = r.stepColumns;
   ctx.summary["wall_columns"] = r.wallColumns;
-  ctx.summary["files"] = inputs;
-  if (!o.surface.empty()) ctx.summary["surface"] = o.surface;
-  if (!o.cloud.empty()) ctx.summary["cloud"] = o.cloud;
-  ctx.summary["seconds_read_images"] = r.secondsRead;
-  ctx.summary["seconds_build"] = buildSeconds;
-  ctx.summary["seconds_write"] = writeSeconds;
-  ctx.summary["seconds_extras"] = es.seconds();
+  addInput(ctx.summary, o.config, FileKind::FloorplanConfig);
+  for (const std::string& f : fc.imageFiles()) addInput(ctx.summary, f, FileKind::Image);
+  addOutput(ctx.summary, o.surface, FileKind::SurfaceMesh);
+  addOutput(ctx.summary, o.cloud, FileKind::PointCloud);
+  setSeconds(ctx.summary, "read", r.secondsRead);
+  setSeconds(ctx.summary, "build", buildSeconds - r.secondsRead);
+  setSeconds(ctx.summary, "write", writeSeconds);
+  setSeconds(ctx.summary, "extras", es.seconds());
 }
 
 struct BuildMeshOptions {
@@ -191,9 +202,10 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   ctx.summary["unclosed_columns"] = st.unclosedColumns;
   ctx.summary["overlap_tests"] = st.overlapTests;
   ctx.summary["overlaps"] = st.overlaps;
-  ctx.summary["scale"] = source.scale;
+  ctx.summary["length_unit_m"] = source.scale;
+  addInput(ctx.summary, o.mesh, source.ifc ? FileKind::Ifc : FileKind::Mesh);
   if (source.ifc) {
-    ctx.summary["schema"] = source.ifc->schema;
+    ctx.summary["ifc_schema"] = source.ifc->schema;
     ctx.summary["storeys"] = storeysJson(*source.ifc);
     ctx.summary["elements"] = source.elements;
     ctx.summary["solid_classes"] = source.solidClasses;
@@ -205,12 +217,12 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
     if (!source.ifc->warnings.empty())
       ctx.say("note: " + std::to_string(source.ifc->warnings.size()) + " IFC warnings (the JSON summary lists them)");
   }
-  if (!o.surface.empty()) ctx.summary["surface"] = o.surface;
-  if (!o.cloud.empty()) ctx.summary["cloud"] = o.cloud;
-  ctx.summary["seconds_read"] = readSeconds;
-  ctx.summary["seconds_surface"] = st.secondsSurface;
-  ctx.summary["seconds_fill"] = st.secondsFill;
-  ctx.summary["seconds_write"] = writeSeconds;
+  addOutput(ctx.summary, o.surface, FileKind::SurfaceMesh);
+  addOutput(ctx.summary, o.cloud, FileKind::PointCloud);
+  setSeconds(ctx.summary, "read", readSeconds);
+  setSeconds(ctx.summary, "surface", st.secondsSurface);
+  setSeconds(ctx.summary, "fill", st.secondsFill);
+  setSeconds(ctx.summary, "write", writeSeconds);
 }
 
 }  // namespace

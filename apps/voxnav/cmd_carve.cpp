@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 
 namespace voxnav::cli {
 namespace {
@@ -124,7 +125,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   nlohmann::json perScan = nlohmann::json::array();
   forEachScan([&](const std::string& path, ScanCloud& s) {
     perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
-                       {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}}});
+                       {"position_m", pointJson(s.pose.position)}});
     carving.add(s);
   });
   if (carving.scans() == 0) throw std::invalid_argument("the scan files hold no scans");
@@ -140,9 +141,17 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   const double writeSeconds = sw.seconds();
 
   ctx.summary = carvingJson(carved);
-  if (complete) ctx.summary["evidence"] = evidenceJson(completed.stats);
-  ctx.summary["output"] = a.output;
-  ctx.summary["scan_files"] = perScan;
+  for (const std::string& path : a.scans) addInput(ctx.summary, path, FileKind::Scan);
+  addInput(ctx.summary, a.poses, FileKind::Poses);
+  addInput(ctx.summary, a.like, FileKind::Model);
+  addInput(ctx.summary, a.truth, FileKind::Model);
+  addOutput(ctx.summary, a.output, FileKind::CarvedModel);
+  setSeconds(ctx.summary, "carve", carved.stats.seconds);
+  if (complete) {
+    ctx.summary["evidence"] = evidenceJson(completed.stats);
+    setSeconds(ctx.summary, "evidence", completed.stats.seconds);
+  }
+  ctx.summary["scans"] = perScan;
   ctx.summary["miss_policy"] = a.misses;
   const ClassCounts n = countClasses(model);
   ctx.say("carved " + std::to_string(carved.stats.scans) + " scans (" + std::to_string(carved.stats.beams()) +
@@ -169,7 +178,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     const pipeline::TruthComparison cmp = pipeline::compareWithTruth(model, truth->grid, seed);
     ctx.summary["truth"] = truthJson(cmp);
     ctx.summary["truth"]["file"] = a.truth;
-    ctx.summary["seconds_evaluation"] = sw.seconds();
+    setSeconds(ctx.summary, "evaluate", sw.seconds());
     const CarvingEvaluation& e = cmp.classes;
     ctx.say("against " + a.truth + ": " + formatted("%.1f", 100 * e.surfaceObservedFraction()) +
             "% of the hard surface observed (" + formatted("%.1f", 100 * e.surfaceNearFraction()) + "% within a voxel), " +
@@ -183,12 +192,11 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     const std::string dir = outPath.has_parent_path() ? outPath.parent_path().string() : ".";
     std::string stem = outPath.filename().string();
     if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".nrrd") stem.resize(stem.size() - 5);
-    ctx.summary["pictures"] = writeCarvedPictures(model, dir, stem + "_", a.cutZ);
-    ctx.summary["seconds_pictures"] = sw.seconds();
+    addOutputs(ctx.summary, dir, writeCarvedPictures(model, dir, stem + "_", a.cutZ));
+    setSeconds(ctx.summary, "pictures", sw.seconds());
   }
-  ctx.summary["seconds_read"] = readSeconds;
-  ctx.summary["seconds_write"] = writeSeconds;
-  ctx.summary["seconds_total"] = total.seconds();
+  setSeconds(ctx.summary, "read", readSeconds);
+  setSeconds(ctx.summary, "write", writeSeconds);
 }
 
 }  // namespace

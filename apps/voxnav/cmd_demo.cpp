@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "simulation_job.h"
 #include "demo_carving.h"
 #include "demo_office.h"
@@ -210,16 +211,16 @@ void reportSimulation(MarkdownReport& report, const DemoDataset& ds, const Scann
   report.line("| station | position (m) | returns | of the beams | time (s) | rays/s |");
   report.line("|---|---|---|---|---|---|");
   for (const auto& st : sim["stations"]) {
-    const auto& p = st["position"];
+    const auto& p = st["position_m"];
     const double beams = st["beams"].get<double>();
     report.line("| " + st["name"].get<std::string>() + " | (" + formatted("%.2f", p[0].get<double>()) + ", " +
                 formatted("%.2f", p[1].get<double>()) + ", " + formatted("%.2f", p[2].get<double>()) + ") | " +
-                std::to_string(st["hits"].get<std::size_t>()) + " | " +
-                formatted("%.1f", 100.0 * st["hits"].get<double>() / beams) + "% | " + formatted("%.3f", st["seconds"].get<double>()) +
+                std::to_string(st["returns"].get<std::size_t>()) + " | " +
+                formatted("%.1f", 100.0 * st["returns"].get<double>() / beams) + "% | " + formatted("%.3f", st["simulate_s"].get<double>()) +
                 " | " + formatted("%.1f", st["rays_per_second"].get<double>() / 1e6) + " M |");
   }
-  report.line("| **all** | | **" + std::to_string(sim["hits"].get<std::size_t>()) + "** | " +
-              formatted("%.1f", 100.0 * sim["hits"].get<double>() / sim["beams"].get<double>()) + "% of " +
+  report.line("| **all** | | **" + std::to_string(sim["returns"].get<std::size_t>()) + "** | " +
+              formatted("%.1f", 100.0 * sim["returns"].get<double>() / sim["beams"].get<double>()) + "% of " +
               std::to_string(sim["beams"].get<std::size_t>()) + " | " + formatted("%.3f", sim["seconds"]["simulate"].get<double>()) +
               " | " + formatted("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M |");
   report.line();
@@ -312,7 +313,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   const nlohmann::json& sim = simOut.summary;
   steps["simulation"] = sim["seconds"];
   for (const auto& p : simOut.pictures) pictures.push_back(scanDir + "/" + p);
-  ctx.say("simulated " + std::to_string(stations.size()) + " scans: " + std::to_string(sim["hits"].get<std::size_t>()) +
+  ctx.say("simulated " + std::to_string(stations.size()) + " scans: " + std::to_string(sim["returns"].get<std::size_t>()) +
           " returns of " + std::to_string(sim["beams"].get<std::size_t>()) + " beams, " +
           formatted("%.1f", sim["rays_per_second"].get<double>() / 1e6) + " M rays/s");
   reportSimulation(report, ds, scanner, simOut, scanDir);
@@ -338,16 +339,27 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh, scans and report.md to " +
           o.outDir);
   ctx.summary["dataset"] = ds.name;
-  ctx.summary["output_dir"] = o.outDir;
-  ctx.summary["dims"] = {g.dims.x(), g.dims.y(), g.dims.z()};
-  ctx.summary["voxel_size"] = g.voxelSize;
+  ctx.summary["grid"] = gridJson(g);
   ctx.summary["hard_voxels"] = built.hard;
   ctx.summary["boxes"] = built.program.operations.size();
-  ctx.summary["pictures"] = pictures;
+  addOutput(ctx.summary, out(ds.name + ".nrrd"), FileKind::Model);
+  addOutput(ctx.summary, out(ds.name + "_hard.pcd"), FileKind::PointCloud);
+  addOutput(ctx.summary, out(ds.name + "_surface.ply"), FileKind::SurfaceMesh);
+  addOutputs(ctx.summary, o.outDir, navOut.files);
+  addOutputs(ctx.summary, out(scanDir), simOut.files);
+  addOutputs(ctx.summary, carving["outputs"]);
+  carving.erase("outputs");
+  if (carving.contains("planned")) {
+    addOutputs(ctx.summary, carving["planned"]["outputs"]);
+    carving["planned"].erase("outputs");
+  }
+  addOutputs(ctx.summary, o.outDir, pictures);
+  addOutput(ctx.summary, out("report.md"), FileKind::Report);
   ctx.summary["navigation"] = ns;
   ctx.summary["simulation"] = sim;
   ctx.summary["carving"] = carving;
-  ctx.summary["seconds"] = steps;
+  // One level of steps (the nested jobs keep their own "seconds").
+  for (const auto& [step, value] : steps.items()) setSeconds(ctx.summary, step, value.is_number() ? value.get<double>() : secondsSum(value));
 }
 
 }  // namespace

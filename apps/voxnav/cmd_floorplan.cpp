@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 
 namespace voxnav::cli {
 namespace {
@@ -130,10 +131,10 @@ GreyImage extractCheckedWalls(Context& ctx, const std::string& path, const Image
 }
 
 nlohmann::json reportJson(const WallExtractionReport& r) {
-  return {{"size", {r.width, r.height}},       {"pixels_per_metre", r.pixelsPerMetre}, {"ink_pixels", r.inkPixels},
+  return {{"size_px", {r.width, r.height}},    {"pixels_per_metre", r.pixelsPerMetre}, {"ink_pixels", r.inkPixels},
           {"outline_spacing_m", r.outlineSpacing}, {"close_m", r.closeGap},
-          {"filled_pixels", r.filledPixels},   {"wall_pixels", r.wallPixels},          {"seconds_ink", r.secondsInk},
-          {"seconds_morphology", r.secondsMorphology}};
+          {"filled_pixels", r.filledPixels},   {"wall_pixels", r.wallPixels},
+          {"seconds", {{"ink", r.secondsInk}, {"morphology", r.secondsMorphology}}}};
 }
 nlohmann::json scoreJson(const WallScore& s) {
   return {{"iou", s.iou},
@@ -203,8 +204,9 @@ void runWalls(Context& ctx, const WallsArgs& a) {
   ctx.summary = reportJson(rep);
   ctx.summary.update(checks);
   ctx.summary["drawing_pixels_per_metre"] = ppm;
-  ctx.summary["image"] = a.image;
-  ctx.summary["output"] = a.output;
+  addInput(ctx.summary, a.image, FileKind::Image);
+  addInput(ctx.summary, a.truth, FileKind::Image);
+  addOutput(ctx.summary, a.output, FileKind::Image);
   char line[200];
   std::snprintf(line, sizeof line, "%d x %d walls image at %.4g px/m: %zu wall pixels (%.2f m^2) -> %s", rep.width, rep.height,
                 rep.pixelsPerMetre, rep.wallPixels, static_cast<double>(rep.wallPixels) / (rep.pixelsPerMetre * rep.pixelsPerMetre),
@@ -215,6 +217,7 @@ void runWalls(Context& ctx, const WallsArgs& a) {
     ctx.summary["score"] = scoreJson(s);
     ctx.say(scoreLine(s));
     if (!a.overlay.empty()) io::writePng(a.overlay, wallOverlay(walls, truth));
+    addOutput(ctx.summary, a.overlay, FileKind::Picture);
   }
 }
 
@@ -300,14 +303,16 @@ FloorImages runFloor(Context& ctx, const MlstructArgs& a, const MlstructPlan& pl
   f.seconds = sw.seconds();
   summary.update(reportJson(rep));
   summary["floor"] = plan.floorId;
-  summary["image"] = plan.image;
-  summary["pixels_per_metre_drawing"] = plan.pixelsPerMetre;
+  summary["drawing"] = plan.image;
+  summary["drawing_pixels_per_metre"] = plan.pixelsPerMetre;
   summary["truth_rectangles"] = plan.walls.size();
   summary["score"] = scoreJson(score);
-  summary["output_dir"] = dir;
   summary["config"] = out("plan.json");
-  summary["voxel_size"] = downscale / s;
-  summary["seconds"] = f.seconds;
+  summary["voxel_size_m"] = downscale / s;
+  summary["seconds"]["total"] = f.seconds;
+  for (const char* name : {"walls_full.png", "truth.png", "walls.png", "slab.png"}) summary["outputs"].push_back(fileJson(out(name), FileKind::Image));
+  summary["outputs"].push_back(fileJson(out("overlay.png"), FileKind::Picture));
+  summary["outputs"].push_back(fileJson(out("plan.json"), FileKind::FloorplanConfig));
   char line[240];
   std::snprintf(line, sizeof line, "floor %s: IoU %.3f, precision %.3f, recall %.3f (%zu rectangles, %.4g px/m, %.1f s) -> %s",
                 plan.floorId.c_str(), score.iou, score.precision, score.recall, plan.walls.size(), plan.pixelsPerMetre,
@@ -331,7 +336,7 @@ nlohmann::json writeStack(const MlstructArgs& a, const std::vector<FloorImages>&
   }
   const int width = static_cast<int>(std::ceil((right - left) * scale)), height = static_cast<int>(std::ceil((top - bottom) * scale));
   const double storeyHeight = a.storeyHeight > 0.0 ? a.storeyHeight : a.wallHeight + a.slabThickness;
-  nlohmann::json slabs = nlohmann::json::array(), storeys = nlohmann::json::array();
+  nlohmann::json slabs = nlohmann::json::array(), storeys = nlohmann::json::array(), written = nlohmann::json::array();
   for (std::size_t i = 0; i < floors.size(); ++i) {
     const FloorImages& f = floors[i];
     GreyImage walls(width, height, 255), slab(width, height, 255);
@@ -352,6 +357,8 @@ nlohmann::json writeStack(const MlstructArgs& a, const std::vector<FloorImages>&
     const std::string wallsName = "walls_" + f.id + ".png", slabName = "slab_" + f.id + ".png";
     io::writePng((std::filesystem::path(dir) / wallsName).string(), walls);
     io::writePng((std::filesystem::path(dir) / slabName).string(), slab);
+    written.push_back(fileJson((std::filesystem::path(dir) / wallsName).string(), FileKind::Image));
+    written.push_back(fileJson((std::filesystem::path(dir) / slabName).string(), FileKind::Image));
     slabs.push_back({{"image", slabName}, {"elevation", static_cast<double>(i) * storeyHeight}, {"thickness", a.slabThickness}});
     storeys.push_back({{"walls", wallsName}, {"slab", i}, {"height", a.wallHeight}});
   }
@@ -365,8 +372,9 @@ nlohmann::json writeStack(const MlstructArgs& a, const std::vector<FloorImages>&
                                  {"storeys", storeys}};
   const std::string file = (std::filesystem::path(dir) / "plan.json").string();
   io::writeTextFile(file, config.dump(2) + "\n");
-  return {{"config", file}, {"storeys", floors.size()}, {"storey_height", storeyHeight}, {"size", {width, height}},
-          {"pixels_per_metre", scale}};
+  written.push_back(fileJson(file, FileKind::FloorplanConfig));
+  return {{"config", file},          {"storey_count", floors.size()}, {"storey_height_m", storeyHeight},
+          {"size_px", {width, height}}, {"pixels_per_metre", scale},      {"outputs", written}};
 }
 
 void runMlstruct(Context& ctx, const MlstructArgs& a) {
@@ -407,21 +415,21 @@ void runMlstruct(Context& ctx, const MlstructArgs& a) {
       summary["error"] = e.what();
       ctx.say(std::string("error: ") + e.what());
     }
+    addOutputs(ctx.summary, summary["outputs"]);  // the floor's files, in the command's list
+    summary.erase("outputs");
     list.push_back(summary);
   }
-  if (single) {
-    ctx.summary = list[0];
-  } else {
-    ctx.summary["floors"] = list;
-    ctx.summary["output_dir"] = a.outDir;
-  }
-  ctx.summary["plan"] = a.plan;
+  ctx.summary["floors"] = list;
+  addInput(ctx.summary, a.plan, FileKind::MlstructPlan);
+  for (const MlstructPlan& p : plans) addInput(ctx.summary, p.image, FileKind::Image);
   if (!floors.empty()) {
     ctx.summary["mean_iou"] = iouSum / static_cast<double>(floors.size());
     if (plans.size() > 1) ctx.say("mean IoU over " + std::to_string(floors.size()) + " floors: " + formatted("%.3f", iouSum / static_cast<double>(floors.size())));
   }
   if (a.stack && !floors.empty()) {
     ctx.summary["stack"] = writeStack(a, floors, (std::filesystem::path(a.outDir) / "stacked").string());
+    addOutputs(ctx.summary, ctx.summary["stack"]["outputs"]);
+    ctx.summary["stack"].erase("outputs");
     ctx.say("stacked config for `voxnav build floorplan`: " + ctx.summary["stack"]["config"].get<std::string>());
   }
   if (!failures.empty()) {

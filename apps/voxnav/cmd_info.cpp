@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "mesh_source.h"
 
 namespace voxnav::cli {
@@ -44,23 +45,23 @@ nlohmann::json histogram(const DenseGrid<T>& g) {
 void runScanInfo(Context& ctx, const std::string& path, io::ScanFormat format) {
   std::vector<io::E57ScanInfo> e57;
   const std::vector<ScanCloud> scans = format == io::ScanFormat::E57 ? io::readE57(path, &e57) : io::readScans(path);
-  ctx.summary["file"] = path;
+  addInput(ctx.summary, path, FileKind::Scan);
   ctx.summary["format"] = io::scanFormatName(format);
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = 0; i < scans.size(); ++i) {
     const ScanCloud& s = scans[i];
     const Eigen::Quaterniond q = s.pose.orientation.normalized();
     nlohmann::json j = {{"name", s.name},
-                        {"points", s.points.size()},
+                        {"returns", s.points.size()},
                         {"misses", s.misses.size()},
-                        {"position", {s.pose.position.x(), s.pose.position.y(), s.pose.position.z()}},
-                        {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                        {"max_range", s.maxRange}};
+                        {"position_m", pointJson(s.pose.position)},
+                        {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                        {"max_range_m", s.maxRange}};
     if (!s.points.empty()) {
       Eigen::AlignedBox3f box;
       for (const auto& p : s.points) box.extend(p);
-      j["bounds_min"] = {box.min().x(), box.min().y(), box.min().z()};
-      j["bounds_max"] = {box.max().x(), box.max().y(), box.max().z()};
+      j["bounds_min_m"] = pointJson(box.min());
+      j["bounds_max_m"] = pointJson(box.max());
     }
     if (i < e57.size()) {
       j["fields"] = e57[i].fields;
@@ -75,16 +76,16 @@ void runScanInfo(Context& ctx, const std::string& path, io::ScanFormat format) {
   std::printf("%s\n  %s, %zu scan%s\n", path.c_str(), io::scanFormatName(format), scans.size(),
               scans.size() == 1 ? "" : "s");
   for (const auto& j : list) {
-    const auto& t = j["position"];
-    const auto& q = j["orientation_wxyz"];
+    const auto& t = j["position_m"];
+    const auto& q = j["quaternion_wxyz"];
     std::printf("  %s: %zu points, %zu misses, pose at (%.3f, %.3f, %.3f) m, rotation (w x y z) "
                 "(%.4f, %.4f, %.4f, %.4f)\n",
-                j["name"].get<std::string>().c_str(), j["points"].get<std::size_t>(), j["misses"].get<std::size_t>(),
+                j["name"].get<std::string>().c_str(), j["returns"].get<std::size_t>(), j["misses"].get<std::size_t>(),
                 t[0].get<double>(), t[1].get<double>(), t[2].get<double>(), q[0].get<double>(), q[1].get<double>(),
                 q[2].get<double>(), q[3].get<double>());
-    if (j.contains("bounds_min")) {
-      const auto& lo = j["bounds_min"];
-      const auto& hi = j["bounds_max"];
+    if (j.contains("bounds_min_m")) {
+      const auto& lo = j["bounds_min_m"];
+      const auto& hi = j["bounds_max_m"];
       std::printf("    bounds (%.3f, %.3f, %.3f) .. (%.3f, %.3f, %.3f) m\n", lo[0].get<double>(), lo[1].get<double>(),
                   lo[2].get<double>(), hi[0].get<double>(), hi[1].get<double>(), hi[2].get<double>());
     }
@@ -111,9 +112,9 @@ void runIfcInfo(Context& ctx, const std::string& path) {
   io::IfcReadOptions census;
   census.geometry = false;
   const io::IfcModel ifc = io::readIfc(path, census);
-  ctx.summary["file"] = path;
+  addInput(ctx.summary, path, FileKind::Ifc);
   ctx.summary["format"] = "IFC";
-  ctx.summary["schema"] = ifc.schema;
+  ctx.summary["ifc_schema"] = ifc.schema;
   ctx.summary["length_unit_m"] = ifc.lengthUnitInMetres;
   ctx.summary["storeys"] = storeysJson(ifc);
   ctx.summary["classes"] = ifc.classCounts;
@@ -137,13 +138,17 @@ void runInfo(Context& ctx, const std::string& path) {
   }
   const io::NrrdInfo info = io::readNrrdInfo(path);
   const GridGeometry& g = info.geometry;
-  ctx.summary["file"] = path;
-  ctx.summary["type"] = typeName(info.type);
+  const auto classes = info.keyValues.find("voxnav_classes");
+  const FileKind kind = info.type == io::ScalarType::Float32 ? FileKind::Field
+                        : classes == info.keyValues.end()    ? FileKind::Labels
+                        : classes->second == "air/hard"      ? FileKind::Model
+                                                             : FileKind::CarvedModel;
+  addInput(ctx.summary, path, kind);
+  ctx.summary["format"] = "NRRD";
+  ctx.summary["scalar_type"] = typeName(info.type);
   ctx.summary["encoding"] = info.encoding == io::NrrdEncoding::Gzip ? "gzip" : "raw";
-  ctx.summary["dims"] = {g.dims.x(), g.dims.y(), g.dims.z()};
-  ctx.summary["origin"] = {g.origin.x(), g.origin.y(), g.origin.z()};
-  ctx.summary["voxel_size"] = g.voxelSize;
-  ctx.summary["extent_m"] = {g.extent().x(), g.extent().y(), g.extent().z()};
+  ctx.summary["grid"] = gridJson(g);
+  ctx.summary["extent_m"] = pointJson(g.extent());
   ctx.summary["voxels"] = g.voxelCount();
   ctx.summary["key_values"] = info.keyValues;
   std::string detail;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "navigation_job.h"
 
 namespace voxnav::cli {
@@ -69,9 +70,10 @@ void runNavigate(Context& ctx, const NavigateArgs& a) {
   const double readSeconds = sw.seconds();
   NavigationOutcome res = runNavigation(model.grid, model.scheme, o, a.outDir);
   ctx.summary = res.summary;
-  ctx.summary["model"] = a.model;
-  ctx.summary["output_dir"] = a.outDir;
-  ctx.summary["seconds"]["read"] = readSeconds;
+  addInput(ctx.summary, a.model, model.scheme == ClassScheme::Carved ? FileKind::CarvedModel : FileKind::Model);
+  addOutputs(ctx.summary, a.outDir, res.files);
+  addOutputs(ctx.summary, a.outDir, res.pictures);
+  setSeconds(ctx.summary, "read", readSeconds);
   const auto& s = *res.space;
   char line[256];
   std::snprintf(line, sizeof line, "navigable floor: %.2f m^2 (%zu voxels) in %zu of %zu components; %zu floor candidates",

@@ -33,6 +33,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "plan_job.h"
 #include "scanner_options.h"
 
@@ -295,8 +296,9 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   }
 
   nlohmann::json& s = ctx.summary;
-  s["model"] = a.model;
-  s["grid"] = g.describe();
+  addInput(s, a.model, FileKind::Model);
+  addInput(s, a.candidatesFile, FileKind::Stations);
+  s["grid"] = gridJson(g);
   s["scanner"] = scannerJson(scanner);
   s["actor"] = actor.name;
   s["navigable_floor_m2"] = space->floorArea();
@@ -322,8 +324,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   s["visibility"] = {{"tests", vis.tests},
                      {"rays", vis.rays},
                      {"incidence_limit_deg", a.incidence},
-                     {"max_floor_spacing_m", vis.maxFloorSpacing},
-                     {"seconds", vis.seconds}};
+                     {"max_floor_spacing_m", vis.maxFloorSpacing}};
   s["selection"] = {{"floor_target", a.floorTarget},
                     {"surface_target", a.surfaceTarget},
                     {"overlap", a.overlap},
@@ -332,8 +333,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
                     {"after_swaps", plan.afterSwaps},
                     {"swaps", plan.swaps},
                     {"targets_met", plan.met},
-                    {"unmet", plan.unmet},
-                    {"seconds", plan.seconds}};
+                    {"unmet", plan.unmet}};
   nlohmann::json st = nlohmann::json::array();
   for (std::size_t k = 0; k < plan.stations.size(); ++k) {
     const PlannedStation& ps = plan.stations[k];
@@ -344,7 +344,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     const Eigen::Vector3d p = chosen[k].pose.position;
     st.push_back({{"name", chosen[k].name},
                   {"candidate", candidates[ps.candidate].name},
-                  {"position", {p.x(), p.y(), p.z()}},
+                  {"position_m", pointJson(p)},
                   {"new_floor_cells", ps.newFloorCells},
                   {"new_floor_m2", static_cast<double>(newVoxels) * cell},
                   {"new_surfaces", ps.newSurfaces},
@@ -439,14 +439,13 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     chart.series.push_back(iouAll);
     chart.series.push_back(area);
     s["verification"] = {{"rows", rows},
-                         {"carving", "ThreeClassCarver, misses carved to the maximum range, the model's grid"},
-                         {"seconds", sw.seconds()}};
+                         {"carving", "ThreeClassCarver, misses carved to the maximum range, the model's grid"}};
+    setSeconds(s, "verification", sw.seconds());
   }
   io::writePng(out("coverage.png"), renderLineChart(chart));
   files.push_back("coverage.png");
   files.push_back("plan.json");
-  s["files"] = files;
-  s["output_dir"] = a.outDir;
+  addOutputs(s, a.outDir, files);
   s["seconds"]["total"] = total.seconds();
   io::writeTextFile(out("plan.json"), s.dump(2) + "\n");
   ctx.say("wrote " + std::to_string(files.size()) + " files to " + a.outDir);

@@ -42,6 +42,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "output_formats.h"
 
 namespace voxnav::cli {
@@ -382,12 +383,12 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
     j["weakest_motion"] = {s.weakestMotion[0], s.weakestMotion[1], s.weakestMotion[2],
                            s.weakestMotion[3], s.weakestMotion[4], s.weakestMotion[5]};
     j["iterations"] = s.iterations;
-    j["points"] = in.points;
+    j["returns"] = in.points;
     j["source_points"] = s.sourcePoints;
     j["target_points"] = s.targetPoints;
     j["misses"] = in.misses;
     j["misses_written"] = in.organised || in.misses == 0 || formats.e57;
-    j["seconds"] = s.seconds;
+    j["register_s"] = s.seconds;
     perScan.push_back(j);
   }
   nlohmann::json summary;
@@ -425,8 +426,8 @@ void runRegister(Context& ctx, const RegisterArgs& a) {
   io::writeTextFile(out("poses.csv"), io::formatStations(stations));
   files.insert(files.begin(), {"poses.csv", "registration.json"});
   summary["seconds"]["write"] = ws.seconds();
-  summary["output_dir"] = a.outDir;
-  summary["files"] = files;
+  for (const InputScan& in : inputs) addInput(summary, in.file, FileKind::Scan);
+  addOutputs(summary, a.outDir, files);
   ctx.summary = summary;
 
   for (const ScanAlignment& s : result.scans) {

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "render_inputs.h"
 
 namespace voxnav::cli {
@@ -75,11 +76,16 @@ void runRender(Context& ctx, const RenderOptions& o) {
   io::writePng(o.output, image);
   ctx.say("rendered " + o.view + " view of " + o.model + " -> " + o.output + " (" + std::to_string(image.width) + " x " +
           std::to_string(image.height) + " px)");
-  ctx.summary["output"] = o.output;
+  addInput(ctx.summary, o.model, model.scheme == ClassScheme::Carved ? FileKind::CarvedModel : FileKind::Model);
+  addInput(ctx.summary, o.labels, FileKind::Labels);
+  addInput(ctx.summary, o.field, FileKind::Field);
+  addInput(ctx.summary, o.routes, FileKind::Routes);
+  addOutput(ctx.summary, o.output, FileKind::Picture);
+  ctx.summary["grid"] = gridJson(model.grid.geometry());
   ctx.summary["view"] = o.view;
-  ctx.summary["width"] = image.width;
-  ctx.summary["height"] = image.height;
-  ctx.summary["seconds_render"] = sw.seconds();
+  ctx.summary["width_px"] = image.width;
+  ctx.summary["height_px"] = image.height;
+  setSeconds(ctx.summary, "render", sw.seconds());
 }
 
 }  // namespace

@@ -37,6 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "mesh_source.h"
 #include "output_formats.h"
 #include "scanner_options.h"
@@ -146,12 +147,11 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
 
     nlohmann::json js;
     js["name"] = st.name;
-    js["position"] = {st.pose.position.x(), st.pose.position.y(), st.pose.position.z()};
+    js["position_m"] = pointJson(st.pose.position);
     js["beams"] = r.beams;
-    js["hits"] = r.hits;
-    js["seconds"] = r.seconds;
+    js["returns"] = r.hits;
+    js["simulate_s"] = r.seconds;
     js["rays_per_second"] = r.seconds > 0 ? static_cast<double>(r.beams) / r.seconds : 0.0;
-    js["files"] = files;
     perStation.push_back(js);
     if (o.keepScans) out.scans.push_back(std::move(r));
   }
@@ -191,12 +191,9 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   s["station_count"] = stations.size();
   s["beams_per_station"] = beams;
   s["beams"] = beams * stations.size();
-  s["hits"] = totalHits;
-  s["merged_points"] = totalHits;
+  s["returns"] = totalHits;
   s["rays_per_second"] = simSeconds > 0 ? static_cast<double>(beams * stations.size()) / simSeconds : 0.0;
   s["seconds"] = {{"simulate", simSeconds}, {"write", writeSeconds}, {"render", renderSeconds}};
-  s["files"] = out.files;
-  s["pictures"] = out.pictures;
   return out;
 }
 
@@ -229,7 +226,8 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
 
   RayScene::ConstPtr scene;
   nlohmann::json sceneInfo;
-  sceneInfo["file"] = a.scene;
+  nlohmann::json grid;  // a model's
+  FileKind sceneKind = FileKind::Mesh;
   if (isModelFile(a.scene)) {
     io::ModelFile model = io::readModel(a.scene);
     const GridGeometry g = model.grid.geometry();
@@ -243,7 +241,8 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
                                          " voxel of " + a.scene);
       }
     }
-    sceneInfo["grid"] = g.describe();
+    grid = gridJson(g);
+    sceneKind = model.scheme == ClassScheme::Carved ? FileKind::CarvedModel : FileKind::Model;
     if (a.sceneMesh) {
       const TriangleMesh mesh = voxelSurfaceMesh(model.grid, hard);
       if (mesh.empty()) throw InputError(a.scene, "the model has no hard voxels to make a surface mesh of");
@@ -259,7 +258,8 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
     const MeshSource source = readMeshSource(a.scene, a.mesh);
     const TriangleMesh& mesh = source.mesh;
     if (source.ifc) {
-      sceneInfo["schema"] = source.ifc->schema;
+      sceneKind = FileKind::Ifc;
+      sceneInfo["ifc_schema"] = source.ifc->schema;
       sceneInfo["storeys"] = storeysJson(*source.ifc);
       sceneInfo["elements"] = source.elements;
     }
@@ -270,8 +270,8 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   }
   const Eigen::AlignedBox3f fb = scene->bounds();
   const Eigen::AlignedBox3d bounds(fb.min().cast<double>(), fb.max().cast<double>());
-  sceneInfo["bounds"] = {{bounds.min().x(), bounds.min().y(), bounds.min().z()},
-                         {bounds.max().x(), bounds.max().y(), bounds.max().z()}};
+  sceneInfo["bounds_min_m"] = pointJson(bounds.min());
+  sceneInfo["bounds_max_m"] = pointJson(bounds.max());
   const double sceneSeconds = sw.seconds();
   for (const Station& st : stations) {
     if (!bounds.contains(st.pose.position)) {
@@ -299,16 +299,18 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
 
   ctx.summary = res.summary;
   ctx.summary["scene"] = sceneInfo;
-  ctx.summary["stations_file"] = a.stations;
-  ctx.summary["output_dir"] = a.outDir;
-  ctx.summary["seconds"]["read_scene"] = sceneSeconds;
+  if (!grid.is_null()) ctx.summary["grid"] = grid;
+  addInput(ctx.summary, a.scene, sceneKind);
+  addInput(ctx.summary, a.stations, FileKind::Stations);
+  addOutputs(ctx.summary, a.outDir, res.files);
+  setSeconds(ctx.summary, "read", sceneSeconds);
   for (const auto& st : res.summary["stations"]) {
-    ctx.say("  " + st["name"].get<std::string>() + ": " + withThousandsSeparators(st["hits"].get<std::size_t>()) + " of " +
+    ctx.say("  " + st["name"].get<std::string>() + ": " + withThousandsSeparators(st["returns"].get<std::size_t>()) + " of " +
             withThousandsSeparators(st["beams"].get<std::size_t>()) + " beams returned, " +
-            formatted("%.3f", st["seconds"].get<double>()) + " s");
+            formatted("%.3f", st["simulate_s"].get<double>()) + " s");
   }
   ctx.say(withThousandsSeparators(res.summary["beams"].get<std::size_t>()) + " beams, " +
-          withThousandsSeparators(res.summary["hits"].get<std::size_t>()) + " returns, " +
+          withThousandsSeparators(res.summary["returns"].get<std::size_t>()) + " returns, " +
           formatted("%.1f", res.summary["rays_per_second"].get<double>() / 1e6) + " M rays/s; " +
           std::to_string(res.files.size()) + " files in " + a.outDir);
 }

@@ -33,6 +33,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 #include "embedded_datasets.h"
 #include "plan_job.h"
 #include "scanner_options.h"
@@ -94,6 +95,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
               std::to_string(a.sources) + " random sources on the model's floor, those with a route to the exit.");
   report.line();
   nlohmann::json js = nlohmann::json::array();
+  std::vector<std::string> charts;
   for (const double lowest : a.lowest) {
     ScannerArgs sa;
     sa.scanner = "demo";
@@ -174,7 +176,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
                        {"stations_for_iou_0_9", r.forIou90},
                        {"stations_for_iou_0_95", r.forIou95},
                        {"iou_by_station_count", r.iou},
-                       {"seconds", r.seconds}});
+                       {"measure_s", r.seconds}});
     }
     report.line();
     // IoU against the station count, every set.
@@ -193,12 +195,13 @@ void runStudy(Context& ctx, const StudyArgs& a) {
     }
     const std::string png = "study_iou_" + formatted("%.0f", -lowest) + ".png";
     io::writePng(out(png), renderLineChart(chart));
+    charts.push_back(png);
     report.line("![" + png + "](" + png + ")");
     report.line();
     js.push_back({{"scanner", scanner.name},
                   {"lowest_elevation_deg", lowest},
                   {"planned_stations", n},
-                  {"planning_seconds", po.planSeconds},
+                  {"planning_s", po.planSeconds},
                   {"candidates", po.candidates.size()},
                   {"sets", jsets}});
   }
@@ -206,7 +209,11 @@ void runStudy(Context& ctx, const StudyArgs& a) {
               formatted("%.0f", total.seconds()) + " s.");
   report.write(out("study.md"));
   io::writeTextFile(out("study.json"), nlohmann::json({{"model", modelName}, {"scanners", js}}).dump(2) + "\n");
-  ctx.summary = {{"model", modelName}, {"scanners", js}, {"output_dir", a.outDir}, {"seconds", total.seconds()}};
+  ctx.summary = {{"model", modelName}, {"scanners", js}};
+  addInput(ctx.summary, a.model, FileKind::Model);
+  addInput(ctx.summary, a.stations, FileKind::Stations);
+  addOutputs(ctx.summary, a.outDir, {"study.md", "study.json"});
+  addOutputs(ctx.summary, a.outDir, charts);
   ctx.say("wrote study.md, study.json and the IoU charts to " + a.outDir);
 }
 

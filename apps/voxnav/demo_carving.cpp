@@ -20,6 +20,7 @@
 #include <voxnav/sensor/scan_cloud.h>
 
 #include "carving_job.h"
+#include "json_summary.h"
 #include "plan_job.h"
 #include "study_job.h"
 
@@ -276,11 +277,15 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
     s.studyStrict.push_back(pipeline::stationsStudyRow(carved.model, k + 1, truthPadded, *truthSpace, nav, nav.from));
     studySeconds += sw.seconds();
   }
-  summary["seconds_study"] = studySeconds;
+  setSeconds(summary, "study", studySeconds);
+  setSeconds(summary, "carve", carved.stats.seconds);
+  setSeconds(summary, "evidence", s.completed.stats.seconds);
   const std::string source = std::to_string(clouds.size()) + " simulated scans of the apartment";
   io::writeModel(out("carved.nrrd"), s.completed.model, ClassScheme::Carved,
                  {{"voxnav_source", source + ", with the station prior and floor inference"}});
   io::writeModel(out("carved_strict.nrrd"), carved.model, ClassScheme::Carved, {{"voxnav_source", source}});
+  addOutput(summary, out("carved.nrrd"), FileKind::CarvedModel);
+  addOutput(summary, out("carved_strict.nrrd"), FileKind::CarvedModel);
   summary["carving"] = carvingJson(carved);
   summary["evidence"] = evidenceJson(s.completed.stats);
   summary["padding_voxels"] = s.padding;
@@ -331,6 +336,7 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
     }
   }
   summary["navigation"] = carvedNav.summary;
+  addOutputs(summary, outDir, carvedNav.files);
   summary["exit_unreachable"] = unreachableExit;
   pictures.insert(pictures.end(), carvedNav.pictures.begin(), carvedNav.pictures.end());
 
@@ -376,6 +382,8 @@ nlohmann::json runPlannedDemo(Context& ctx, MarkdownReport& report, const Carvin
   const PlanOutcome po = makePlan(model, pa, in.scanner, "the apartment");
   io::writeTextFile(out("planned_stations.csv"), "# voxnav plan of the apartment for the demo scanner, in the order chosen\n" +
                                                      io::formatStations(po.chosen));
+  nlohmann::json j;
+  addOutput(j, out("planned_stations.csv"), FileKind::Stations);
   std::vector<double> storeyZ(in.storeyFloorZ);
   std::vector<Eigen::Vector3d> sources;
   for (const Route& r : in.truthNavigation->routes) sources.push_back(r.from);
@@ -429,13 +437,12 @@ nlohmann::json runPlannedDemo(Context& ctx, MarkdownReport& report, const Carvin
   report.line("Files: `planned_stations.csv` (what `voxnav simulate --stations` reads). `voxnav study` compares plans, "
               "hand-placed and random stations at two scanners (docs/station_study.md).");
   report.line();
-  nlohmann::json j;
   for (const SetResult* r : {&handSet, &planned}) {
     j[r->name] = {{"stations", r->stations},         {"surface_observed", r->surfaceObserved}, {"floor_iou", r->floors.iou()},
                   {"floor_precision", r->floors.precision()}, {"storeys_joined", r->storeysJoined}, {"routable_sources", r->routable},
                   {"stations_for_iou_0_9", r->forIou90},      {"stations_for_iou_0_95", r->forIou95}};
   }
-  j["planning_seconds"] = po.planSeconds;
+  j["planning_s"] = po.planSeconds;
   j["candidates"] = po.candidates.size();
   return j;
 }

@@ -16,6 +16,8 @@
 
 #include "demo_office.h"
 
+#include "json_summary.h"
+
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -510,27 +512,31 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   const Variant& paper = variants[0];
   nlohmann::json checks;
   for (const Variant& v : variants) checks[v.key] = checksOf(v.census, v.outcome, *v.one);
-  nlohmann::json pictures = figures;
   ctx.summary["dataset"] = "office";
-  ctx.summary["output_dir"] = o.outDir;
-  ctx.summary["dims"] = {g.dims.x(), g.dims.y(), g.dims.z()};
-  ctx.summary["voxel_size"] = g.voxelSize;
+  ctx.summary["grid"] = gridJson(g);
   ctx.summary["downscale"] = run.downscale;
   ctx.summary["hard_voxels"] = run.hard;
   ctx.summary["exits"] = nlohmann::json::array();
   for (std::size_t e = 0; e < exits.size(); ++e) {
     const Eigen::Vector3i& ev = paper.outcome.field->exitVoxels[e];
     ctx.summary["exits"].push_back({{"name", exits[e].name},
-                                   {"point", {exits[e].position.x(), exits[e].position.y(), exits[e].position.z()}},
+                                   {"position_m", pointJson(exits[e].position)},
                                    {"paper_voxel", {ev.x(), ev.y(), ev.z()}}});
   }
   ctx.summary["checks"] = checks;
   ctx.summary["navigation"] = {{"paper", variants[0].outcome.summary}, {"pedestrian", variants[1].outcome.summary}};
-  ctx.summary["pictures"] = pictures;
-  ctx.summary["seconds"] = steps;
-  ctx.summary["seconds"]["total"] = total.seconds();
-  ctx.summary["peak_memory_bytes"] = peakResidentBytes();
-  ctx.say("wrote the plans, the model, both navigations, " + std::to_string(pictures.size()) + " pictures and report.md to " +
+  for (const std::string& f : run.planFiles) {
+    addOutput(ctx.summary, out("plans/" + f), fileKindOf(f) == FileKind::Data ? FileKind::FloorplanConfig : FileKind::Image);
+  }
+  addOutput(ctx.summary, out("office.nrrd"), FileKind::Model);
+  for (const Variant& v : variants) addOutputs(ctx.summary, o.outDir, v.outcome.files);
+  addOutputs(ctx.summary, o.outDir, figures);
+  addOutput(ctx.summary, out("report.md"), FileKind::Report);
+  // One level of steps (each navigation's own are in navigation.<variant>.seconds).
+  for (const auto& [step, value] : steps.items()) {
+    setSeconds(ctx.summary, step, value.is_number() ? value.get<double>() : value.value("total", secondsSum(value)));
+  }
+  ctx.say("wrote the plans, the model, both navigations, " + std::to_string(figures.size()) + " pictures and report.md to " +
           o.outDir + " in " + formatted("%.1f", total.seconds()) + " s");
 }
 

@@ -6,8 +6,10 @@
 /// converge (`register`; its outputs are written and say so).
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include <voxnav/core/errors.h>
@@ -17,11 +19,34 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "json_summary.h"
 
 using voxnav::ExitCode;
 
 namespace {
 int code(ExitCode c) { return static_cast<int>(c); }
+
+/// The subcommands parsed so far, e.g. "build boxes"; "" before the first.
+std::string commandPath(const CLI::App& app) {
+  std::string path;
+  for (const CLI::App* a = &app;;) {
+    const std::vector<const CLI::App*> subs = a->get_subcommands([](const CLI::App*) { return true; });
+    const CLI::App* next = nullptr;
+    for (const CLI::App* s : subs) {
+      if (s->parsed()) next = s;
+    }
+    if (next == nullptr) return path;
+    path += (path.empty() ? "" : " ") + next->get_name();
+    a = next;
+  }
+}
+
+/// With --json, a failed run prints what went wrong as JSON on stdout (json_summary.h); the
+/// message for people still goes to stderr.
+int fail(bool json, const CLI::App& app, ExitCode c, const std::string& message, const voxnav::InputError* input = nullptr) {
+  if (json) std::cout << voxnav::cli::failureJson(commandPath(app), code(c), message, input).dump(2) << std::endl;
+  return code(c);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,7 +81,10 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return code(ExitCode::BadUsage);
+    // --json may not have been reached (or parsed) when the command line failed.
+    bool json = ctx.json;
+    for (int i = 1; i < argc; ++i) json |= std::strcmp(argv[i], "--json") == 0;
+    return fail(json, app, ExitCode::BadUsage, e.what());
   }
 
   try {
@@ -67,28 +95,28 @@ int main(int argc, char** argv) {
         voxnav::cli::Stopwatch total;
         c.run(ctx);
         if (ctx.json) {
-          ctx.summary["command"] = c.app->get_name();
-          ctx.summary["seconds_total"] = total.seconds();
-          ctx.summary["peak_memory_bytes"] = voxnav::peakResidentBytes();
-          std::cout << ctx.summary.dump(2) << std::endl;
+          std::cout << voxnav::cli::finishedSummary(std::move(ctx.summary), commandPath(app), code(ctx.exitCode), total.seconds())
+                           .dump(2)
+                    << std::endl;
         }
       }
     }
   } catch (const voxnav::InputError& e) {
     std::fprintf(stderr, "voxnav: error: %s\n", e.what());
-    return code(ExitCode::BadInput);
+    return fail(ctx.json, app, ExitCode::BadInput, e.what(), &e);
   } catch (const voxnav::MemoryLimitError& e) {
     std::fprintf(stderr, "voxnav: error: %s\n", e.what());
-    return code(ExitCode::MemoryLimit);
+    return fail(ctx.json, app, ExitCode::MemoryLimit, e.what());
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "voxnav: error: %s\n", e.what());
-    return code(ExitCode::BadUsage);
+    return fail(ctx.json, app, ExitCode::BadUsage, e.what());
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "voxnav: error: out of memory (try a smaller model or --max-memory)\n");
-    return code(ExitCode::MemoryLimit);
+    const char* message = "out of memory (try a smaller model or --max-memory)";
+    std::fprintf(stderr, "voxnav: error: %s\n", message);
+    return fail(ctx.json, app, ExitCode::MemoryLimit, message);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "voxnav: internal error: %s\n", e.what());
-    return code(ExitCode::InternalError);
+    return fail(ctx.json, app, ExitCode::InternalError, std::string("internal error: ") + e.what());
   }
   return code(ctx.exitCode);  // Success, or NotConverged from register
 }

@@ -3,6 +3,8 @@
 
 #include "mesh_source.h"
 
+#include "json_summary.h"
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -86,7 +88,7 @@ MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& o) {
 
 nlohmann::json storeysJson(const io::IfcModel& ifc) {
   nlohmann::json list = nlohmann::json::array();
-  for (const io::IfcStorey& s : ifc.storeys) list.push_back({{"name", s.name}, {"elevation", s.elevation}});
+  for (const io::IfcStorey& s : ifc.storeys) list.push_back(storeyJson(s.name, s.elevation));
   return list;
 }
 

@@ -52,7 +52,7 @@ struct MeshSource {
 /// not apply (a unit or up axis for IFC, which states both).
 [[nodiscard]] MeshSource readMeshSource(const std::string& path, const MeshSourceOptions& options);
 
-/// The JSON of an IFC file's storeys ([{name, elevation}]).
+/// The JSON of an IFC file's storeys: storey objects (json_summary.h) with floor_z_m its elevation (m).
 [[nodiscard]] nlohmann::json storeysJson(const io::IfcModel& ifc);
 
 }  // namespace voxnav::cli

@@ -15,18 +15,19 @@
 #include <voxnav/render/render.h>
 
 #include "cli.h"
+#include "json_summary.h"
 
 namespace voxnav::cli {
 namespace {
 
-nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-
-/// The JSON summary of a navigation run: actor, kernel, space, field, exits, routes, timings, files.
+/// The JSON summary of a navigation run: actor, kernel, space, field, exits, routes, timings
+/// (docs/json.md); the files are the caller's to list (NavigationOutcome::files, pictures).
 nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& o, const std::vector<StoreyArea>& storeys,
                          const nlohmann::json& seconds) {
   const NavigableSpaceResult& space = *res.space;
   const DistanceFieldResult& field = *res.field;
   nlohmann::json j;
+  j["grid"] = gridJson(space.geometry);
   j["actor"] = {{"name", o.actor.name},
                 {"height_m", o.actor.height},
                 {"clearance_m", o.actor.clearance},
@@ -45,16 +46,18 @@ nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& 
   j["navigable_layer_voxels"] = space.layerVoxels;
   j["navigable_area_m2"] = space.floorArea();
   nlohmann::json st = nlohmann::json::array();
-  for (const auto& s : storeys) {
-    st.push_back({{"floor_z_m", std::isfinite(s.floorZ) ? nlohmann::json(s.floorZ) : nlohmann::json("other levels (stairs, ramps)")},
-                  {"voxels", s.voxels},
-                  {"area_m2", s.area}});
+  for (std::size_t k = 0; k < storeys.size(); ++k) {
+    const StoreyArea& s = storeys[k];
+    nlohmann::json one = storeyJson(std::isfinite(s.floorZ) ? "storey " + std::to_string(k) : "other levels (stairs, ramps)", s.floorZ);
+    one["voxels"] = s.voxels;
+    one["area_m2"] = s.area;
+    st.push_back(one);
   }
   j["storeys"] = st;
   j["metric"] = distanceMetricName(o.metric);
   nlohmann::json ex = nlohmann::json::array();
   for (std::size_t e = 0; e < field.exits.size(); ++e) {
-    ex.push_back({{"name", field.exits[e].name}, {"requested", point(field.exits[e].position)},
+    ex.push_back({{"name", field.exits[e].name}, {"position_m", pointJson(field.exits[e].position)},
                   {"voxel", {field.exitVoxels[e].x(), field.exitVoxels[e].y(), field.exitVoxels[e].z()}}});
   }
   j["exits"] = ex;
@@ -64,7 +67,7 @@ nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& 
   nlohmann::json rs = nlohmann::json::array();
   for (std::size_t k = 0; k < res.routes.size(); ++k) {
     const Route& r = res.routes[k];
-    rs.push_back({{"from", point(r.from)}, {"reached", r.reached}, {"exit", r.exit}, {"field_distance_m", r.fieldDistance},
+    rs.push_back({{"from_m", pointJson(r.from)}, {"reached", r.reached}, {"exit", r.exit}, {"field_distance_m", r.fieldDistance},
                   {"length_m", r.length}, {"smoothed_length_m", r.smoothedLength}, {"voxels", r.voxels.size()}});
     if (k < res.reliability.size()) {
       rs.back()["border_unknown_voxels"] = res.reliability[k].borderUnknown;
@@ -75,8 +78,6 @@ nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& 
   }
   j["routes"] = rs;
   j["seconds"] = seconds;
-  j["files"] = res.files;
-  j["pictures"] = res.pictures;
   return j;
 }
 

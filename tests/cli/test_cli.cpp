@@ -16,6 +16,7 @@
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/organised_cloud.h>
 
+#include "../common/json_schema.h"
 #include "cli_runner.h"
 
 namespace fs = std::filesystem;
@@ -65,9 +66,9 @@ TEST_F(Cli, BuildBoxesWritesTheModelAndAJsonSummary) {
   const RunResult r = runVoxnav("--json build boxes " + script + " -o " + path("room.nrrd"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
-  EXPECT_EQ(j["dims"], nlohmann::json({20, 20, 10}));
+  EXPECT_EQ(j["grid"]["dims"], nlohmann::json({20, 20, 10}));
   EXPECT_EQ(j["hard_voxels"].get<int>(), 20 * 20 + 1 * 20 * 9);
-  EXPECT_EQ(j["command"], "build");
+  EXPECT_EQ(j["command"], "build boxes");
   const auto model = voxnav::io::readModel(path("room.nrrd"));
   EXPECT_EQ(model.grid.count(voxnav::kHard), 580u);
 }
@@ -78,7 +79,7 @@ TEST_F(Cli, InfoReportsDimsAndHistogram) {
   const RunResult r = runVoxnav("--json info " + path("room.nrrd"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
-  EXPECT_EQ(j["type"], "uint8");
+  EXPECT_EQ(j["scalar_type"], "uint8");
   EXPECT_EQ(j["histogram"]["1"].get<int>(), 580);
   EXPECT_EQ(j["histogram"]["0"].get<int>(), 4000 - 580);
   EXPECT_EQ(j["key_values"]["voxnav_classes"], "air/hard");
@@ -131,7 +132,7 @@ TEST_F(Cli, RenderWritesAPngOfTheRequestedWidth) {
   ASSERT_EQ(runVoxnav("-q build boxes " + script + " -o " + path("room.nrrd")).exitCode, 0);
   const RunResult r = runVoxnav("--json render " + path("room.nrrd") + " --width 640 -o " + path("room.png"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(r.stdoutOnly)["width"].get<int>(), 640);
+  EXPECT_EQ(nlohmann::json::parse(r.stdoutOnly)["width_px"].get<int>(), 640);
   EXPECT_TRUE(fs::exists(path("room.png")));
   EXPECT_EQ(runVoxnav("render " + path("room.nrrd") + " --view plan -o " + path("p.png")).exitCode, 2);  // no --z
   EXPECT_EQ(runVoxnav("-q render " + path("room.nrrd") + " --view plan --z 0.5 -o " + path("p.png")).exitCode, 0);
@@ -150,8 +151,9 @@ TEST_F(Cli, DemoWritesTheModelPicturesAndReport) {
   const RunResult r = runVoxnav("--json demo --scan-step 1 --no-plan -o " + path("demo"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
-  EXPECT_EQ(j["dims"], nlohmann::json({208, 240, 98}));
-  for (const auto& p : j["pictures"]) EXPECT_TRUE(fs::exists(path("demo/" + p.get<std::string>()))) << p;
+  EXPECT_EQ(voxnav::test::voxnavSummarySchema().explain(j), "");  // docs/voxnav-summary.schema.json
+  EXPECT_EQ(j["grid"]["dims"], nlohmann::json({208, 240, 98}));
+  for (const auto& f : j["outputs"]) EXPECT_TRUE(fs::exists(f["path"].get<std::string>())) << f;
   EXPECT_TRUE(fs::exists(path("demo/report.md")));
   EXPECT_TRUE(fs::exists(path("demo/apartment.nrrd")));
   EXPECT_TRUE(fs::exists(path("demo/apartment_hard.pcd")));
@@ -192,11 +194,11 @@ TEST_F(Cli, SimulateWritesOrganisedScansAndPicturesByDefault) {
   EXPECT_EQ(j["scanner"]["columns"].get<int>(), 180);
   EXPECT_EQ(j["scanner"]["rows"].get<int>(), 76);
   EXPECT_EQ(j["beams"].get<std::size_t>(), 180u * 76u * 2u);
-  EXPECT_EQ(j["hits"].get<std::size_t>(), j["beams"].get<std::size_t>()) << "a closed room returns every beam";
+  EXPECT_EQ(j["returns"].get<std::size_t>(), j["beams"].get<std::size_t>()) << "a closed room returns every beam";
   EXPECT_GT(j["rays_per_second"].get<double>(), 0.0);
   ASSERT_EQ(j["stations"].size(), 2u);
   EXPECT_EQ(j["stations"][0]["name"], "north");
-  EXPECT_GE(j["stations"][1]["seconds"].get<double>(), 0.0);
+  EXPECT_GE(j["stations"][1]["simulate_s"].get<double>(), 0.0);
   for (const char* name : {"north", "south"}) {
     for (const char* suffix : {".pcd", "_range_colour.png"}) {
       EXPECT_TRUE(fs::exists(path("scans/" + std::string(name) + suffix))) << name << suffix;
@@ -255,7 +257,7 @@ TEST_F(Cli, SimulateWritesTheFormatsChosenAndOneE57OfAllStations) {
   EXPECT_NEAR(std::abs(scans[1].pose.orientation.z()), std::sqrt(0.5), 1e-9) << "yaw 90 degrees";
   EXPECT_EQ(scans[0].points.size(), north.finiteCount());
   const auto j = nlohmann::json::parse(r.stdoutOnly);
-  EXPECT_EQ(voxnav::io::readPointCloud(path("scans/merged.pcd")).size(), j["hits"].get<std::size_t>());
+  EXPECT_EQ(voxnav::io::readPointCloud(path("scans/merged.pcd")).size(), j["returns"].get<std::size_t>());
 }
 
 TEST_F(Cli, SimulateRefusesBadFormatsWithTheReason) {
@@ -289,8 +291,8 @@ TEST_F(Cli, SimulateOnTheVoxelSurfaceMeshReturnsTheSameBeams) {
   EXPECT_EQ(j["beams"].get<std::size_t>(), 90u * 38u * 2u);
   // Every beam should return; at this writing Embree's 8-wide packets miss 6 of the near-vertical
   // beams of the south station (direction (-2e-17, -6e-17, 1)) that single rays hit, so allow 0.5%.
-  EXPECT_GE(j["hits"].get<std::size_t>() * 1000, j["beams"].get<std::size_t>() * 995);
-  EXPECT_LE(j["hits"].get<std::size_t>(), j["beams"].get<std::size_t>());
+  EXPECT_GE(j["returns"].get<std::size_t>() * 1000, j["beams"].get<std::size_t>() * 995);
+  EXPECT_LE(j["returns"].get<std::size_t>(), j["beams"].get<std::size_t>());
   EXPECT_FALSE(fs::exists(path("scans/north.ply")));
   EXPECT_FALSE(fs::exists(path("scans/scans_all.png")));
   EXPECT_TRUE(fs::exists(path("scans/north.pcd")));
@@ -338,7 +340,7 @@ TEST_F(Cli, SimulateMeshFileScene) {
   EXPECT_EQ(j["scene"]["kind"], "mesh");
   EXPECT_EQ(j["scene"]["triangles"].get<int>(), 12);
   EXPECT_EQ(j["scanner"]["rows"].get<int>(), 37);  // 90 .. -90 in 5-degree steps
-  EXPECT_EQ(j["hits"].get<std::size_t>(), 72u * 37u);
+  EXPECT_EQ(j["returns"].get<std::size_t>(), 72u * 37u);
   const voxnav::io::OrganisedCloud c = voxnav::io::readOrganisedCloud(path("scans/mid.pcd"));
   // Beam (row 18, column 0) is horizontal along +x: it hits the wall x = 4 at (4, 2, 2).
   EXPECT_TRUE(c.points[18 * 72].isApprox(Eigen::Vector3f(4, 2, 2), 1e-4f)) << c.points[18 * 72].transpose();
@@ -358,10 +360,11 @@ TEST_F(Cli, DemoSimulatesTheSevenStations) {
   const RunResult r = runVoxnav("--json demo --scan-step 1 -o " + path("demo"), false);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.stdoutOnly);
+  EXPECT_EQ(voxnav::test::voxnavSummarySchema().explain(j), "");  // with the planned section
   const auto& sim = j["simulation"];
   EXPECT_EQ(sim["station_count"].get<int>(), 7);
   EXPECT_EQ(sim["beams"].get<std::size_t>(), 7u * 360u * 151u);
-  EXPECT_GT(sim["hits"].get<std::size_t>(), sim["beams"].get<std::size_t>() * 9 / 10);
+  EXPECT_GT(sim["returns"].get<std::size_t>(), sim["beams"].get<std::size_t>() * 9 / 10);
   for (const char* f : {"scans/ground_hall.pcd", "scans/upper_hall_range.png", "scans/upper_hall_range_colour.png",
                         "scans/scan_ground_hall.png", "scans/scans_all.png", "scans/merged.pcd"}) {
     EXPECT_TRUE(fs::exists(path("demo/") + f)) << f;

@@ -50,7 +50,7 @@ TEST(CliCarve, TheProjectionCarvesTheWalksModelAndBadMethodsAreRefused) {
                               dir.file(std::string(method) + ".nrrd"),
                           true);
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    EXPECT_EQ(nlohmann::json::parse(r.output)["scans"], 2);
+    EXPECT_EQ(nlohmann::json::parse(r.output)["scan_count"], 2);
   }
   const auto walk = voxnav::io::readModel(dir.file("walk.nrrd")), projected = voxnav::io::readModel(dir.file("projection.nrrd"));
   ASSERT_TRUE(walk.grid.geometry() == projected.grid.geometry());
@@ -70,7 +70,7 @@ TEST(CliCarve, TwoScansOfAClosedRoomRecoverItsAirAndWalls) {
                         true);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  EXPECT_EQ(j["scans"], 2);
+  EXPECT_EQ(j["scan_count"], 2);
   // The room's air: 28 x 28 x 23 voxels, every one crossed by some beam from the middle of a convex room.
   EXPECT_EQ(j["voxels"]["transparent"].get<std::size_t>(), 28u * 28u * 23u);
   EXPECT_EQ(j["truth"]["air_recovered_fraction"].get<double>(), 1.0);
@@ -145,7 +145,8 @@ TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
                             true);
   ASSERT_EQ(carve.exitCode, 0) << carve.output;
   const auto c = nlohmann::json::parse(carve.output);
-  EXPECT_EQ(c["scans"], 3);
+  EXPECT_EQ(c["scan_count"], 3);
+  EXPECT_EQ(c["scans"].size(), 3u);
   EXPECT_GT(c["voxels"]["hard"].get<std::size_t>(), 10000u);
   // The sampling is measured from the returns: a tilting 2D scanner at 0.5 degrees, nothing below
   // about -48 degrees.

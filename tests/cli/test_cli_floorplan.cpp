@@ -39,8 +39,8 @@ TEST(CliFloorplan, BuildsAModelWithTheSummaryOfItsGeometry) {
                         true);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  EXPECT_EQ(j["dims"], nlohmann::json({80, 60, 54}));  // z: 0.0 .. 0.2 + 2.5 m at 5 cm
-  EXPECT_DOUBLE_EQ(j["voxel_size"].get<double>(), 0.05);
+  EXPECT_EQ(j["grid"]["dims"], nlohmann::json({80, 60, 54}));  // z: 0.0 .. 0.2 + 2.5 m at 5 cm
+  EXPECT_DOUBLE_EQ(j["grid"]["voxel_size_m"].get<double>(), 0.05);
   // Slab 80 x 60 x 4, the platform 20 x 20 x 4 more, walls (80*60 - 72*52) columns x 50 above the slab.
   EXPECT_EQ(j["hard_voxels"], 80 * 60 * 4 + 20 * 20 * 4 + (80 * 60 - 72 * 52) * 50);
   EXPECT_EQ(j["step_columns"], 400);
@@ -56,8 +56,8 @@ TEST(CliFloorplan, DownscaleOptionOverridesTheConfig) {
   const auto r = runCli("--json build floorplan " + writePlan(dir, R"("downscale": 1, )") + " --downscale 2 -o " + dir.file("m.nrrd"), true);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  EXPECT_EQ(j["dims"], nlohmann::json({40, 30, 27}));
-  EXPECT_DOUBLE_EQ(j["voxel_size"].get<double>(), 0.1);
+  EXPECT_EQ(j["grid"]["dims"], nlohmann::json({40, 30, 27}));
+  EXPECT_DOUBLE_EQ(j["grid"]["voxel_size_m"].get<double>(), 0.1);
 }
 
 TEST(CliFloorplan, BadConfigsAndImagesAreExitCode3NamingTheFile) {

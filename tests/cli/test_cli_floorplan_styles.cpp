@@ -80,12 +80,12 @@ TEST(CliFloorplanStyles, EveryFloorOfAnFpJsonWithTheInkFoundAndStackedIntoOneMod
   r = runCli("--json build floorplan " + stacked + " -o " + dir.file("house.nrrd"), true);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto b = nlohmann::json::parse(r.output);
-  EXPECT_EQ(b["storeys"], 2);
-  EXPECT_NEAR(b["dims"][2].get<int>() * b["voxel_size"].get<double>(), 2 * 2.8, 0.21);
+  EXPECT_EQ(b["storeys"].size(), 2u);
+  EXPECT_NEAR(b["grid"]["dims"][2].get<int>() * b["grid"]["voxel_size_m"].get<double>(), 2 * 2.8, 0.21);
   // One floor only.
   r = runCli("--json floorplan mlstruct " + fp + " --floor 2 -o " + dir.file("two"), true);
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(r.output)["floor"], "2");
+  EXPECT_EQ(nlohmann::json::parse(r.output)["floors"][0]["floor"], "2");
   EXPECT_EQ(runCli("floorplan mlstruct " + fp + " --floor 7 -o " + dir.file("seven")).exitCode, 3);
 }
 

@@ -59,7 +59,7 @@ TEST(CliMesh, BuildsTheVoxelsOfAnObjHouse) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   // 40 x 30 x 27 voxels of house with one voxel of air around.
-  EXPECT_EQ(j["dims"], nlohmann::json({42, 32, 29}));
+  EXPECT_EQ(j["grid"]["dims"], nlohmann::json({42, 32, 29}));
   EXPECT_EQ(j["hard_voxels"], 40 * 30 * 2 + 2 * 30 * 25);
   EXPECT_EQ(j["unclosed_columns"], 0);
   EXPECT_EQ(j["triangles"], 24);
@@ -112,11 +112,11 @@ TEST(CliMesh, IfcHouseInBothSchemasBuildsWithItsStoreysAndInfoListsThem) {
     auto r = runCli("--json build mesh " + ifc + " -o " + dir.file(name + ".nrrd"), true);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     auto j = nlohmann::json::parse(r.output);
-    EXPECT_EQ(j["schema"], schema == voxnav::test::IfcSchema::Ifc2x3 ? "IFC2X3" : "IFC4");
+    EXPECT_EQ(j["ifc_schema"], schema == voxnav::test::IfcSchema::Ifc2x3 ? "IFC2X3" : "IFC4");
     ASSERT_EQ(j["storeys"].size(), 2u);
     EXPECT_EQ(j["storeys"][0]["name"], "Ground floor");
     EXPECT_EQ(j["storeys"][1]["name"], "First floor");
-    EXPECT_NEAR(j["storeys"][1]["elevation"].get<double>(), 3.0, 1e-9);
+    EXPECT_NEAR(j["storeys"][1]["floor_z_m"].get<double>(), 3.0, 1e-9);
     EXPECT_EQ(j["unclosed_columns"], 0);
     EXPECT_EQ(j["solid_classes"].count("IfcDoor"), 0u);  // doors open by default
     const std::size_t openHard = j["hard_voxels"].get<std::size_t>();

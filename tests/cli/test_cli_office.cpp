@@ -24,9 +24,9 @@ namespace {
 // the demo serves them all in one test).
 
 void checkFiles(const nlohmann::json& summary, const std::filesystem::path& d) {
-  EXPECT_EQ(summary["dims"], nlohmann::json({260, 337, 98}));
+  EXPECT_EQ(summary["grid"]["dims"], nlohmann::json({260, 337, 98}));
   EXPECT_EQ(summary["downscale"], 6);
-  EXPECT_NEAR(summary["voxel_size"].get<double>(), 0.09144, 1e-9);
+  EXPECT_NEAR(summary["grid"]["voxel_size_m"].get<double>(), 0.09144, 1e-9);
   for (const char* f : {"plans/office.json", "plans/slab_ground.png", "plans/walls_third.png", "office.nrrd", "report.md",
                         "office_fig8.png", "office_fig9.png", "office_fig10.png", "office_nearest_exit.png",
                         "office_routes.png", "paper_distance.nrrd", "pedestrian_routes.geojson"}) {
