@@ -109,11 +109,14 @@ void runBuildFloorplan(Context& ctx, const BuildFloorplanOptions& o) {
   ctx.summary["downscale"] = fc.downscale;
   ctx.summary["image_size_px"] = {r.imageWidth, r.imageHeight};
   nlohmann::json slabs = nlohmann::json::array(), storeys = nlohmann::json::array();
-  for (const FloorplanSlab& slab : fc.slabs) slabs.push_back({{"elevation_m", slab.elevation}, {"thickness_m", slab.thickness}});
+  for (const FloorplanSlab& slab : fc.slabs) {
+    slabs.push_back({{"elevation_m", slab.elevation}, {"thickness_m", slab.thickness}});
+  }
   for (std::size_t k = 0; k < fc.storeys.size(); ++k) {
     const FloorplanStorey& st = fc.storeys[k];
     const auto slab = static_cast<std::size_t>(st.slab);
-    nlohmann::json j = storeyJson("storey " + std::to_string(k), slab < fc.slabs.size() ? fc.slabs[slab].elevation : NAN);
+    const double floorZ = slab < fc.slabs.size() ? fc.slabs[slab].elevation : NAN;
+    nlohmann::json j = storeyJson("storey " + std::to_string(k), floorZ);
     j["height_m"] = st.height;
     j["slab"] = st.slab;
     storeys.push_back(j);

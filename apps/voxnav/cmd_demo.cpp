@@ -359,7 +359,9 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   ctx.summary["simulation"] = sim;
   ctx.summary["carving"] = carving;
   // One level of steps (the nested jobs keep their own "seconds").
-  for (const auto& [step, value] : steps.items()) setSeconds(ctx.summary, step, value.is_number() ? value.get<double>() : secondsSum(value));
+  for (const auto& [step, value] : steps.items()) {
+    setSeconds(ctx.summary, step, value.is_number() ? value.get<double>() : secondsSum(value));
+  }
 }
 
 }  // namespace

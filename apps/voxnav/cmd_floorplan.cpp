@@ -310,7 +310,9 @@ FloorImages runFloor(Context& ctx, const MlstructArgs& a, const MlstructPlan& pl
   summary["config"] = out("plan.json");
   summary["voxel_size_m"] = downscale / s;
   summary["seconds"]["total"] = f.seconds;
-  for (const char* name : {"walls_full.png", "truth.png", "walls.png", "slab.png"}) summary["outputs"].push_back(fileJson(out(name), FileKind::Image));
+  for (const char* name : {"walls_full.png", "truth.png", "walls.png", "slab.png"}) {
+    summary["outputs"].push_back(fileJson(out(name), FileKind::Image));
+  }
   summary["outputs"].push_back(fileJson(out("overlay.png"), FileKind::Picture));
   summary["outputs"].push_back(fileJson(out("plan.json"), FileKind::FloorplanConfig));
   char line[240];

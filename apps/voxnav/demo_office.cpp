@@ -526,7 +526,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   ctx.summary["checks"] = checks;
   ctx.summary["navigation"] = {{"paper", variants[0].outcome.summary}, {"pedestrian", variants[1].outcome.summary}};
   for (const std::string& f : run.planFiles) {
-    addOutput(ctx.summary, out("plans/" + f), fileKindOf(f) == FileKind::Data ? FileKind::FloorplanConfig : FileKind::Image);
+    const FileKind kind = fileKindOf(f) == FileKind::Data ? FileKind::FloorplanConfig : FileKind::Image;
+    addOutput(ctx.summary, out("plans/" + f), kind);
   }
   addOutput(ctx.summary, out("office.nrrd"), FileKind::Model);
   for (const Variant& v : variants) addOutputs(ctx.summary, o.outDir, v.outcome.files);

@@ -40,7 +40,9 @@ const char* fileKindName(FileKind kind) {
 FileKind fileKindOf(const std::string& name) {
   const std::filesystem::path p(name);
   const std::string file = p.filename().string(), ext = p.extension().string();
-  auto endsWith = [&](const std::string& s) { return file.size() >= s.size() && file.compare(file.size() - s.size(), s.size(), s) == 0; };
+  auto endsWith = [&](const std::string& s) {
+    return file.size() >= s.size() && file.compare(file.size() - s.size(), s.size(), s) == 0;
+  };
   if (endsWith("_range.png") || ext == ".tiff") return FileKind::RangeImage;
   if (ext == ".png") return FileKind::Picture;
   if (ext == ".nrrd") return endsWith("distance.nrrd") ? FileKind::Field : FileKind::Labels;
@@ -57,10 +59,14 @@ nlohmann::json pointJson(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()
 nlohmann::json pointJson(const Eigen::Vector3f& p) { return pointJson(Eigen::Vector3d(p.cast<double>())); }
 
 nlohmann::json gridJson(const GridGeometry& g) {
-  return {{"dims", {g.dims.x(), g.dims.y(), g.dims.z()}}, {"voxel_size_m", g.voxelSize}, {"origin_m", pointJson(g.origin)}};
+  return {{"dims", {g.dims.x(), g.dims.y(), g.dims.z()}},
+          {"voxel_size_m", g.voxelSize},
+          {"origin_m", pointJson(g.origin)}};
 }
 
-nlohmann::json fileJson(const std::string& path, FileKind kind) { return {{"path", path}, {"kind", fileKindName(kind)}}; }
+nlohmann::json fileJson(const std::string& path, FileKind kind) {
+  return {{"path", path}, {"kind", fileKindName(kind)}};
+}
 
 namespace {
 void appendOnce(nlohmann::json& summary, const char* key, nlohmann::json entry) {
@@ -122,7 +128,8 @@ nlohmann::json finishedSummary(nlohmann::json summary, const std::string& comman
   return summary;
 }
 
-nlohmann::json failureJson(const std::string& command, int exitCode, const std::string& error, const InputError* input) {
+nlohmann::json failureJson(const std::string& command, int exitCode, const std::string& error,
+                           const InputError* input) {
   nlohmann::json j = {{"schema_version", kSummarySchemaVersion},
                       {"command", command.empty() ? nlohmann::json(nullptr) : nlohmann::json(command)},
                       {"exit_code", exitCode},

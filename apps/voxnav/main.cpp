@@ -43,7 +43,8 @@ std::string commandPath(const CLI::App& app) {
 
 /// With --json, a failed run prints what went wrong as JSON on stdout (json_summary.h); the
 /// message for people still goes to stderr.
-int fail(bool json, const CLI::App& app, ExitCode c, const std::string& message, const voxnav::InputError* input = nullptr) {
+int fail(bool json, const CLI::App& app, ExitCode c, const std::string& message,
+         const voxnav::InputError* input = nullptr) {
   if (json) std::cout << voxnav::cli::failureJson(commandPath(app), code(c), message, input).dump(2) << std::endl;
   return code(c);
 }
@@ -95,9 +96,9 @@ int main(int argc, char** argv) {
         voxnav::cli::Stopwatch total;
         c.run(ctx);
         if (ctx.json) {
-          std::cout << voxnav::cli::finishedSummary(std::move(ctx.summary), commandPath(app), code(ctx.exitCode), total.seconds())
-                           .dump(2)
-                    << std::endl;
+          const nlohmann::json summary =
+              voxnav::cli::finishedSummary(std::move(ctx.summary), commandPath(app), code(ctx.exitCode), total.seconds());
+          std::cout << summary.dump(2) << std::endl;
         }
       }
     }

@@ -48,7 +48,8 @@ nlohmann::json summaryOf(const NavigationOutcome& res, const NavigationOptions& 
   nlohmann::json st = nlohmann::json::array();
   for (std::size_t k = 0; k < storeys.size(); ++k) {
     const StoreyArea& s = storeys[k];
-    nlohmann::json one = storeyJson(std::isfinite(s.floorZ) ? "storey " + std::to_string(k) : "other levels (stairs, ramps)", s.floorZ);
+    const std::string name = std::isfinite(s.floorZ) ? "storey " + std::to_string(k) : "other levels (stairs, ramps)";
+    nlohmann::json one = storeyJson(name, s.floorZ);
     one["voxels"] = s.voxels;
     one["area_m2"] = s.area;
     st.push_back(one);

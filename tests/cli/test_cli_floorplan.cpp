@@ -44,7 +44,7 @@ TEST(CliFloorplan, BuildsAModelWithTheSummaryOfItsGeometry) {
   // Slab 80 x 60 x 4, the platform 20 x 20 x 4 more, walls (80*60 - 72*52) columns x 50 above the slab.
   EXPECT_EQ(j["hard_voxels"], 80 * 60 * 4 + 20 * 20 * 4 + (80 * 60 - 72 * 52) * 50);
   EXPECT_EQ(j["step_columns"], 400);
-  for (const char* k : {"seconds_read_images", "seconds_build", "seconds_write"}) EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"read", "build", "write", "total"}) EXPECT_TRUE(j["seconds"].contains(k)) << k;
   const auto model = voxnav::io::readModel(dir.file("m.nrrd"));
   EXPECT_EQ(model.grid.count(1), j["hard_voxels"].get<std::size_t>());
   EXPECT_TRUE(std::filesystem::exists(dir.file("s.ply")));
