@@ -40,7 +40,7 @@ struct SimulationOutcome {
   std::vector<ScanResult> scans;      ///< with keepScans; else empty
   std::vector<std::string> files;     ///< written, relative to the output directory
   std::vector<std::string> pictures;  ///< written PNGs, relative to the output directory
-  nlohmann::json summary;             ///< beams, hits, rays per second, per-station figures
+  nlohmann::json summary;             ///< beams, returns, rays per second, per-station figures (docs/json.md)
 };
 
 /// Simulates every station in `scene` with `scanner` and writes the files of `o` into `outDir`,
