@@ -11,6 +11,7 @@
 
 #include "actor_options.h"
 #include "cli.h"
+#include "json_summary.h"
 #include "navigation_job.h"
 
 namespace voxnav::cli {
@@ -79,9 +80,10 @@ void runNavigate(Context& ctx, const NavigateArgs& a) {
   const double readSeconds = sw.seconds();
   NavigationOutcome res = runNavigation(model.grid, model.scheme, o, a.outDir, &ctx);
   ctx.summary = res.summary;
-  ctx.summary["model"] = a.model;
-  ctx.summary["output_dir"] = a.outDir;
-  ctx.summary["seconds"]["read"] = readSeconds;
+  addInput(ctx.summary, a.model, model.scheme == ClassScheme::Carved ? FileKind::CarvedModel : FileKind::Model);
+  addOutputs(ctx.summary, a.outDir, res.files);
+  addOutputs(ctx.summary, a.outDir, res.pictures);
+  setSeconds(ctx.summary, "read", readSeconds);
   const auto& s = *res.space;
   char line[256];
   std::snprintf(line, sizeof line, "navigable floor: %.2f m^2 (%zu voxels) in %zu of %zu components; %zu floor candidates",
