@@ -2,6 +2,9 @@
 
 #include <voxnav/pipeline/carving_study.h>
 
+#include <cmath>
+#include <limits>
+
 #include "worlds.h"
 
 using namespace voxnav;
@@ -70,4 +73,22 @@ TEST(CarvedPictures, ShowsHardTransparentAndBlockingVoxels) {
   for (const auto& p : pictures) EXPECT_FALSE(p.image.empty()) << p.name;
   // The unknown air over the slab is drawn (slate) only in the blocking picture.
   EXPECT_NE(pictures[2].image.pixels, pictures[0].image.pixels);
+}
+
+TEST(CarvedPictures, TheDefaultCutLiesAboveTheFloorSeenMost) {
+  // Two observed floors: the slab (top voxel z = 0, 800 columns under air) and a mezzanine of
+  // 10 x 20 columns at z = 10; the slab is seen most, so the cut is 1.2 m above its top (0.1 m, voxels of 0.1 m).
+  VoxelModel m = carvedRoom(true);
+  test::box(m, {0, 0, 10}, {10, 20, 11}, kCarvedHard);
+  EXPECT_NEAR(pipeline::defaultCutHeight(m), 0.1 + pipeline::kCutAboveFloor, 1e-9);
+  // Inferred floor counts as floor; a carving that saw no floor has no default cut.
+  VoxelModel inferred = carvedRoom(true);
+  test::box(inferred, {0, 0, 0}, {40, 20, 1}, kTransparent);
+  test::box(inferred, {0, 0, 4}, {40, 20, 5}, kInferredHard);
+  EXPECT_NEAR(pipeline::defaultCutHeight(inferred), 0.5 + pipeline::kCutAboveFloor, 1e-9);
+  EXPECT_TRUE(std::isnan(pipeline::defaultCutHeight(carvedRoom(false))));
+  // Without a cut given, the pictures say where they are cut: not the whole unknown box.
+  const std::vector<pipeline::NamedImage> cut = pipeline::carvedPictures(m, std::numeric_limits<double>::quiet_NaN());
+  const std::vector<pipeline::NamedImage> given = pipeline::carvedPictures(m, 0.1 + pipeline::kCutAboveFloor);
+  EXPECT_EQ(cut[2].image.pixels, given[2].image.pixels);
 }
