@@ -17,6 +17,8 @@
 #include <limits>
 #include <map>
 
+#include <optional>
+
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
@@ -180,7 +182,9 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
     (void)io::cloudFormatFromPath(o.cloud);
   }
   Stopwatch rs;
+  std::optional<StepProgress> step(std::in_place, ctx, "reading " + o.mesh);
   MeshSource source = readMeshSource(o.mesh, o.source);
+  step.reset();
   const TriangleMesh& mesh = source.mesh;
   const double readSeconds = rs.seconds();
   if (!source.ifc) checkPlausibleExtent(o.mesh, mesh, !o.source.units.empty() || o.source.scale > 0.0);
@@ -192,10 +196,13 @@ void runBuildMesh(Context& ctx, const BuildMeshOptions& o) {
   voxelizer.setTriangleParts(source.parts);
   voxelizer.setFill(o.fill == "none" ? MeshFill::None : MeshFill::Closed);
   VoxelModel model;
+  step.emplace(ctx, "voxelizing " + std::to_string(mesh.triangles.size()) + " triangles");
   voxelizer.compute(model);
   const MeshVoxelizerStats& st = voxelizer.stats();
   Stopwatch ws;
+  step.emplace(ctx, "writing " + o.output);
   io::writeModel(o.output, model, ClassScheme::Model, {{"voxnav_source", o.mesh}});
+  step.reset();
   const double writeSeconds = ws.seconds();
   if (!o.surface.empty()) io::writeMeshPly(o.surface, voxelSurfaceMesh(model, kHard));
   if (!o.cloud.empty()) io::writeVoxelCloud(o.cloud, model, kHard);

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <voxnav/core/errors.h>
 #include <voxnav/core/memory.h>
@@ -237,6 +238,7 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
   const std::vector<Station> stations = io::readStations(a.stations);
   if (stations.empty()) throw InputError(a.stations, "no stations (the file has only its header)");
 
+  std::optional<StepProgress> step(std::in_place, ctx, "reading the scene " + a.scene);
   RayScene::ConstPtr scene;
   nlohmann::json sceneInfo;
   nlohmann::json grid;  // a model's
@@ -281,6 +283,7 @@ void runSimulate(Context& ctx, const SimulateArgs& a) {
     sceneInfo["vertices"] = mesh.vertices.size();
     scene = std::make_shared<MeshScene>(mesh);
   }
+  step.reset();
   const Eigen::AlignedBox3f fb = scene->bounds();
   const Eigen::AlignedBox3d bounds(fb.min().cast<double>(), fb.max().cast<double>());
   sceneInfo["bounds_min_m"] = pointJson(bounds.min());
