@@ -30,6 +30,16 @@ std::string errorOf(const std::string& script) {
   }
   return "";
 }
+
+/// The same, with includes read from disk by io::tryReadTextFile.
+std::string inputErrorOfFile(const std::string& script) {
+  try {
+    (void)evaluateBoxScript(script, "bad.boxes", io::tryReadTextFile);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 }  // namespace
 
 TEST(BoxScript, GridFromSizeInMetresOrDims) {
@@ -210,7 +220,7 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"grid(dims = (4, 4, 4), voxel = 1)\nadd cone((0,0,0))\n",
                "bad.boxes:2:1: unknown shape 'cone' (expected box or stairs)"},
         Broken{"grid(dims = (4, 4, 4), voxel = 1)\ninclude \"missing.boxes\"\n",
-               "bad.boxes:2:1: cannot open included file 'missing.boxes'"},
+               "bad.boxes:2:1: cannot open included file 'missing.boxes' (a missing file, or not a regular file)"},
         Broken{"grid(dims = (4, 4, 4), voxel = 1)\ninclude \"unterminated\n", "bad.boxes:2:9: unterminated string"},
         Broken{"grid(dims = (4, 4, 4), voxel = 1)\nlet v = (1, 2, 3) * (1, 1, 1)\n",
                "bad.boxes:2:19: cannot apply '*' to two vectors (only + and -)"},
@@ -235,7 +245,7 @@ TEST(BoxScriptBuilder, MissingFileIsAnInputErrorNamingIt) {
     (void)evaluateBoxScriptFile("/nonexistent/x.boxes", io::tryReadTextFile);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/x.boxes: cannot open box script");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/x.boxes: cannot open box script (a missing file, or not a regular file)");
   }
 }
 
@@ -267,4 +277,151 @@ TEST(BoxScriptBuilder, ComputeOverwritesItsOutput) {
   b.compute(twice);
   ASSERT_EQ(once.size(), twice.size());
   EXPECT_TRUE(std::equal(once.data(), once.data() + once.size(), twice.data()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Limits instead of crashes (issue 15): each hostile script of the issue, made here, ends with an
+// InputError at the place where a limit was reached, in milliseconds and without deep recursion
+// (the first case runs under AddressSanitizer's smaller stack too).
+
+namespace {
+std::string repeated(const std::string& piece, std::size_t n) {
+  std::string out;
+  out.reserve(piece.size() * n);
+  for (std::size_t i = 0; i < n; ++i) out += piece;
+  return out;
+}
+const std::string kGrid = "grid(dims = (4, 4, 4), voxel = 1)\n";
+
+/// The message of the InputError evaluating `script` with `limits` raises ("" when none).
+std::string limitErrorOf(const std::string& script, const BoxScriptLimits& limits = {}) {
+  try {
+    (void)evaluateBoxScript(script, "bad.boxes", {}, limits);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(BoxScriptLimits, AMillionNestedParenthesesAreRefusedAtTheLevelPastTheLimit) {
+  // "let x = " is 8 characters: parenthesis 257 stands in column 8 + 257.
+  const std::string script = kGrid + "let x = " + repeated("(", 1000000) + "1" + repeated(")", 1000000) + "\n";
+  EXPECT_EQ(limitErrorOf(script),
+            "bad.boxes:2:265: parentheses nested more than 256 deep (the limit of box scripts, kBoxScriptMaxDepth)");
+}
+
+TEST(BoxScriptLimits, NestingUpToTheLimitIsAccepted) {
+  const std::string script = kGrid + "let x = " + repeated("(", 256) + "2" + repeated(")", 256) + "\n" +
+                             "add box((0, 0, 0), (x, x, 1))\n";
+  const BoxProgram p = evaluateBoxScript(script, "ok.boxes");
+  ASSERT_EQ(p.operations.size(), 1u);
+  EXPECT_EQ(p.operations[0].max, Eigen::Vector3d(2, 2, 1));
+  // Calls count as parentheses too: 300 nested abs() are refused at the 257th.
+  EXPECT_EQ(limitErrorOf(kGrid + "let x = " + repeated("abs(", 300) + "1" + repeated(")", 300) + "\n"),
+            "bad.boxes:2:1036: parentheses nested more than 256 deep (the limit of box scripts, kBoxScriptMaxDepth)");
+}
+
+TEST(BoxScriptLimits, AChainOfAHundredThousandTermsIsEvaluatedWithoutRecursion) {
+  // let x = 1 + 1 + ... (100,000 terms) - 99,990 = 10, then a box 10 voxels... clipped to the 4.
+  const std::string script = "grid(dims = (20, 1, 1), voxel = 1)\nlet x = 1" + repeated(" + 1", 99999) +
+                             " - 99990\nlet y = 2" + repeated(" * 1", 99999) + " / 2\n" +
+                             "add box((0, 0, 0), (x, y, 1))\n";
+  const BoxProgram p = evaluateBoxScript(script, "chain.boxes");
+  ASSERT_EQ(p.operations.size(), 1u);
+  EXPECT_EQ(p.operations[0].max, Eigen::Vector3d(10, 1, 1));
+  // The operators keep their places: a division by zero at the end of a long chain is reported there.
+  EXPECT_EQ(limitErrorOf(kGrid + "let x = 1" + repeated(" * 1", 1000) + " / 0\n"), "bad.boxes:2:4011: division by zero");
+}
+
+TEST(BoxScriptLimits, AHundredThousandUnaryMinusSignsFoldIntoOne) {
+  const std::string even = kGrid + "let a = " + repeated("-", 100000) + "3\nadd box((0, 0, 0), (a, 1, 1))\n";
+  EXPECT_EQ(evaluateBoxScript(even, "signs.boxes").operations.at(0).max.x(), 3.0);
+  const std::string odd = kGrid + "let a = " + repeated("-", 99999) + "3\nadd box((a, 0, 0), (1, 1, 1))\n";
+  EXPECT_EQ(evaluateBoxScript(odd, "signs.boxes").operations.at(0).min.x(), -3.0);
+  // An even run still refuses a string, where the first sign stands.
+  EXPECT_EQ(limitErrorOf(kGrid + "let a = " + repeated("-", 1000) + "\"s\"\n"), "bad.boxes:2:9: cannot negate a string");
+}
+
+TEST(BoxScriptLimits, AHundredThousandNestedLoopsAreRefusedWhereTheNestingPassesTheLimit) {
+  const std::string script = kGrid + repeated("for i = 0 to 1\n", 100000) + repeated("end\n", 100000);
+  EXPECT_EQ(limitErrorOf(script),
+            "bad.boxes:258:1: blocks ('part', 'for') nested more than 256 deep (the limit of box scripts, kBoxScriptMaxDepth)");
+  // The issue's 10,000 nested "for i = 0 to 1" (2^10000 passes) end the same way, before any pass.
+  EXPECT_EQ(limitErrorOf(kGrid + repeated("for i = 0 to 1\n", 10000) + repeated("end\n", 10000)),
+            "bad.boxes:258:1: blocks ('part', 'for') nested more than 256 deep (the limit of box scripts, kBoxScriptMaxDepth)");
+}
+
+TEST(BoxScriptLimits, LoopPassesAndPartUsesAreCountedOverTheWholeScript) {
+  BoxScriptLimits limits;
+  limits.maxIterations = 1000;
+  // Ten nested loops of two passes each make 2 + 4 + ... + 1024 = 2046 passes: refused at the 'for'
+  // of the first loop entered that would take the count past 1000, before its passes run.
+  const std::string nested = kGrid + repeated("for i = 0 to 1\n", 10) + repeated("end\n", 10);
+  const std::string m = limitErrorOf(nested, limits);
+  EXPECT_NE(m.find("bad.boxes:"), std::string::npos) << m;
+  EXPECT_NE(m.find(": the script would run more than 1000 loop passes and part uses (the limit of box scripts, "
+                   "kBoxScriptMaxIterations; "),
+            std::string::npos)
+      << m;
+  // One loop of 1001 passes is refused before it starts, 1000 run.
+  EXPECT_EQ(limitErrorOf(kGrid + "for i = 1 to 1001\nend\n", limits),
+            "bad.boxes:2:1: the script would run more than 1000 loop passes and part uses (the limit of box scripts, "
+            "kBoxScriptMaxIterations; 0 run before this loop, which adds 1001)");
+  EXPECT_EQ(limitErrorOf(kGrid + "for i = 1 to 1000\nend\n", limits), "");
+  // Parts that use the next one twice, 20 deep: 2^20 uses without a single loop.
+  std::string parts = kGrid + "part p0()\nend\n";
+  for (int k = 1; k <= 20; ++k) {
+    parts += "part p" + std::to_string(k) + "()\n  use p" + std::to_string(k - 1) + "()\n  use p" +
+             std::to_string(k - 1) + "()\nend\n";
+  }
+  parts += "use p20()\n";
+  const std::string partsMessage = limitErrorOf(parts, limits);
+  EXPECT_NE(partsMessage.find("loop passes and part uses"), std::string::npos) << partsMessage;
+  EXPECT_NE(partsMessage.find("1000 run before this use, which adds 1)"), std::string::npos) << partsMessage;
+}
+
+TEST(BoxScriptLimits, BoxesAreCounted) {
+  BoxScriptLimits limits;
+  limits.maxBoxes = 100;
+  EXPECT_EQ(limitErrorOf(kGrid + "for i = 1 to 100\n  add box((0, 0, 0), (1, 1, 1))\nend\n", limits), "");
+  EXPECT_EQ(limitErrorOf(kGrid + "for i = 1 to 101\n  add box((0, 0, 0), (1, 1, 1))\nend\n", limits),
+            "bad.boxes:3:3: the script makes more than 100 boxes (the limit of box scripts, kBoxScriptMaxBoxes)");
+  // A stairs statement makes one box per step.
+  EXPECT_EQ(limitErrorOf(kGrid + "add stairs((0,0,0), \"+x\", 0.2, 0.25, 1, 101)\n", limits),
+            "bad.boxes:2:1: the script makes more than 100 boxes (the limit of box scripts, kBoxScriptMaxBoxes)");
+}
+
+TEST(BoxScriptLimits, IncludedBytesAreCountedAndOnlyRegularFilesAreIncluded) {
+  BoxScriptLimits limits;
+  limits.maxBytes = 1000;
+  const std::string big = "# " + std::string(600, 'x') + "\n";
+  const BoxScriptReader reader = [&](const std::string& path) -> std::optional<std::string> {
+    if (path == "big.boxes") return big;
+    return std::nullopt;
+  };
+  const std::string once = kGrid + "include \"big.boxes\"\n";
+  EXPECT_NO_THROW((void)evaluateBoxScript(once, "main.boxes", reader, limits));
+  try {
+    (void)evaluateBoxScript(once + "include \"big.boxes\"\n", "main.boxes", reader, limits);
+    FAIL() << "expected the byte limit";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "main.boxes:3:1: the script and its includes hold more than 1000 bytes (1280 so far; the "
+                           "limit of box scripts, kBoxScriptMaxBytes)");
+  }
+  // io's reader reads regular files only: /dev/zero (endless) is refused at once, not read.
+  EXPECT_EQ(inputErrorOfFile(kGrid + "include \"/dev/zero\"\n"),
+            "bad.boxes:2:1: cannot open included file '/dev/zero' (a missing file, or not a regular file)");
+}
+
+TEST(BoxScriptLimits, AnAbsurdGridIsAMemoryLimitAtTheGridStatement) {
+  try {
+    (void)evaluateBoxScript("grid(dims = (1000000, 1000000, 1000000), voxel = 1)\n", "huge.boxes");
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_EQ(e.requestedBytes(), std::size_t{1000000000000000000});
+    EXPECT_NE(std::string(e.what()).find("the grid of huge.boxes:1: a grid of 1e+06 x 1e+06 x 1e+06 voxels needs 888.18 PB"),
+              std::string::npos)
+        << e.what();
+  }
 }

@@ -8,8 +8,20 @@
 /// metres; rasterizeBoxes() then fills the grid row by row. Every error is reported as an
 /// InputError with file, line and column, the way compilers report them.
 ///
+/// Limits (BoxScriptLimits, box_script.h), so that no file can crash or hang it. Recursion
+/// happens only where the script nests: a parenthesis, a call or a block opens a level, counted
+/// by the lexer (parentheses) and the parser (`Nesting`), and the evaluator counts loops, part uses
+/// and includes inside one another; past maxDepth the InputError names the place. Everything flat
+/// is iterative: a chain `a + b - c + ...` (or `a * b / c ...`) is one Chain node of operands
+/// evaluated left to right in a loop (so 100,000 terms neither recurse in the parser, nor in the
+/// evaluator, nor in the tree's destructor), a run of unary signs folds into one Negate, and a
+/// member (`.x`) yields a number, so a second one is refused when parsed. The evaluator counts loop
+/// passes and part uses (maxIterations: a loop that would pass the total is refused before its
+/// first pass), boxes (maxBoxes) and the bytes of the script and its includes (maxBytes).
+///
 /// Cost: linear in the script's size for parsing; evaluation is linear in the statements executed
-/// (loops and parts multiply); rasterization is linear in the voxels the boxes cover.
+/// (loops and parts multiply, at most maxIterations times); rasterization is linear in the voxels
+/// the boxes cover.
 
 #include <voxnav/builders/box_script.h>
 
@@ -17,6 +29,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iomanip>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -26,6 +39,10 @@
 
 namespace voxnav {
 namespace {
+
+std::string nestedTooDeep(const std::string& what, int limit) {
+  return what + " nested more than " + std::to_string(limit) + " deep (the limit of box scripts, kBoxScriptMaxDepth)";
+}
 
 // ----------------------------------------------------------------------------------------------
 // Lexer
@@ -51,7 +68,7 @@ std::string describe(const Token& t) {
   return "?";
 }
 
-std::vector<Token> tokenize(const std::string& text, const std::string& file) {
+std::vector<Token> tokenize(const std::string& text, const std::string& file, int maxDepth) {
   std::vector<Token> out;
   int line = 1, col = 1, depth = 0;
   std::size_t i = 0;
@@ -130,7 +147,7 @@ std::vector<Token> tokenize(const std::string& text, const std::string& file) {
       ++i;
       t.kind = Tok::Punct;
       t.text = std::string(1, ch);
-      if (ch == '(') ++depth;
+      if (ch == '(' && ++depth > maxDepth) error(nestedTooDeep("parentheses", maxDepth), line, col);
       if (ch == ')' && depth > 0) --depth;
     } else {
       const unsigned char uc = static_cast<unsigned char>(ch);
@@ -153,14 +170,31 @@ std::vector<Token> tokenize(const std::string& text, const std::string& file) {
 struct Expr;
 using ExprPtr = std::shared_ptr<const Expr>;
 
+/// An operator of a Chain and where it stands.
+struct ChainOp {
+  char op = 0;
+  int line = 0, column = 0;
+};
+
 struct Expr {
-  enum class Kind { Number, String, Variable, Vector, Negate, Binary, Member, Call } kind;
+  /// Chain: items[0] ops[0] items[1] ops[1] ... left to right, all + and - or all * and /.
+  /// Negate: op '-' negates items[0], op '+' only checks that it is not a string (an even run of signs).
+  enum class Kind { Number, String, Variable, Vector, Negate, Chain, Member, Call } kind = Kind::Number;
   int line = 0, column = 0;
   double number = 0.0;
   std::string name;  // variable, string, member ("x"), function name
   char op = 0;
   std::vector<ExprPtr> items;
+  std::vector<ChainOp> ops;  // Chain
 };
+
+std::shared_ptr<Expr> node(Expr::Kind kind, int line, int column) {
+  auto e = std::make_shared<Expr>();
+  e->kind = kind;
+  e->line = line;
+  e->column = column;
+  return e;
+}
 
 struct Argument {
   std::string name;  // empty: positional
@@ -192,7 +226,8 @@ struct Statement {
 
 class Parser {
  public:
-  Parser(std::vector<Token> tokens, std::string file) : t_(std::move(tokens)), file_(std::move(file)) {}
+  Parser(std::vector<Token> tokens, std::string file, int maxDepth)
+      : t_(std::move(tokens)), file_(std::move(file)), maxDepth_(maxDepth) {}
 
   Block parseFile() {
     Block b = parseBlock(nullptr);
@@ -203,6 +238,21 @@ class Parser {
   }
 
  private:
+  /// One level of nesting (a parenthesis, a call, a block) for as long as it lives; past maxDepth
+  /// an InputError at `at`.
+  class Nesting {
+   public:
+    Nesting(Parser& p, const Token& at, const char* what) : p_(p) {
+      if (++p_.depth_ > p_.maxDepth_) p_.error(at, nestedTooDeep(what, p_.maxDepth_));
+    }
+    ~Nesting() { --p_.depth_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+
+   private:
+    Parser& p_;
+  };
+
   const Token& peek(std::size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
   const Token& next() { return t_[std::min(pos_++, t_.size() - 1)]; }
   bool isPunct(const char* p) const { return peek().kind == Tok::Punct && peek().text == p; }
@@ -297,6 +347,7 @@ class Parser {
       }
       expectPunct(")", "after the parameters");
       expectEndOfStatement();
+      const Nesting level(*this, kw, "blocks ('part', 'for')");
       s.body = std::make_shared<Block>(parseBlock(&kw));
       return s;
     } else if (word == "for") {
@@ -312,6 +363,7 @@ class Parser {
         s.step = parseExpr();
       }
       expectEndOfStatement();
+      const Nesting level(*this, kw, "blocks ('part', 'for')");
       s.body = std::make_shared<Block>(parseBlock(&kw));
       return s;
     } else if (word == "include") {
@@ -357,95 +409,112 @@ class Parser {
     return args;
   }
 
-  ExprPtr parseExpr() {
-    ExprPtr left = parseTerm();
-    while (isPunct("+") || isPunct("-")) {
+  ExprPtr parseExpr() { return parseChain("+-"); }
+  /// A left-associative chain of the operators in `ops` ("+-": terms, "*/": factors) as one node,
+  /// parsed in a loop: `1 + 1 + ...` of any length neither recurses nor builds a deep tree.
+  ExprPtr parseChain(const char* ops) {
+    const bool sum = ops[0] == '+';
+    auto isOp = [&] { return peek().kind == Tok::Punct && peek().text.size() == 1 && std::strchr(ops, peek().text[0]); };
+    ExprPtr first = sum ? parseChain("*/") : parseUnary();
+    if (!isOp()) return first;
+    auto chain = node(Expr::Kind::Chain, first->line, first->column);
+    chain->items.push_back(first);
+    while (isOp()) {
       const Token& op = next();
-      left = binary(op, left, parseTerm());
+      chain->ops.push_back({op.text[0], op.line, op.column});
+      chain->items.push_back(sum ? parseChain("*/") : parseUnary());
     }
-    return left;
+    return chain;
   }
-  ExprPtr parseTerm() {
-    ExprPtr left = parseUnary();
-    while (isPunct("*") || isPunct("/")) {
-      const Token& op = next();
-      left = binary(op, left, parseUnary());
-    }
-    return left;
-  }
+  /// Signs in a row fold into one Negate (op '-' for an odd number of minus signs, '+' for an even
+  /// one, which still refuses a string): 100,000 of them are a loop, not a recursion.
   ExprPtr parseUnary() {
-    if (isPunct("-") || isPunct("+")) {
-      const Token& op = next();
-      ExprPtr operand = parseUnary();
-      if (op.text == "+") return operand;
-      auto e = std::make_shared<Expr>(Expr{Expr::Kind::Negate, op.line, op.column, 0.0, "", '-', {operand}});
-      return e;
+    if (!isPunct("-") && !isPunct("+")) return parsePostfix();
+    const Token& first = peek();
+    bool negate = false, minus = false;
+    while (isPunct("-") || isPunct("+")) {
+      if (next().text == "-") negate = !negate, minus = true;
     }
-    return parsePostfix();
+    ExprPtr operand = parsePostfix();
+    if (!minus) return operand;
+    auto e = node(Expr::Kind::Negate, first.line, first.column);
+    e->op = negate ? '-' : '+';
+    e->items.push_back(operand);
+    return e;
   }
   ExprPtr parsePostfix() {
     ExprPtr e = parsePrimary();
-    while (isPunct(".")) {
-      const Token& dot = next();
-      const std::string member = expectIdent("x, y or z after '.'");
-      e = std::make_shared<Expr>(Expr{Expr::Kind::Member, dot.line, dot.column, 0.0, member, 0, {e}});
-    }
-    return e;
+    if (!isPunct(".")) return e;
+    const Token& dot = next();
+    auto m = node(Expr::Kind::Member, dot.line, dot.column);
+    m->name = expectIdent("x, y or z after '.'");
+    m->items.push_back(e);
+    if (isPunct(".")) error(peek(), "'.' after '." + m->name + "': a member of a vector is a number, it has no members");
+    return m;
   }
   ExprPtr parsePrimary() {
     const Token& t = peek();
     if (t.kind == Tok::Number) {
       next();
-      return std::make_shared<Expr>(Expr{Expr::Kind::Number, t.line, t.column, t.number, "", 0, {}});
+      auto e = node(Expr::Kind::Number, t.line, t.column);
+      e->number = t.number;
+      return e;
     }
     if (t.kind == Tok::String) {
       next();
-      return std::make_shared<Expr>(Expr{Expr::Kind::String, t.line, t.column, 0.0, t.text, 0, {}});
+      auto e = node(Expr::Kind::String, t.line, t.column);
+      e->name = t.text;
+      return e;
     }
     if (t.kind == Tok::Ident) {
       next();
       if (isPunct("(")) {  // function call
+        const Nesting level(*this, peek(), "parentheses");
         next();
-        Expr call{Expr::Kind::Call, t.line, t.column, 0.0, t.text, 0, {}};
+        auto call = node(Expr::Kind::Call, t.line, t.column);
+        call->name = t.text;
         if (!isPunct(")")) {
           while (true) {
-            call.items.push_back(parseExpr());
+            call->items.push_back(parseExpr());
             if (!isPunct(",")) break;
             next();
           }
         }
         expectPunct(")", "to close the call of '" + t.text + "'");
-        return std::make_shared<Expr>(call);
+        return call;
       }
-      return std::make_shared<Expr>(Expr{Expr::Kind::Variable, t.line, t.column, 0.0, t.text, 0, {}});
+      auto e = node(Expr::Kind::Variable, t.line, t.column);
+      e->name = t.text;
+      return e;
     }
     if (isPunct("(")) {
+      const Nesting level(*this, t, "parentheses");
       next();
       ExprPtr first = parseExpr();
       if (isPunct(",")) {
-        Expr vec{Expr::Kind::Vector, t.line, t.column, 0.0, "", 0, {first}};
+        auto vec = node(Expr::Kind::Vector, t.line, t.column);
+        vec->items.push_back(first);
         while (isPunct(",")) {
           next();
-          vec.items.push_back(parseExpr());
+          vec->items.push_back(parseExpr());
         }
         expectPunct(")", "to close the vector");
-        if (vec.items.size() != 3) {
-          error(t, "a vector has 3 components (x, y, z), this one has " + std::to_string(vec.items.size()));
+        if (vec->items.size() != 3) {
+          error(t, "a vector has 3 components (x, y, z), this one has " + std::to_string(vec->items.size()));
         }
-        return std::make_shared<Expr>(vec);
+        return vec;
       }
       expectPunct(")", "to close the parenthesis");
       return first;
     }
     error(t, "expected a value (number, variable, vector or string), found " + describe(t));
   }
-  static ExprPtr binary(const Token& op, ExprPtr a, ExprPtr b) {
-    return std::make_shared<Expr>(Expr{Expr::Kind::Binary, op.line, op.column, 0.0, "", op.text[0], {a, b}});
-  }
 
   std::vector<Token> t_;
   std::string file_;
   std::size_t pos_ = 0;
+  int maxDepth_ = kBoxScriptMaxDepth;
+  int depth_ = 0;
 };
 
 // ----------------------------------------------------------------------------------------------
@@ -477,8 +546,20 @@ struct PartDef {
 
 class Evaluator {
  public:
-  Evaluator(BoxProgram& program, BoxScriptReader reader) : program_(program), reader_(std::move(reader)) {
+  Evaluator(BoxProgram& program, BoxScriptReader reader, const BoxScriptLimits& limits)
+      : program_(program), reader_(std::move(reader)), limits_(limits) {
     frames_.emplace_back();
+  }
+
+  /// Counts the bytes of a file about to be run against maxBytes; the InputError names `file` at
+  /// line:column (the include statement, or 0:0 for the script itself).
+  void countBytes(std::size_t bytes, const std::string& file, int line, int column) {
+    bytes_ += bytes;
+    if (bytes_ > limits_.maxBytes) {
+      error(file, line, column,
+            "the script and its includes hold more than " + std::to_string(limits_.maxBytes) + " bytes (" +
+                std::to_string(bytes_) + " so far; the limit of box scripts, kBoxScriptMaxBytes)");
+    }
   }
 
   void runFile(const std::string& text, const std::string& file, int depth) {
@@ -492,7 +573,7 @@ class Evaluator {
     if (std::find(program_.files.begin(), program_.files.end(), file) == program_.files.end()) {
       program_.files.push_back(file);
     }
-    auto block = std::make_shared<Block>(Parser(tokenize(text, file), file).parseFile());
+    auto block = std::make_shared<Block>(Parser(tokenize(text, file, limits_.maxDepth), file, limits_.maxDepth).parseFile());
     blocks_.push_back(block);  // parts keep pointers into it
     run(*block, file, depth);
     includeStack_.pop_back();
@@ -501,6 +582,40 @@ class Evaluator {
  private:
   [[noreturn]] void error(const std::string& file, int line, int column, const std::string& msg) const {
     throw InputError(file, msg, line, column);
+  }
+
+  /// One level of nesting when run (a loop, a part use, an include) for as long as it lives.
+  class Nesting {
+   public:
+    Nesting(Evaluator& ev, const Statement& s, const std::string& file) : ev_(ev) {
+      if (++ev_.depth_ > ev_.limits_.maxDepth) {
+        ev_.error(file, s.line, s.column, nestedTooDeep("loops, part uses and includes (when run)", ev_.limits_.maxDepth));
+      }
+    }
+    ~Nesting() { --ev_.depth_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+
+   private:
+    Evaluator& ev_;
+  };
+
+  /// Counts `n` loop passes or part uses against maxIterations, before they run.
+  void countIterations(double n, const std::string& file, const Statement& s) {
+    const double left = static_cast<double>(limits_.maxIterations - iterations_);
+    if (n > left) {
+      error(file, s.line, s.column,
+            "the script would run more than " + std::to_string(limits_.maxIterations) +
+                " loop passes and part uses (the limit of box scripts, kBoxScriptMaxIterations; " +
+                std::to_string(iterations_) + " run before this " + (s.kind == Statement::Kind::For ? "loop" : "use") +
+                ", which adds " + formatCount(n) + ")");
+    }
+    iterations_ += static_cast<std::size_t>(n);
+  }
+  static std::string formatCount(double n) {
+    std::ostringstream m;
+    m << std::setprecision(15) << n;
+    return m.str();
   }
 
   void run(const Block& block, const std::string& file, int depth) {
@@ -524,7 +639,11 @@ class Evaluator {
         const std::filesystem::path target = std::filesystem::path(s.name).is_absolute() ? std::filesystem::path(s.name)
                                                                                            : base / s.name;
         const std::optional<std::string> text = reader_(target.lexically_normal().string());
-        if (!text) error(file, s.line, s.column, "cannot open included file '" + target.string() + "'");
+        if (!text) {
+          error(file, s.line, s.column, "cannot open included file '" + target.string() + "' (a missing file, or not a regular file)");
+        }
+        countBytes(text->size(), file, s.line, s.column);
+        const Nesting level(*this, s, file);
         includeLine_ = s.line;
         includeColumn_ = s.column;
         runFile(*text, target.lexically_normal().string(), depth + 1);
@@ -591,9 +710,9 @@ class Evaluator {
     if (gridDefined_) error(file, s.line, s.column, "the grid is defined twice (first at line " + std::to_string(gridLine_) + ")");
     std::vector<Parameter> ps = builtinParams({"size", "dims", "voxel"});
     ps.push_back({"origin", std::make_shared<Expr>(Expr{Expr::Kind::Vector, 0, 0, 0.0, "", 0,
-                                                        {num0(), num0(), num0()}})});
+                                                        {num0(), num0(), num0()}, {}})});
     // size and dims are alternatives: give both a placeholder default and check which was given.
-    ps[0].defaultValue = ps[1].defaultValue = std::make_shared<Expr>(Expr{Expr::Kind::String, 0, 0, 0.0, "", 0, {}});
+    ps[0].defaultValue = ps[1].defaultValue = std::make_shared<Expr>(Expr{Expr::Kind::String, 0, 0, 0.0, "", 0, {}, {}});
     auto a = bind(s.args, ps, "grid", file, s.line, s.column);
     const bool haveSize = a["size"].kind != Value::Kind::String;
     const bool haveDims = a["dims"].kind != Value::Kind::String;
@@ -603,6 +722,7 @@ class Evaluator {
     GridGeometry g;
     g.voxelSize = voxel;
     g.origin = vector(a["origin"], "origin", file, s.line, s.column);
+    if (!g.origin.allFinite()) error(file, s.line, s.column, "grid: 'origin' must be finite");
     const Eigen::Vector3d extent = vector(haveSize ? a["size"] : a["dims"], haveSize ? "size" : "dims", file, s.line, s.column);
     for (int k = 0; k < 3; ++k) {
       const double n = haveSize ? extent[k] / voxel : extent[k];
@@ -615,13 +735,21 @@ class Evaluator {
       }
       g.dims[k] = static_cast<int>(r);
     }
+    // At the grid statement, before any box: a grid that would not fit is refused here (exit 4).
+    (void)checkedGridDims(g.dims.cast<double>(), "the grid of " + file + ":" + std::to_string(s.line));
     program_.geometry = g;
     gridDefined_ = true;
     gridLine_ = s.line;
   }
-  static ExprPtr num0() { return std::make_shared<Expr>(Expr{Expr::Kind::Number, 0, 0, 0.0, "", 0, {}}); }
+  static ExprPtr num0() { return std::make_shared<Expr>(Expr{Expr::Kind::Number, 0, 0, 0.0, "", 0, {}, {}}); }
 
   void emit(bool subtract, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::string& file, const Statement& s) {
+    if (!a.allFinite() || !b.allFinite()) error(file, s.line, s.column, "box corners must be finite");
+    if (program_.operations.size() >= limits_.maxBoxes) {
+      error(file, s.line, s.column,
+            "the script makes more than " + std::to_string(limits_.maxBoxes) +
+                " boxes (the limit of box scripts, kBoxScriptMaxBoxes)");
+    }
     program_.operations.push_back({subtract, a.cwiseMin(b), a.cwiseMax(b), SourceLocation{file, s.line, s.column}});
   }
 
@@ -680,6 +808,8 @@ class Evaluator {
     auto it = parts_.find(s.name);
     if (it == parts_.end()) error(file, s.line, s.column, "unknown part '" + s.name + "' (define it with 'part' before use)");
     if (depth > 64) error(file, s.line, s.column, "parts nested more than 64 deep (recursion?)");
+    countIterations(1.0, file, s);
+    const Nesting level(*this, s, file);
     const Statement& def = *it->second.statement;
     auto bound = bind(s.args, def.params, s.name, file, s.line, s.column);
     frames_.push_back(std::move(bound));
@@ -693,7 +823,11 @@ class Evaluator {
     const double step = s.step ? number(eval(*s.step, file), "step", file, s.line, s.column) : 1.0;
     if (step == 0.0 || !std::isfinite(step)) error(file, s.line, s.column, "for: step must not be 0");
     const double n = std::floor((to - from) / step + 1e-9) + 1.0;
+    if (!std::isfinite(n)) error(file, s.line, s.column, "for: the bounds and the step must give a finite number of passes");
     if (n > 1e6) error(file, s.line, s.column, "for: more than a million iterations");
+    if (n < 1.0) return;
+    countIterations(n, file, s);
+    const Nesting level(*this, s, file);
     for (long k = 0; k < static_cast<long>(n); ++k) {
       frames_.back()[s.name] = Value::num(from + static_cast<double>(k) * step);
       run(*s.body, file, depth);
@@ -725,8 +859,10 @@ class Evaluator {
       case Expr::Kind::Negate: {
         Value v = eval(*e.items[0], file);
         if (v.kind == Value::Kind::String) error(file, e.line, e.column, "cannot negate a string");
-        v.number = -v.number;
-        v.vec = -v.vec;
+        if (e.op == '-') {
+          v.number = -v.number;
+          v.vec = -v.vec;
+        }
         return v;
       }
       case Expr::Kind::Member: {
@@ -737,13 +873,17 @@ class Evaluator {
         if (e.name == "z") return Value::num(v.vec.z());
         error(file, e.line, e.column, "a vector has members x, y and z, not '" + e.name + "'");
       }
-      case Expr::Kind::Binary: return binary(e, eval(*e.items[0], file), eval(*e.items[1], file), file);
+      case Expr::Kind::Chain: {
+        Value acc = eval(*e.items[0], file);
+        for (std::size_t k = 0; k < e.ops.size(); ++k) acc = binary(e.ops[k], acc, eval(*e.items[k + 1], file), file);
+        return acc;
+      }
       case Expr::Kind::Call: return call(e, file);
     }
     error(file, e.line, e.column, "internal: unknown expression");
   }
 
-  Value binary(const Expr& e, const Value& a, const Value& b, const std::string& file) const {
+  Value binary(const ChainOp& e, const Value& a, const Value& b, const std::string& file) const {
     using K = Value::Kind;
     if (a.kind == K::String || b.kind == K::String) error(file, e.line, e.column, std::string("cannot apply '") + e.op + "' to a string");
     auto divide = [&](double d) {
@@ -805,26 +945,33 @@ class Evaluator {
   std::vector<std::shared_ptr<Block>> blocks_;
   std::vector<std::string> includeStack_;
   int includeLine_ = 0, includeColumn_ = 0;
+  BoxScriptLimits limits_;
+  std::size_t iterations_ = 0;  // loop passes and part uses so far
+  std::size_t bytes_ = 0;       // of the script and the files it included so far
+  int depth_ = 0;               // loops, part uses and includes being run, one inside another
   bool gridDefined_ = false;
   int gridLine_ = 0;
 };
 
 }  // namespace
 
-BoxProgram evaluateBoxScript(const std::string& text, const std::string& name, const BoxScriptReader& reader) {
+BoxProgram evaluateBoxScript(const std::string& text, const std::string& name, const BoxScriptReader& reader,
+                             const BoxScriptLimits& limits) {
   BoxProgram program;
   // Without a reader no file can be read: every include fails with "cannot open included file".
-  Evaluator ev(program, reader ? reader : BoxScriptReader([](const std::string&) { return std::optional<std::string>(); }));
+  Evaluator ev(program, reader ? reader : BoxScriptReader([](const std::string&) { return std::optional<std::string>(); }),
+               limits);
+  ev.countBytes(text.size(), name, 0, 0);
   ev.runFile(text, name, 0);
   if (!ev.gridDefined()) throw InputError(name, "the script defines no grid (add a 'grid(...)' statement)");
   return program;
 }
 
-BoxProgram evaluateBoxScriptFile(const std::string& path, const BoxScriptReader& reader) {
+BoxProgram evaluateBoxScriptFile(const std::string& path, const BoxScriptReader& reader, const BoxScriptLimits& limits) {
   if (!reader) throw std::invalid_argument("evaluateBoxScriptFile: no reader for " + path + " (io::tryReadTextFile reads files)");
   const std::optional<std::string> text = reader(path);
-  if (!text) throw InputError(path, "cannot open box script");
-  return evaluateBoxScript(*text, path, reader);
+  if (!text) throw InputError(path, "cannot open box script (a missing file, or not a regular file)");
+  return evaluateBoxScript(*text, path, reader, limits);
 }
 
 VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) {
@@ -832,6 +979,10 @@ VoxelModel rasterizeBoxes(const BoxProgram& program, std::size_t* clippedBoxes) 
   VoxelModel model(g, kAir);
   std::size_t clipped = 0;
   for (const BoxOperation& op : program.operations) {
+    if (!op.min.allFinite() || !op.max.allFinite()) {
+      throw std::invalid_argument("rasterizeBoxes: the box of " + op.where.file + ":" + std::to_string(op.where.line) +
+                                  " has corners that are not finite");
+    }
     // Voxel i is inside when its centre o + (i + 0.5) s lies in [min, max):
     // i >= (min - o)/s - 0.5 and i < (max - o)/s - 0.5. The tiny epsilon keeps edges that sit
     // exactly on voxel boundaries (0.2 / 0.05 = 3.9999999) on the intended side.

@@ -24,7 +24,14 @@
 /// A voxel belongs to a box when its centre lies in the half-open box [min, max) (per axis), so
 /// boxes that share a face never overlap and a box whose edges sit on voxel boundaries covers
 /// exactly the voxels between them. Operations apply in script order.
+///
+/// A script is a program, so it is evaluated within stated limits (BoxScriptLimits): whatever a
+/// file holds, evaluation ends, in bounded time, stack and memory, with a model or an InputError
+/// at the file, line and column where a limit was reached. Parsing and evaluation recurse only
+/// into nesting (parentheses, calls, blocks), which is capped; a flat chain `1 + 1 + ...` is one
+/// node evaluated in a loop, and a run of unary signs folds into one.
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -62,22 +69,55 @@ struct BoxProgram {
   std::vector<std::string> files;  ///< the script and every file it included, in order of first use
 };
 
+/// Nesting depth: parentheses (vectors, calls) inside one another, and blocks (`part`, `for`)
+/// inside one another, each counted when parsed; and, when run, `for` loops, part uses and
+/// includes inside one another. The apartment nests 3 deep; 256 leaves room for any generator and
+/// keeps the recursion within 64 KB of parser frames, far below a thread's stack (8 MB, less under
+/// AddressSanitizer).
+inline constexpr int kBoxScriptMaxDepth = 256;
+/// Loop passes and part uses executed over the whole evaluation. A building takes thousands (the
+/// apartment 48; an office tower's repeated floors, rooms and windows, a few hundred thousand); 10
+/// million is 20 times that and about a second of evaluation, so a runaway nest of loops stops in
+/// seconds instead of running for ever.
+inline constexpr std::size_t kBoxScriptMaxIterations = 10'000'000;
+/// Boxes produced (each `add`/`sub box`, each step of a `stairs`). The apartment has 212, a large
+/// office floor a few thousand; a million boxes hold about 100 MB (BoxOperation with its source
+/// location) and rasterize in seconds on a building-size grid.
+inline constexpr std::size_t kBoxScriptMaxBoxes = 1'000'000;
+/// Bytes of the script and every file it includes, together. A million boxes written out is about
+/// 50 MB; 64 MiB bounds the tokens (about 1.5 times the text in memory) and the parse.
+inline constexpr std::size_t kBoxScriptMaxBytes = std::size_t{64} << 20;
+
+/// The limits evaluateBoxScript() works within; the defaults are the constants above (tests lower
+/// them to reach each in a few milliseconds).
+struct BoxScriptLimits {
+  int maxDepth = kBoxScriptMaxDepth;
+  std::size_t maxIterations = kBoxScriptMaxIterations;
+  std::size_t maxBoxes = kBoxScriptMaxBoxes;
+  std::size_t maxBytes = kBoxScriptMaxBytes;
+};
+
 /// Reads a script file: its text, or nullopt when it cannot be read (readers.h). io::tryReadTextFile
 /// reads from disk; the demo passes one that serves the scripts embedded in the program.
 using BoxScriptReader = TextReader;
 
 /// Parses and evaluates a box script. Throws InputError("file:line:column: message") for any
-/// lexical, syntax or evaluation error (the first one found).
+/// lexical, syntax or evaluation error (the first one found) and for a limit reached (`limits`:
+/// nesting, iterations, boxes, bytes); MemoryLimitError when the grid it defines would not fit
+/// the memory budget (checkedGridDims, core/grid_geometry.h).
 /// \param[in] text   the script
 /// \param[in] name   the file name used in messages and to resolve `include` (relative to its directory)
-/// \param[in] reader how `include`d files are read (none: every include fails as unreadable)
+/// \param[in] reader how `include`d files are read (none: every include fails as unreadable);
+///                   io::tryReadTextFile reads regular files only, so `include "/dev/zero"` fails
+/// \param[in] limits the limits of the evaluation (BoxScriptLimits)
 [[nodiscard]] BoxProgram evaluateBoxScript(const std::string& text, const std::string& name,
-                                           const BoxScriptReader& reader = {});
+                                           const BoxScriptReader& reader = {}, const BoxScriptLimits& limits = {});
 /// Reads `path` through `reader` and evaluates it (its includes through the same reader);
 /// InputError("PATH: cannot open box script") when it cannot be read.
 /// \param[in] path   the script file
 /// \param[in] reader e.g. io::tryReadTextFile; std::invalid_argument when empty
-[[nodiscard]] BoxProgram evaluateBoxScriptFile(const std::string& path, const BoxScriptReader& reader);
+[[nodiscard]] BoxProgram evaluateBoxScriptFile(const std::string& path, const BoxScriptReader& reader,
+                                               const BoxScriptLimits& limits = {});
 
 /// Rasterizes the operations into a model (0 air, 1 hard), in order. Boxes partly outside the
 /// grid are clipped. Cost: O(voxels covered by the boxes), rows filled with memset-like runs.
