@@ -1,10 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
+#include <voxnav/core/errors.h>
 #include <voxnav/core/grid_geometry.h>
 
 using voxnav::GridGeometry;
+using voxnav::MemoryLimitError;
+using voxnav::checkedGridDims;
 
 namespace {
 GridGeometry sample() { return GridGeometry({4, 3, 2}, {1.0, -2.0, 0.5}, 0.25); }
@@ -79,4 +85,46 @@ TEST(GridGeometry, InvalidGeometryIsRejectedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("Caller"), std::string::npos);
   }
+}
+
+// Sizes from data in 64 bits (issue 15): absurd bounds are a MemoryLimitError with the size they
+// need, before anything is allocated, never an int that wraps.
+
+TEST(GridGeometry, FromBoundsPutsTheBoundsOnTheVoxelLattice) {
+  const GridGeometry g = GridGeometry::fromBounds({0.12, -0.03, 0.0}, {1.0, 0.5, 0.26}, 0.1, 1, "test");
+  // x: voxels 1..10 (0.12 -> 1, 1.0 -> 10), padded: 0..11 => origin 0, 12 voxels.
+  EXPECT_EQ(g.dims, Eigen::Vector3i(12, 9, 5));
+  EXPECT_TRUE(g.origin.isApprox(Eigen::Vector3d(0.0, -0.2, -0.1))) << g.origin.transpose();
+  EXPECT_DOUBLE_EQ(g.voxelSize, 0.1);
+}
+
+TEST(GridGeometry, AbsurdBoundsAreAMemoryLimitNamingTheAxis) {
+  // 2^32 m at 5 cm: 8.6e10 voxels along x, more than an int indexes.
+  try {
+    (void)GridGeometry::fromBounds({0, 0, 0}, {4294967296.0, 0, 0}, 0.05, 0, "the scans");
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("the scans: a grid of 8.58993e+10 x 1 x 1 voxels (more than 2147483647 along x)"),
+              std::string::npos)
+        << e.what();
+  }
+  // 1e308 / 0.05 is infinite in double: still a MemoryLimitError, with the largest size.
+  try {
+    (void)GridGeometry::fromBounds({-1e308, 0, 0}, {1e308, 1, 1}, 0.05, 0, "the scans");
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_EQ(e.requestedBytes(), std::numeric_limits<std::size_t>::max());
+    EXPECT_NE(std::string(e.what()).find("(more than 2147483647 along x) needs 16.00 EB"), std::string::npos) << e.what();
+  }
+  // Within int but over the budget: the bytes it needs, at once.
+  try {
+    (void)checkedGridDims({100000, 100000, 1000}, "a big grid", 4);
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_EQ(e.requestedBytes(), std::size_t{40000000000000});
+  }
+  EXPECT_EQ(checkedGridDims({3, 4, 5}, "small"), Eigen::Vector3i(3, 4, 5));
+  EXPECT_THROW((void)checkedGridDims({3, std::nan(""), 5}, "nan"), std::invalid_argument);
+  EXPECT_THROW((void)GridGeometry::fromBounds({0, 0, 0}, {std::numeric_limits<double>::infinity(), 1, 1}, 0.05, 0, "inf"),
+               std::invalid_argument);
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include <voxnav/core/dense_grid.h>
 #include <voxnav/core/errors.h>
@@ -33,9 +34,45 @@ TEST(MemoryLimit, GridAboveTheLimitIsRefusedBeforeAllocating) {
 }
 
 TEST(MemoryLimit, GridWithinTheLimitIsAllocated) {
-  LimitGuard guard(1024 * 1024);
-  DenseGrid<std::uint8_t> g(GridGeometry({100, 100, 100}, {0, 0, 0}, 0.05));
-  EXPECT_EQ(g.size(), 1000000u);
+  // The limit bounds the whole process: what it uses already plus the grid must fit.
+  LimitGuard guard(residentBytes() + 64u * 1024u * 1024u);
+  DenseGrid<std::uint8_t> g(GridGeometry({200, 200, 100}, {0, 0, 0}, 0.05));
+  EXPECT_EQ(g.size(), 4000000u);
+}
+
+TEST(MemoryLimit, WhatTheProcessAlreadyUsesCounts) {
+  const std::vector<char> held(24u << 20, 1);  // the process holds at least 24 MiB
+  const std::size_t used = residentBytes();
+  ASSERT_GT(used, 24u << 20);
+  // 16 MiB alone fit a limit of what is in use plus 8 MiB; with what is in use they do not.
+  LimitGuard guard(used + 8u * 1024u * 1024u);
+  try {
+    DenseGrid<float> g(GridGeometry({256, 256, 64}, {0, 0, 0}, 0.05));  // 16 MiB
+    FAIL() << "expected MemoryLimitError";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_EQ(e.requestedBytes(), 16u * 1024u * 1024u);
+    EXPECT_GE(e.inUseBytes(), used - (4u << 20));  // about what it was (allocations come and go)
+    const std::string m = e.what();
+    EXPECT_NE(m.find("a grid of 256 x 256 x 64 voxels of 0.05 m at (0, 0, 0) needs 16.00 MB more, and the process "
+                     "already uses "),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find(": over the memory limit of " + formatBytes(used + 8u * 1024u * 1024u) + " (set with --max-memory)"),
+              std::string::npos)
+        << m;
+  }
+  // Small requests (below kSmallRequestBytes) are judged against the limit alone.
+  EXPECT_NO_THROW(requireMemory(kSmallRequestBytes - 1, "a small buffer"));
+  EXPECT_EQ(held[1000], 1);
+}
+
+TEST(MemoryLimit, ResidentBytesFollowTheBuffersTheProcessFills) {
+  const std::size_t before = residentBytes();
+  std::vector<char> buffer(16u << 20, 1);  // filled: resident
+  const std::size_t during = residentBytes();
+  EXPECT_GE(during, before + (15u << 20)) << before << " -> " << during;
+  EXPECT_GE(peakResidentBytes(), during);
+  EXPECT_EQ(buffer[12345], 1);
 }
 
 TEST(MemoryLimit, OverflowingSizeIsRefused) {

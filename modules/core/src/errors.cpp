@@ -21,11 +21,17 @@ InputError::InputError(std::string file, const std::string& message, int line, i
       line_(line),
       column_(column) {}
 
-MemoryLimitError::MemoryLimitError(const std::string& what, std::size_t requestedBytes, std::size_t limitBytes)
-    : std::runtime_error(what + " needs " + formatBytes(requestedBytes) + " (" + std::to_string(requestedBytes) +
-                         " bytes), more than the memory limit of " + formatBytes(limitBytes) +
-                         " (set with --max-memory)"),
+MemoryLimitError::MemoryLimitError(const std::string& what, std::size_t requestedBytes, std::size_t limitBytes,
+                                   std::size_t inUseBytes)
+    : std::runtime_error(inUseBytes == 0
+                             ? what + " needs " + formatBytes(requestedBytes) + " (" + std::to_string(requestedBytes) +
+                                   " bytes), more than the memory limit of " + formatBytes(limitBytes) +
+                                   " (set with --max-memory)"
+                             : what + " needs " + formatBytes(requestedBytes) + " more, and the process already uses " +
+                                   formatBytes(inUseBytes) + ": over the memory limit of " + formatBytes(limitBytes) +
+                                   " (set with --max-memory)"),
       requested_(requestedBytes),
-      limit_(limitBytes) {}
+      limit_(limitBytes),
+      inUse_(inUseBytes) {}
 
 }  // namespace voxnav

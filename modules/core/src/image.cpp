@@ -26,7 +26,9 @@ std::size_t Image::count(Rgb c) const {
 
 GreyImage::GreyImage(int w, int h, std::uint8_t fill) : width(w), height(h) {
   if (w < 0 || h < 0) throw std::invalid_argument("GreyImage: negative size");
-  pixels.assign(checkedBytes(static_cast<std::size_t>(w), static_cast<std::size_t>(h), "GreyImage"), fill);
+  const std::size_t n = checkedBytes(static_cast<std::size_t>(w), static_cast<std::size_t>(h), "GreyImage");
+  requireMemory(n, "a grey image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
+  pixels.assign(n, fill);
 }
 
 }  // namespace voxnav

@@ -1,3 +1,7 @@
+// The process's memory budget (memory.h): the limit, the resident set read from /proc, and the
+// check before each large allocation. The design (resident set plus the request, rather than a
+// ledger of registered buffers) is explained in the header.
+
 #include <voxnav/core/memory.h>
 
 #include <atomic>
@@ -9,7 +13,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <fcntl.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <voxnav/core/errors.h>
 
@@ -40,6 +48,16 @@ void setMemoryLimit(std::size_t bytes) { g_limit.store(bytes, std::memory_order_
 void requireMemory(std::size_t bytes, const std::string& what) {
   const std::size_t limit = memoryLimit();
   if (bytes > limit) throw MemoryLimitError(what, bytes, limit);
+  if (bytes < kSmallRequestBytes) return;
+  std::size_t used = residentBytes();
+  if (used <= limit - bytes) return;
+#if defined(__GLIBC__)
+  // Freed memory that glibc still holds counts as resident; give it back before judging.
+  ::malloc_trim(0);
+  used = residentBytes();
+  if (used <= limit - bytes) return;
+#endif
+  throw MemoryLimitError(what, bytes, limit, used);
 }
 
 std::size_t checkedBytes(std::size_t elementCount, std::size_t elementSize, const std::string& what) {
@@ -76,10 +94,10 @@ std::size_t parseByteSize(const std::string& text) {
 }
 
 std::string formatBytes(std::size_t bytes) {
-  const char* units[] = {"B", "KB", "MB", "GB", "TB"};
+  const char* units[] = {"B", "KB", "MB", "GB", "TB", "PB", "EB"};
   double v = static_cast<double>(bytes);
   int u = 0;
-  while (v >= 1024.0 && u < 4) {
+  while (v >= 1024.0 && u < 6) {
     v /= 1024.0;
     ++u;
   }
@@ -97,6 +115,22 @@ std::size_t peakResidentBytes() {
     }
   }
   return 0;
+}
+
+std::size_t residentBytes() {
+  // statm: "size resident shared text lib data dt" in pages. A raw read: this runs before every
+  // large allocation, so no stream and no allocation.
+  const int fd = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  char buf[128];
+  const ssize_t n = ::read(fd, buf, sizeof buf - 1);
+  ::close(fd);
+  if (n <= 0) return 0;
+  buf[n] = '\0';
+  unsigned long long size = 0, resident = 0;
+  if (std::sscanf(buf, "%llu %llu", &size, &resident) != 2) return 0;
+  const long page = sysconf(_SC_PAGESIZE);
+  return page > 0 ? static_cast<std::size_t>(resident) * static_cast<std::size_t>(page) : 0;
 }
 
 }  // namespace voxnav

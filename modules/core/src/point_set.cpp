@@ -14,15 +14,7 @@ GridGeometry boundingGeometry(const PointSet& points, double voxelSize, int padd
     lo = lo.cwiseMin(p.cast<double>());
     hi = hi.cwiseMax(p.cast<double>());
   }
-  GridGeometry g;
-  g.voxelSize = voxelSize;
-  for (int a = 0; a < 3; ++a) {
-    const double first = std::floor(lo[a] / voxelSize) - padding;
-    const double last = std::floor(hi[a] / voxelSize) + padding;
-    g.origin[a] = first * voxelSize;
-    g.dims[a] = static_cast<int>(last - first) + 1;
-  }
-  return g;
+  return GridGeometry::fromBounds(lo, hi, voxelSize, padding, "boundingGeometry");
 }
 
 VoxelModel voxelizePoints(const PointSet& points, const GridGeometry& geometry, std::size_t* outside) {

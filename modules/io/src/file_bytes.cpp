@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 
 namespace voxnav::io::detail {
 
@@ -34,6 +35,7 @@ MappedFile::MappedFile(const std::string& path) {
     throw InputError(path, dir ? "is a directory, not a file" : "cannot read its size");
   }
   size_ = static_cast<std::size_t>(st.st_size);
+  try { requireMemory(size_, "the mapped file " + path); } catch (...) { ::close(fd); throw; }
   if (size_ > 0) {
     void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
     if (p == MAP_FAILED) {

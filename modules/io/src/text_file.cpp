@@ -1,6 +1,9 @@
 // Whole text files: read in one go into a string, written through the atomic writer. A stream in
 // binary mode keeps the bytes; a failure of any write (short write, disk full, a file size limit)
-// shows in the stream's state after close(), which throws before the rename.
+// shows in the stream's state after close(), which throws before the rename. Only regular files
+// are read: a device or a pipe (`include "/dev/zero"` in a box script) has no size to check against
+// the memory budget and may never end; a regular file's size is checked (requireMemory) before it
+// is read.
 
 #include <voxnav/io/text_file.h>
 
@@ -11,19 +14,31 @@
 #include <system_error>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
 
 namespace voxnav::io {
 
 std::optional<std::string> tryReadTextFile(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return std::nullopt;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;  // missing, a directory, a device, a pipe
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return std::nullopt;
+  requireMemory(static_cast<std::size_t>(size), "the text of " + path);
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Into a string of the file's size, one copy (a stringstream would hold two or three).
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   if (in.bad()) return std::nullopt;
-  return text.str();
+  if (size == 0) {  // /proc and sysfs files state no size; read what they hold
+    std::ostringstream rest;
+    in.clear();
+    rest << in.rdbuf();
+    text = rest.str();
+  }
+  return text;
 }
 
 std::string readTextFile(const std::string& path, const std::string& what) {

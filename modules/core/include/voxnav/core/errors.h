@@ -42,16 +42,23 @@ class InputError : public std::runtime_error {
   int column_;
 };
 
-/// A request for more memory than the budget allows (see memory.h).
+/// A request for more memory than the budget allows (see memory.h). what() reads "<what> needs
+/// N MB (n bytes), more than the memory limit of L MB (set with --max-memory)", or, when the
+/// process's own use took it over (inUseBytes > 0), "<what> needs N MB more, and the process
+/// already uses U MB: over the memory limit of L MB (set with --max-memory)".
 class MemoryLimitError : public std::runtime_error {
  public:
-  MemoryLimitError(const std::string& what, std::size_t requestedBytes, std::size_t limitBytes);
+  MemoryLimitError(const std::string& what, std::size_t requestedBytes, std::size_t limitBytes,
+                   std::size_t inUseBytes = 0);
   [[nodiscard]] std::size_t requestedBytes() const { return requested_; }
   [[nodiscard]] std::size_t limitBytes() const { return limit_; }
+  /// The process's resident set when the request was refused; 0 when the request alone was too big.
+  [[nodiscard]] std::size_t inUseBytes() const { return inUse_; }
 
  private:
   std::size_t requested_;
   std::size_t limit_;
+  std::size_t inUse_;
 };
 
 }  // namespace voxnav

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -85,6 +86,27 @@ struct GridGeometry {
 
   /// "208 x 240 x 98 voxels of 0.05 m at (0, 0, 0)".
   [[nodiscard]] std::string describe() const;
+
+  /// The grid of cubic voxels of `voxelSize` (m) around the box [min, max] (m, world frame), on
+  /// the lattice of multiples of voxelSize: from the voxel holding `min` to the one holding `max`
+  /// (GridGeometry::voxelOf's rule), `padding` (>= 0) voxels more on every side. The dims are
+  /// computed in double and checked (checkedGridDims, `bytesPerVoxel` per voxel), so absurd bounds
+  /// throw MemoryLimitError with the size they need instead of wrapping an int.
+  /// \throws std::invalid_argument when voxelSize is not finite and > 0, padding < 0, or a bound is
+  ///         not finite (a caller that read the bounds from a file should refuse those first,
+  ///         naming the file).
+  [[nodiscard]] static GridGeometry fromBounds(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double voxelSize,
+                                               int padding, const std::string& what, std::size_t bytesPerVoxel = 1);
 };
+
+/// The dims of a grid of `counts` voxels along x, y and z, counted in double from an extent and a
+/// voxel size so that nothing wraps, checked before anything is allocated: every count must be a
+/// finite whole number >= 1 and at most INT_MAX (GridGeometry's int indices), and the voxels times
+/// `bytesPerVoxel` must fit the memory budget (requireMemory, memory.h). Every grid whose size comes
+/// from data (scans' bounds, a mesh, a floor plan, a box script) is sized through it.
+/// \throws MemoryLimitError naming `what`, the dims and the bytes needed, when too big;
+///         std::invalid_argument naming `what` when a count is NaN or < 1.
+[[nodiscard]] Eigen::Vector3i checkedGridDims(const Eigen::Vector3d& counts, const std::string& what,
+                                              std::size_t bytesPerVoxel = 1);
 
 }  // namespace voxnav

@@ -1,11 +1,32 @@
 #pragma once
 /// \file memory.h
-/// \brief The memory budget: large grids are checked against it *before* they are allocated.
+/// \brief The memory budget of the whole process: every large allocation is checked against it
+///        *before* it is made.
 ///
 /// The budget is process-wide (like a ulimit): the command line sets it from `--max-memory`,
-/// the default is 75% of physical memory. Every DenseGrid allocation calls
-/// requireMemory(), so an oversized model is refused with the size it needed, instead of being
-/// killed by the OOM killer half-way through a run.
+/// the default is 75% of physical memory. What it bounds is the process's resident set, the
+/// number `/usr/bin/time` and the `--json` summary's `peak_memory_bytes` report: before each large
+/// buffer (every DenseGrid, Image and GreyImage, a scan file's mapping and its decoded points, the
+/// carving and rendering work buffers) the code calls requireMemory(bytes, what), which refuses
+/// with MemoryLimitError when the resident set now plus the request would exceed the budget. So a
+/// run either fits or stops early, at the first buffer that would not fit, with what needed how
+/// much, instead of growing past the limit or being killed by the OOM killer half-way through.
+///
+/// Why the resident set and not a ledger of reserved bytes. A ledger (each big buffer registers its
+/// size, RAII) counts only the buffers that register; the resident set counts everything the
+/// limit is about: the program and its libraries (about 20 MB for voxnav), PCL's and OpenCV's
+/// internal buffers, the page cache's copy of a mapped scan file, the many small allocations no one
+/// would register, and memory still held after a buffer was freed. It costs one read of
+/// `/proc/self/statm` (a few microseconds), so requests below kSmallRequestBytes skip it: small
+/// buffers show up in the resident set at the next large check. Its weaknesses, and how they are
+/// handled: (1) memory that was freed but that the allocator keeps (glibc returns a freed heap top
+/// lazily) would count as used, so before refusing, requireMemory returns the free heap to the
+/// system (malloc_trim) and reads the resident set again; (2) a buffer reserved but not yet
+/// written is not resident yet, so the checked buffers are filled when allocated (vector assign or
+/// resize, not reserve) before the next check; (3) two threads checking at once may both pass, so
+/// work buffers are checked once for all threads before the threads start. The test
+/// (tests/cli/test_cli_limits.cpp) runs `voxnav --max-memory N carve` both ways and compares the
+/// peak resident set with the limit. docs/memory.md tells the same to users.
 
 #include <cstddef>
 #include <string>
@@ -15,12 +36,21 @@ namespace voxnav {
 /// Physical memory of this machine in bytes (0 when unknown).
 [[nodiscard]] std::size_t physicalMemoryBytes();
 
-/// The current budget in bytes for a single allocation of grid data.
+/// The current budget in bytes of the whole process's resident set.
 [[nodiscard]] std::size_t memoryLimit();
 /// Sets the budget; 0 restores the default (75% of physical memory).
 void setMemoryLimit(std::size_t bytes);
 
-/// Throws MemoryLimitError("<what> needs N MB, limit is M MB") when bytes > memoryLimit().
+/// Requests smaller than this (1 MiB) are checked against the limit alone, without reading the
+/// resident set: not worth a system call, and they show in the resident set at the next large check.
+inline constexpr std::size_t kSmallRequestBytes = std::size_t{1} << 20;
+
+/// Refuses an allocation of `bytes` that would take the process over the budget, before it is made:
+/// MemoryLimitError("<what> needs N MB, more than the memory limit of L") when bytes alone exceed
+/// the limit, MemoryLimitError("<what> needs N MB more, and the process already uses U MB: over the
+/// memory limit of L") when residentBytes() + bytes does (after returning free heap to the system).
+/// \param[in] bytes what the caller is about to allocate and fill (checkedBytes() computes it)
+/// \param[in] what  names the buffer in the message, e.g. "a grid of 220 x 252 x 104 voxels ..."
 void requireMemory(std::size_t bytes, const std::string& what);
 
 /// elementCount * elementSize, throwing MemoryLimitError on overflow instead of wrapping.
@@ -33,5 +63,7 @@ void requireMemory(std::size_t bytes, const std::string& what);
 
 /// Peak resident set size of this process in bytes (Linux: VmHWM), 0 when unknown.
 [[nodiscard]] std::size_t peakResidentBytes();
+/// Current resident set size of this process in bytes (Linux: /proc/self/statm), 0 when unknown.
+[[nodiscard]] std::size_t residentBytes();
 
 }  // namespace voxnav

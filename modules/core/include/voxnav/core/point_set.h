@@ -17,7 +17,8 @@ using PointSet = std::vector<Eigen::Vector3f>;
 
 /// The grid that holds every point with `padding` empty voxels on each side; the grid is aligned
 /// to multiples of voxelSize so that voxelizing overlapping clouds gives aligned grids.
-/// Throws std::invalid_argument for voxelSize <= 0 or an empty set.
+/// Throws std::invalid_argument for voxelSize <= 0, an empty set or a non-finite point, and
+/// MemoryLimitError when the grid would not fit (GridGeometry::fromBounds).
 [[nodiscard]] GridGeometry boundingGeometry(const PointSet& points, double voxelSize, int padding = 1);
 
 /// A model with every voxel that contains a point hard, the rest air. Points outside the
