@@ -52,7 +52,9 @@ std::string sizeText(const GreyImage& im) { return std::to_string(im.width) + " 
 struct Heights {
   double bottom = 0.0;  ///< world z (m) of the grid's bottom face
   double voxel = 1.0;
-  [[nodiscard]] int at(double h) const { return static_cast<int>(std::floor((h - bottom) / voxel + 0.5 + 1e-9)); }
+  /// Voxels from the bottom to height h (m), in double (checked by checkedGridDims before use as int).
+  [[nodiscard]] double count(double h) const { return std::floor((h - bottom) / voxel + 0.5 + 1e-9); }
+  [[nodiscard]] int at(double h) const { return static_cast<int>(count(h)); }
 };
 
 /// The voxel column rectangle of pixels: columns [c0, c1), rows [r0, r1).
@@ -99,14 +101,14 @@ VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanIma
   hz.voxel = s;
   hz.bottom = std::numeric_limits<double>::infinity();
   for (const auto& slab : config.slabs) hz.bottom = std::min(hz.bottom, slab.elevation - slab.thickness);
-  int nz = 1;
+  double nzCount = 1.0;  // in double until checkedGridDims: an elevation of 1e12 m must not wrap an int
   for (const auto& slab : config.slabs) {
     double highest = slab.elevation;
     for (const auto& [level, h] : slab.steps) highest = std::max(highest, slab.elevation + h);
-    nz = std::max(nz, hz.at(highest));
+    nzCount = std::max(nzCount, hz.count(highest));
   }
   for (const auto& st : config.storeys) {
-    nz = std::max(nz, hz.at(config.slabs[static_cast<std::size_t>(st.slab)].elevation + st.height));
+    nzCount = std::max(nzCount, hz.count(config.slabs[static_cast<std::size_t>(st.slab)].elevation + st.height));
   }
 
   // The first image fixes the grid; the others must match it.
@@ -119,6 +121,9 @@ VoxelModel buildFloorplanModel(const FloorplanConfig& config, const FloorplanIma
   report.imageWidth = width;
   report.imageHeight = height;
   const int nx = (width + d - 1) / d, ny = (height + d - 1) / d;
+  const int nz = checkedGridDims({static_cast<double>(nx), static_cast<double>(ny), nzCount},
+                                 "a floor plan model at " + std::to_string(s) + " m (from " + firstFile + ")")
+                     .z();
   const GridGeometry geometry({nx, ny, nz}, {config.origin.x(), config.origin.y(), hz.bottom}, s);
   const std::size_t columns = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   requireMemory(checkedBytes(geometry.voxelCount(), 1, "floor plan model") + checkedBytes(columns, sizeof(int), "floor plan columns"),

@@ -502,18 +502,19 @@ GridGeometry meshGridGeometry(const TriangleMesh& mesh, double voxelSize, int pa
   }
   GridGeometry g;
   g.voxelSize = voxelSize;
+  Vec3 counts;
   for (int k = 0; k < 3; ++k) {
     // The voxels the surface reaches: a face on a voxel boundary marks the voxel on its solid's
     // side, so a bound on a boundary needs no voxel beyond it.
     // Within kTieShift counts as on the boundary (float vertices: 2.7f / 0.1 is 27.0000005).
     const double lo = std::floor(mn[k] / voxelSize + kTieShift);
     const double hi = std::max(lo, std::ceil(mx[k] / voxelSize - kTieShift) - 1.0);
-    const double n = hi - lo + 1.0 + 2.0 * padding;
-    if (n > static_cast<double>(std::numeric_limits<int>::max()))
-      throw std::invalid_argument("meshGridGeometry: the mesh spans " + std::to_string(n) + " voxels along an axis");
+    counts[k] = hi - lo + 1.0 + 2.0 * padding;
     g.origin[k] = (lo - padding) * voxelSize;
-    g.dims[k] = static_cast<int>(n);
   }
+  // In double until checked: a mesh in millimetres read as metres, or a stray vertex at 1e30, is a
+  // MemoryLimitError with the size it needs, not a wrapped int.
+  g.dims = checkedGridDims(counts, "meshGridGeometry: the grid around the mesh at " + std::to_string(voxelSize) + " m");
   return g;
 }
 

@@ -1,8 +1,54 @@
-// carveScans: ThreeClassCarver then EvidenceCompletion (carve_scans.h).
+// carveScans: ThreeClassCarver then EvidenceCompletion (carve_scans.h); ScanBounds, the grid
+// around scans found before carving, sized through GridGeometry::fromBounds so that absurd points
+// are a named input error or a memory limit, never an int that wraps.
 
 #include <voxnav/pipeline/carve_scans.h>
 
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <voxnav/core/errors.h>
+
 namespace voxnav::pipeline {
+
+void ScanBounds::add(const ScanCloud& scan, const std::string& file) {
+  auto check = [&](const Eigen::Vector3f& p, const char* what, std::size_t index) {
+    const bool finite = p.allFinite();
+    if (finite && p.cast<double>().cwiseAbs().maxCoeff() <= kMaxCoordinate) return;
+    std::ostringstream m;
+    m << "scan '" << scan.name << "': " << what;
+    if (index > 0) m << " " << index;
+    m << " at (" << p.x() << ", " << p.y() << ", " << p.z() << ") "
+      << (finite ? "lies more than 10,000 km from the origin" : "is not finite")
+      << " (a damaged file, or one read with the wrong byte order?)";
+    throw InputError(file, m.str());
+  };
+  const Eigen::Vector3f origin = scan.origin();
+  check(origin, "the scanner position", 0);
+  Eigen::Vector3f lo = origin, hi = origin;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const Eigen::Vector3f& p = scan.points[i];
+    // Comparisons first, the message only for the one point that fails (NaN fails them all).
+    if (!(std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate && std::abs(p.z()) <= kMaxCoordinate)) {
+      check(p, "return", i + 1);
+    }
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::Vector3d lod = lo.cast<double>(), hid = hi.cast<double>();
+  min_ = any_ ? Eigen::Vector3d(min_.cwiseMin(lod)) : lod;
+  max_ = any_ ? Eigen::Vector3d(max_.cwiseMax(hid)) : hid;
+  any_ = true;
+}
+
+GridGeometry ScanBounds::geometry(double voxelSize, int padding) const {
+  if (!any_) throw std::invalid_argument("ScanBounds: no scans to take the grid's bounds from");
+  std::ostringstream what;
+  what << "the grid around the scans (from (" << min_.x() << ", " << min_.y() << ", " << min_.z() << ") to ("
+       << max_.x() << ", " << max_.y() << ", " << max_.z() << ") m at " << voxelSize << " m)";
+  return GridGeometry::fromBounds(min_, max_, voxelSize, padding, what.str());
+}
 
 int doorwayPadding(const Actor& actor, double voxelSize) { return ActorKernel::of(actor, voxelSize).reach() + 1; }
 

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include <voxnav/core/format.h>
 #include <voxnav/navigation/label_grids.h>
@@ -25,6 +27,12 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 NavigationRun navigate(const VoxelModel& model, ClassScheme scheme, const NavigationSettings& s) {
+  // Before any work: a count no one meant (4000000000) is refused at once.
+  if (s.randomSources > kMaxRandomSources) {
+    throw std::invalid_argument("--random-sources: at most " + std::to_string(kMaxRandomSources) +
+                                " random route sources (pipeline::kMaxRandomSources), got " +
+                                std::to_string(s.randomSources));
+  }
   NavigationRun run;
 
   // 1. Navigable space.
@@ -62,6 +70,17 @@ NavigationRun navigate(const VoxelModel& model, ClassScheme scheme, const Naviga
   planner.setInputField(run.field);
   planner.setSnapTolerance(s.snap);
   std::vector<Eigen::Vector3d> sources = s.from;
+  if (s.randomSources > 0) {
+    std::size_t floors = 0;  // what randomRouteSources draws from: floor voxels with a way out
+    for (std::size_t i = 0; i < run.field->distance.size(); ++i) {
+      floors += run.field->kind[i] == static_cast<std::uint8_t>(NavLabel::Floor) && std::isfinite(run.field->distance[i]);
+    }
+    if (s.randomSources > floors) {
+      throw std::invalid_argument("--random-sources: " + std::to_string(s.randomSources) +
+                                  " random route sources, more than the " + std::to_string(floors) +
+                                  " navigable floor voxels with a way to an exit");
+    }
+  }
   const std::vector<Eigen::Vector3d> random = planner.randomSources(s.randomSources, s.seed);
   sources.insert(sources.end(), random.begin(), random.end());
   run.routes = planner.routes(sources);

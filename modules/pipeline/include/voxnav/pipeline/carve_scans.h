@@ -6,6 +6,7 @@
 ///        a doorway at its edge keeps the air outside it. The one place where the app, the demo,
 ///        the planner's verification and the examples turn scans into a model.
 
+#include <string>
 #include <vector>
 
 #include <voxnav/carving/evidence_completion.h>
@@ -34,6 +35,31 @@ struct CarvedScans {
   CompletedModel completed;   ///< with the inferred classes; empty when !settings.completes()
   /// The model to navigate: completed.model when completed, else carved.model.
   [[nodiscard]] const VoxelModel& model() const { return completed.model.empty() ? carved.model : completed.model; }
+};
+
+/// The bounds of scans' returns and positions, gathered one scan at a time (`voxnav carve
+/// --voxel-size` makes a first pass over its files with it, so that no two scans are in memory),
+/// and the grid around them, sized in 64 bits and checked before anything is allocated.
+class ScanBounds {
+ public:
+  /// Coordinates farther than this from the origin (m; 10,000 km, beyond any building's local or
+  /// projected frame, and where a float has no centimetres left) are refused as absurd: a file
+  /// read with the wrong byte order, or damaged.
+  static constexpr double kMaxCoordinate = 1e7;
+  /// Adds the returns and the position of `scan`. Throws InputError naming `file` and the scan when
+  /// a coordinate is not finite or farther than kMaxCoordinate.
+  void add(const ScanCloud& scan, const std::string& file);
+  [[nodiscard]] bool empty() const { return !any_; }
+  [[nodiscard]] const Eigen::Vector3d& min() const { return min_; }
+  [[nodiscard]] const Eigen::Vector3d& max() const { return max_; }
+  /// The grid of `voxelSize` (m) voxels holding every point added, `padding` voxels around
+  /// (boundingGeometry's lattice: GridGeometry::fromBounds). Throws MemoryLimitError with the size
+  /// it needs when the grid would not fit the budget, std::invalid_argument when empty().
+  [[nodiscard]] GridGeometry geometry(double voxelSize, int padding) const;
+
+ private:
+  Eigen::Vector3d min_{0, 0, 0}, max_{0, 0, 0};
+  bool any_ = false;
 };
 
 /// Voxels to pad a grid by on each side in x and y so that an actor standing in a doorway at the

@@ -24,6 +24,11 @@ enum class KeepComponents {
   AllAbove     ///< every one of at least NavigationSettings::minArea (keepAllAbove)
 };
 
+/// The most random route sources navigate() draws (NavigationSettings::randomSources). A picture
+/// shows a few dozen routes; each holds its descent and smoothed polylines (tens of KB in a
+/// building), so 10,000 are seconds of descents and a few hundred MB, a bound on what a typo costs.
+inline constexpr std::size_t kMaxRandomSources = 10000;
+
 /// Everything navigate() needs besides the model. Lengths in metres, world frame.
 struct NavigationSettings {
   Actor actor = Actor::pedestrian();
@@ -36,7 +41,7 @@ struct NavigationSettings {
   double snap = 1.0;                   ///< how far (m) exits and route sources may snap to the floor
   std::vector<ExitPoint> exits;
   std::vector<Eigen::Vector3d> from;   ///< route sources (m)
-  std::size_t randomSources = 0;       ///< plus this many random navigable floor voxels ...
+  std::size_t randomSources = 0;       ///< plus this many random navigable floor voxels (<= kMaxRandomSources) ...
   std::uint64_t seed = 1;              ///< ... drawn with this seed
 };
 
