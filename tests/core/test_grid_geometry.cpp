@@ -114,7 +114,7 @@ TEST(GridGeometry, AbsurdBoundsAreAMemoryLimitNamingTheAxis) {
     FAIL() << "expected MemoryLimitError";
   } catch (const MemoryLimitError& e) {
     EXPECT_EQ(e.requestedBytes(), std::numeric_limits<std::size_t>::max());
-    EXPECT_NE(std::string(e.what()).find("(more than 2147483647 along x) needs 16.00 EB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(more than 2147483647 along x) needs more than 16.00 EB, more than the memory limit"), std::string::npos) << e.what();
   }
   // Within int but over the budget: the bytes it needs, at once.
   try {

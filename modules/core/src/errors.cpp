@@ -1,5 +1,7 @@
 #include <voxnav/core/errors.h>
 
+#include <limits>
+
 #include <voxnav/core/memory.h>
 
 namespace voxnav {
@@ -11,6 +13,12 @@ std::string locate(const std::string& file, int line, int column) {
     if (column > 0) s += ":" + std::to_string(column);
   }
   return s;
+}
+
+/// "1.50 GB (1610612736 bytes)"; a size that saturated 64 bits (checkedGridDims) as "more than 16.00 EB".
+std::string neededBytes(std::size_t bytes) {
+  if (bytes == std::numeric_limits<std::size_t>::max()) return "more than " + formatBytes(bytes);
+  return formatBytes(bytes) + " (" + std::to_string(bytes) + " bytes)";
 }
 }  // namespace
 
@@ -24,9 +32,8 @@ InputError::InputError(std::string file, const std::string& message, int line, i
 MemoryLimitError::MemoryLimitError(const std::string& what, std::size_t requestedBytes, std::size_t limitBytes,
                                    std::size_t inUseBytes)
     : std::runtime_error(inUseBytes == 0
-                             ? what + " needs " + formatBytes(requestedBytes) + " (" + std::to_string(requestedBytes) +
-                                   " bytes), more than the memory limit of " + formatBytes(limitBytes) +
-                                   " (set with --max-memory)"
+                             ? what + " needs " + neededBytes(requestedBytes) + ", more than the memory limit of " +
+                                   formatBytes(limitBytes) + " (set with --max-memory)"
                              : what + " needs " + formatBytes(requestedBytes) + " more, and the process already uses " +
                                    formatBytes(inUseBytes) + ": over the memory limit of " + formatBytes(limitBytes) +
                                    " (set with --max-memory)"),

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <voxnav/core/memory.h>
 #include <voxnav/io/e57.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/ptx.h>
@@ -35,10 +36,13 @@ ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options,
   Pose pose = cloud.viewpoint;
   const bool identity = pose.position.isZero() && pose.orientation.isApprox(Eigen::Quaterniond::Identity());
   if (ply && identity && options.plyPose) pose = *options.plyPose;
+  // scanCloudFromOrganised holds per lattice point 32 bytes of angles, a flag and the returns as they grow (24).
+  if (cloud.organised()) requireMemory(checkedBytes(cloud.points.size(), 57, "scan"), "the scan of " + path + " (its beams)");
   if (cloud.organised()) return scanCloudFromOrganised(cloud.points, cloud.width, cloud.height, pose, name);
   ScanCloud out;
   out.name = name;
   out.pose = pose;
+  requireMemory(checkedBytes(cloud.points.size(), sizeof(Eigen::Vector3f), "scan"), "the returns of " + path);
   out.points.reserve(cloud.points.size());
   for (const auto& p : cloud.points) {
     if (p.allFinite()) out.points.push_back(p);

@@ -9,8 +9,12 @@
 #include <stdexcept>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 
 namespace voxnav::pipeline {
+namespace {
+constexpr std::size_t kEvidenceBytesPerVoxel = 8;  // EvidenceCompletion's work, measured (ScanCarving::finish)
+}  // namespace
 
 void ScanBounds::add(const ScanCloud& scan, const std::string& file) {
   auto check = [&](const Eigen::Vector3f& p, const char* what, std::size_t index) {
@@ -73,6 +77,14 @@ void ScanCarving::add(ScanCloud& scan) {
 
 CarvedScans ScanCarving::finish() && {
   if (!settings_.completes()) return std::move(out_);
+  // EvidenceCompletion allocates its work buffers without asking the budget: besides the carved
+  // model, the completed one and up to three more byte copies of the grid (the observed classes,
+  // the voxels near an observation and the previous sweep of that dilation), and the air
+  // candidates' indices. Measured: 90 MB for 14.2 M voxels (a 6 x 6 x 2.6 m room at 2 cm), 6.3
+  // bytes per voxel; asked for here as 8, before the work starts, so that a run over the limit
+  // stops now rather than after the limit is passed (tests/cli/test_cli_limits.cpp).
+  requireMemory(checkedBytes(out_.carved.model.size(), kEvidenceBytesPerVoxel, "evidence completion"),
+                "the evidence completion of " + out_.carved.model.geometry().describe());
   EvidenceCompletion completion;
   completion.setInputGrid(out_.carved.model, ClassScheme::Carved);
   completion.setStations(stations_);
