@@ -347,6 +347,10 @@ TEST(BoxScriptLimits, AHundredThousandNestedLoopsAreRefusedWhereTheNestingPasses
   const std::string script = kGrid + repeated("for i = 0 to 1\n", 100000) + repeated("end\n", 100000);
   EXPECT_EQ(limitErrorOf(script),
             "bad.boxes:258:1: blocks ('part', 'for') nested more than 256 deep (the limit of box scripts, kBoxScriptMaxDepth)");
+  // 256 nested loops with a box inside (the box's parentheses are counted apart from the blocks) run.
+  const std::string deepest = kGrid + repeated("for i = 0 to 0\n", 256) + "add box((0, 0, 0), (1, 1, 1))\n" +
+                              repeated("end\n", 256);
+  EXPECT_EQ(evaluateBoxScript(deepest, "deep.boxes").operations.size(), 1u);
   // The 10,000 nested "for i = 0 to 1" (2^10000 passes) end the same way, before any pass.
   EXPECT_EQ(limitErrorOf(kGrid + repeated("for i = 0 to 1\n", 10000) + repeated("end\n", 10000)),
             "bad.boxes:258:1: blocks ('part', 'for') nested more than 256 deep (the limit of box scripts, kBoxScriptMaxDepth)");

@@ -9,9 +9,10 @@
 /// InputError with file, line and column, the way compilers report them.
 ///
 /// Limits (BoxScriptLimits, box_script.h), so that no file can crash or hang it. Recursion
-/// happens only where the script nests: a parenthesis, a call or a block opens a level, counted
-/// by the lexer (parentheses) and the parser (`Nesting`), and the evaluator counts loops, part uses
-/// and includes inside one another; past maxDepth the InputError names the place. Everything flat
+/// happens only where the script nests: a parenthesis (a group, a vector, a call) or a block opens
+/// a level; parentheses are counted by the lexer and the parser, blocks by the parser (`Nesting`,
+/// each kind on its own), and the evaluator counts loops, part uses and includes inside one another;
+/// past maxDepth the InputError names the place. Everything flat
 /// is iterative: a chain `a + b - c + ...` (or `a * b / c ...`) is one Chain node of operands
 /// evaluated left to right in a loop (so 100,000 terms neither recurse in the parser, nor in the
 /// evaluator, nor in the tree's destructor), a run of unary signs folds into one Negate, and a
@@ -238,19 +239,19 @@ class Parser {
   }
 
  private:
-  /// One level of nesting (a parenthesis, a call, a block) for as long as it lives; past maxDepth
-  /// an InputError at `at`.
+  /// One level of nesting for as long as it lives, of blocks (`part`, `for`) or of parentheses
+  /// (groups, vectors, calls), each counted on its own; past maxDepth an InputError at `at`.
   class Nesting {
    public:
-    Nesting(Parser& p, const Token& at, const char* what) : p_(p) {
-      if (++p_.depth_ > p_.maxDepth_) p_.error(at, nestedTooDeep(what, p_.maxDepth_));
+    Nesting(Parser& p, const Token& at, bool block) : depth_(block ? p.blockDepth_ : p.parenDepth_) {
+      if (++depth_ > p.maxDepth_) p.error(at, nestedTooDeep(block ? "blocks ('part', 'for')" : "parentheses", p.maxDepth_));
     }
-    ~Nesting() { --p_.depth_; }
+    ~Nesting() { --depth_; }
     Nesting(const Nesting&) = delete;
     Nesting& operator=(const Nesting&) = delete;
 
    private:
-    Parser& p_;
+    int& depth_;
   };
 
   const Token& peek(std::size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
@@ -347,7 +348,7 @@ class Parser {
       }
       expectPunct(")", "after the parameters");
       expectEndOfStatement();
-      const Nesting level(*this, kw, "blocks ('part', 'for')");
+      const Nesting level(*this, kw, true);
       s.body = std::make_shared<Block>(parseBlock(&kw));
       return s;
     } else if (word == "for") {
@@ -363,7 +364,7 @@ class Parser {
         s.step = parseExpr();
       }
       expectEndOfStatement();
-      const Nesting level(*this, kw, "blocks ('part', 'for')");
+      const Nesting level(*this, kw, true);
       s.body = std::make_shared<Block>(parseBlock(&kw));
       return s;
     } else if (word == "include") {
@@ -469,7 +470,7 @@ class Parser {
     if (t.kind == Tok::Ident) {
       next();
       if (isPunct("(")) {  // function call
-        const Nesting level(*this, peek(), "parentheses");
+        const Nesting level(*this, peek(), false);
         next();
         auto call = node(Expr::Kind::Call, t.line, t.column);
         call->name = t.text;
@@ -488,7 +489,7 @@ class Parser {
       return e;
     }
     if (isPunct("(")) {
-      const Nesting level(*this, t, "parentheses");
+      const Nesting level(*this, t, false);
       next();
       ExprPtr first = parseExpr();
       if (isPunct(",")) {
@@ -514,7 +515,7 @@ class Parser {
   std::string file_;
   std::size_t pos_ = 0;
   int maxDepth_ = kBoxScriptMaxDepth;
-  int depth_ = 0;
+  int blockDepth_ = 0, parenDepth_ = 0;
 };
 
 // ----------------------------------------------------------------------------------------------

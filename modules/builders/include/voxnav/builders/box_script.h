@@ -69,9 +69,9 @@ struct BoxProgram {
   std::vector<std::string> files;  ///< the script and every file it included, in order of first use
 };
 
-/// Nesting depth: parentheses (vectors, calls) inside one another, and blocks (`part`, `for`)
-/// inside one another, each counted when parsed; and, when run, `for` loops, part uses and
-/// includes inside one another. The apartment nests 3 deep; 256 leaves room for any generator and
+/// Nesting depth, each kind counted on its own: parentheses (groups, vectors, calls) inside one
+/// another and blocks (`part`, `for`) inside one another, when parsed; and, when run, `for` loops,
+/// part uses and includes inside one another. The apartment nests 3 deep; 256 leaves room for any generator and
 /// keeps the recursion within 64 KB of parser frames, far below a thread's stack (8 MB, less under
 /// AddressSanitizer).
 inline constexpr int kBoxScriptMaxDepth = 256;

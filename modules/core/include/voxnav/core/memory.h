@@ -13,20 +13,22 @@
 /// much, instead of growing past the limit or being killed by the OOM killer half-way through.
 ///
 /// Why the resident set and not a ledger of reserved bytes. A ledger (each big buffer registers its
-/// size, RAII) counts only the buffers that register; the resident set counts everything the
-/// limit is about: the program and its libraries (about 20 MB for voxnav), PCL's and OpenCV's
-/// internal buffers, the page cache's copy of a mapped scan file, the many small allocations no one
-/// would register, and memory still held after a buffer was freed. It costs one read of
-/// `/proc/self/statm` (a few microseconds), so requests below kSmallRequestBytes skip it: small
-/// buffers show up in the resident set at the next large check. Its weaknesses, and how they are
-/// handled: (1) memory that was freed but that the allocator keeps (glibc returns a freed heap top
-/// lazily) would count as used, so before refusing, requireMemory returns the free heap to the
-/// system (malloc_trim) and reads the resident set again; (2) a buffer reserved but not yet
-/// written is not resident yet, so the checked buffers are filled when allocated (vector assign or
-/// resize, not reserve) before the next check; (3) two threads checking at once may both pass, so
-/// work buffers are checked once for all threads before the threads start. The test
-/// (tests/cli/test_cli_limits.cpp) runs `voxnav --max-memory N carve` both ways and compares the
-/// peak resident set with the limit. docs/memory.md tells the same to users.
+/// size, RAII) counts only the buffers that register; the resident set counts everything the limit
+/// is about: the program and its libraries (about 120 MB for voxnav, mostly the pages of PCL,
+/// OpenCV and the other shared libraries), the libraries' internal buffers, a mapped scan file's
+/// pages, the many small allocations no one would register, and memory still held after a buffer
+/// was freed. It costs one read of `/proc/self/statm` (a few microseconds), so requests below
+/// kSmallRequestBytes skip it: small buffers show up in the resident set at the next large check.
+/// Its weaknesses, and how they are handled: (1) memory that was freed but that the allocator keeps
+/// (glibc returns a freed heap top lazily) would count as used, so before refusing, requireMemory
+/// returns the free heap to the system (malloc_trim) and reads the resident set again; (2) a buffer
+/// reserved but not yet written is not resident yet, so each checked buffer is filled right after
+/// it is allocated, before the next check; (3) two threads checking at once may both pass, so work
+/// buffers are checked once for all threads before the threads start; (4) a step that allocates
+/// without asking (a library's internals) is covered by one request for its measured need before
+/// it starts (pipeline's evidence completion). tests/cli/test_cli_limits.cpp runs `voxnav
+/// --max-memory N carve` under limits from below the first grid to above the peak and checks that
+/// each run either exits 4 or has a peak resident set within N. docs/memory.md tells the same to users.
 
 #include <cstddef>
 #include <string>
