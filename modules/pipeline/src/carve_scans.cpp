@@ -13,7 +13,8 @@
 
 namespace voxnav::pipeline {
 namespace {
-constexpr std::size_t kEvidenceBytesPerVoxel = 8;  // EvidenceCompletion's work, measured (ScanCarving::finish)
+constexpr std::size_t kEvidenceBytesPerVoxel = 8;    // EvidenceCompletion's work, measured (ScanCarving::finish)
+constexpr std::size_t kSamplingBytesPerReturn = 32;  // estimateSampling's directions and heights
 }  // namespace
 
 void ScanBounds::add(const ScanCloud& scan, const std::string& file) {
@@ -71,7 +72,12 @@ void ScanCarving::add(const ScanCloud& scan) {
 }
 
 void ScanCarving::add(ScanCloud& scan) {
-  if (!scan.sampling.known()) scan.sampling = estimateSampling(scan);
+  if (!scan.sampling.known()) {
+    // estimateSampling holds every return's direction (24 bytes) and height (8) without asking.
+    requireMemory(checkedBytes(scan.points.size(), kSamplingBytesPerReturn, "sampling"),
+                  "measuring the angular steps of scan '" + scan.name + "'");
+    scan.sampling = estimateSampling(scan);
+  }
   add(static_cast<const ScanCloud&>(scan));
 }
 
