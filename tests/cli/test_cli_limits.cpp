@@ -119,4 +119,12 @@ TEST(CliLimits, AbsurdScanCoordinatesNameTheFileAndTheRandomSourcesAreBounded) {
                              "4000000000"),
             std::string::npos)
       << many.output;
+  // More than the floor holds: the room's 58 x 58 interior voxels less the pedestrian's 0.2 m
+  // clearance (2 voxels) from each wall leave 54 x 54 = 2916.
+  const auto more = runCli("navigate " + dir.file("room.nrrd") + " --exit 3,3,0.1 --random-sources 5000 -o " + dir.file("nav"));
+  EXPECT_EQ(more.exitCode, 2) << more.output;
+  EXPECT_NE(more.output.find("--random-sources: 5000 random route sources, more than the 2916 navigable floor voxels with "
+                             "a way to an exit"),
+            std::string::npos)
+      << more.output;
 }
