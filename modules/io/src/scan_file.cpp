@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <voxnav/core/memory.h>
 #include <voxnav/io/e57.h>
 #include <voxnav/io/organised_cloud.h>
 #include <voxnav/io/ptx.h>
@@ -39,6 +40,8 @@ ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options,
   // likely means "not stated", which the caller is told so it can warn.
   const bool stated = !identity || (ply && options.plyPose);
   if (cloud.organised()) {
+    // scanCloudFromOrganised holds per lattice point 32 bytes of angles, a flag and the returns as they grow (24).
+    requireMemory(checkedBytes(cloud.points.size(), 57, "scan"), "the scan of " + path + " (its beams)");
     ScanCloud out = scanCloudFromOrganised(cloud.points, cloud.width, cloud.height, pose, name);
     out.poseStated = stated;
     return out;
@@ -47,6 +50,7 @@ ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options,
   out.name = name;
   out.pose = pose;
   out.poseStated = stated;
+  requireMemory(checkedBytes(cloud.points.size(), sizeof(Eigen::Vector3f), "scan"), "the returns of " + path);
   out.points.reserve(cloud.points.size());
   for (const auto& p : cloud.points) {
     if (p.allFinite()) out.points.push_back(p);
