@@ -108,18 +108,12 @@ void runCarve(Context& ctx, const CarveArgs& a) {
     if (!(a.voxelSize > 0.0)) throw std::invalid_argument("--voxel-size must be > 0 m, got " + formatted("%g", a.voxelSize));
     // Room for the clearance disk of an actor in a doorway at the scans' edge.
     const int padding = a.padding >= 0 ? a.padding : pipeline::doorwayPadding(Actor::pedestrian(), a.voxelSize);
-    PointSet corners;
-    forEachScan("reading the bounds of", [&](const std::string&, const ScanCloud& s) {
-      Eigen::Vector3f lo = s.origin(), hi = lo;
-      for (const Eigen::Vector3f& p : s.points) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-      corners.push_back(lo);
-      corners.push_back(hi);
-    });
-    if (corners.empty()) throw std::invalid_argument("the scan files hold no scans");
-    geometry = boundingGeometry(corners, a.voxelSize, padding);
+    // Non-finite or absurd coordinates (a file read with the wrong byte order) are refused here,
+    // naming the file, before a grid is sized from them.
+    pipeline::ScanBounds bounds;
+    forEachScan("reading the bounds of", [&](const std::string& path, const ScanCloud& s) { bounds.add(s, path); });
+    if (bounds.empty()) throw std::invalid_argument("the scan files hold no scans");
+    geometry = bounds.geometry(a.voxelSize, padding);
   } else if (truth) {
     geometry = truth->grid.geometry();
   } else {

@@ -93,7 +93,9 @@ int main(int argc, char** argv) {
   app.add_flag("--json", ctx.json, "Print a machine-readable JSON summary on stdout")->group("Global");
   app.add_flag("-q,--quiet", ctx.quiet, "No progress and no summary lines on stderr")->group("Global");
   app.add_option("--max-memory", ctx.maxMemory,
-                 "Refuse grids larger than this (bytes, or with K/M/G/T; default 75% of physical memory)")
+                 "Bound the whole process's resident memory: each large allocation is checked first and refused (exit 4, with "
+                 "what it needed) when it would exceed this (bytes, or with K/M/G/T; default 75% of physical memory; "
+                 "docs/memory.md)")
       ->group("Global");
   app.fallthrough();
 

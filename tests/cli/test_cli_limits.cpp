@@ -66,8 +66,9 @@ TEST(CliLimits, MaxMemoryBoundsThePeakOfTheWholeCarveOrStopsItEarly) {
   const auto base = nlohmann::json::parse(idle.output)["peak_memory_bytes"].get<std::uint64_t>();
   const auto low = runCli("--max-memory " + std::to_string(base + (6u << 20)) + " " + carveArgs(dir, "low.nrrd"));
   EXPECT_EQ(low.exitCode, 4) << low.output;
-  EXPECT_NE(low.output.find("voxnav: error: boundingGeometry: a grid of 314 x 314 x 144 voxels needs 13.54 MB more, and "
-                            "the process already uses "),
+  EXPECT_NE(low.output.find("voxnav: error: the grid around the scans (from (0.0999995, 0.0999997, 0.0999998) to (5.9, 5.9, "
+                            "2.5) m at 0.02 m): a grid of 314 x 314 x 144 voxels needs 13.54 MB more, and the process "
+                            "already uses "),
             std::string::npos)
       << low.output;
   EXPECT_NE(low.output.find(": over the memory limit of "), std::string::npos) << low.output;
@@ -96,15 +97,15 @@ TEST(CliLimits, MaxMemoryBoundsThePeakOfTheWholeCarveOrStopsItEarly) {
 
 TEST(CliLimits, AbsurdScanCoordinatesNameTheFileAndTheRandomSourcesAreBounded) {
   TempDir dir;
-  // An ASCII PCD with a point at 3e38 m (what a float read with the wrong byte order gives): the
-  // grid it implies is refused as too big, exit 4, before anything is allocated (it used to wrap
-  // an int and exit 2 with "invalid grid geometry: -2147483647 x ...").
+  // An ASCII PCD with a point at 3e38 m (what a float read with the wrong byte order gives): an
+  // absurd coordinate, refused naming the file, the scan and the point, exit 3, before a grid is
+  // sized from it (it used to wrap an int and exit 2 with "invalid grid geometry: -2147483647 x ...").
   std::ofstream(dir.file("far.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                                         "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 1 1 0 0 0\nPOINTS 2\nDATA ascii\n"
                                         "1 2 0.5\n3e38 2 0.5\n";
   const auto far = runCli("carve " + dir.file("far.pcd") + " --voxel-size 0.05 --no-pictures -o " + dir.file("far.nrrd"));
-  EXPECT_EQ(far.exitCode, 4) << far.output;
-  EXPECT_NE(far.output.find("a grid of 6e+39 x 51 x 21 voxels (more than 2147483647 along x) needs more than 16.00 EB"),
+  EXPECT_EQ(far.exitCode, 3) << far.output;
+  EXPECT_NE(far.output.find("far.pcd: scan 'far': return 2 at (3e+38, 2, 0.5) lies more than 10,000 km from the origin"),
             std::string::npos)
       << far.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("far.nrrd")));
