@@ -262,3 +262,15 @@ TEST_F(CliHostile, SimulateWarnsWithAnEstimateBeforeWritingHundredsOfMegabytes) 
   EXPECT_NE(r.output.find("voxnav: warning: about to write about 7"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--formats with fewer files"), std::string::npos) << r.output;
 }
+
+TEST_F(CliHostile, AnIfcFileOfAnotherSchemaSaysWhatToDo) {
+  std::ofstream(dir_.file("house.ifc")) << "ISO-10303-21;\nHEADER;\nFILE_SCHEMA(('IFC5'));\nENDSEC;\nDATA;\nENDSEC;\n"
+                                           "END-ISO-10303-21;\n";
+  const CliRun r = runCli("build mesh " + dir_.file("house.ifc") + " -o " + dir_.file("house.nrrd"));
+  EXPECT_EQ(r.exitCode, 3) << r.output;
+  EXPECT_NE(r.output.find(dir_.file("house.ifc") + ":3: schema 'IFC5' is not one IFC++ reads (IFC2X3, IFC4): export the "
+                                                   "model as IFC4 or IFC2X3"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("for `voxnav build mesh`"), std::string::npos) << r.output;
+}
