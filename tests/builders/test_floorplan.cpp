@@ -303,6 +303,8 @@ TEST(FloorplanConfig, BadValuesNameTheKeyPath) {
   EXPECT_EQ(configError(R"({"scale": {"pixels_per_metre": 20}, "slabs": )" + slabs + R"(, "roof": {"slab": 7}})"),
             "roof.slab: slab 7 does not exist");
   EXPECT_NE(configError("{\"scale\": \n").find("invalid JSON: parse error at line 2"), std::string::npos);
+  // A number beyond a double (found by fuzz_floorplan_config: nlohmann's out_of_range escaped, exit 1).
+  EXPECT_EQ(configError(R"({"scale": {"pixels_per_metre": 1e400}})"), "invalid JSON: number overflow parsing '1e400'");
 }
 
 TEST(FloorplanBuilder, ImagesOfDifferentSizesAreRefusedNamingBothFiles) {

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <voxnav/builders/wall_extraction.h>
+#include <voxnav/core/errors.h>
 #include <voxnav/io/image_file.h>
 #include <voxnav/io/text_file.h>
 
@@ -48,4 +50,19 @@ TEST(Mlstruct, DefaultsFindTheWallInkAndMatchTheWallRectangles) {
   const double truthArea = static_cast<double>(s.truePositive + s.falseNegative) / (rep.pixelsPerMetre * rep.pixelsPerMetre);
   EXPECT_GT(truthArea, 30.0);
   EXPECT_LT(truthArea, 33.75);
+}
+
+TEST(Mlstruct, ANumberBeyondADoubleIsBadInputNamingTheFile) {
+  // Found by fuzz_mlstruct: nlohmann's out_of_range.406 escaped the reader (exit 1).
+  const TextReader reader = [](const std::string&) -> std::optional<std::string> {
+    return std::string(R"({"floor": {"1": {"scale": 1e400}}})");
+  };
+  try {
+    (void)readMlstructPlans("fp.json", reader);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "fp.json");
+    EXPECT_NE(e.message().find("invalid JSON: [json.exception.out_of_range.406] number overflow parsing '1e400'"), std::string::npos)
+        << e.what();
+  }
 }

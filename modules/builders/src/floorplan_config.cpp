@@ -172,11 +172,13 @@ FloorplanConfig parseFloorplanConfig(const std::string& text, const std::string&
   json root;
   try {
     root = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+  } catch (const json::exception& e) {
+    // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ..." or,
+    // for a number beyond a double (1e400, found by fuzz_floorplan_config), "[json.exception.
+    // out_of_range.406] number overflow parsing '1e400'".
     std::string m = e.what();
-    const std::size_t at = m.find("parse error");
-    throw InputError(file, "invalid JSON: " + (at == std::string::npos ? m : m.substr(at)));
+    const std::size_t at = m.find("] ");
+    throw InputError(file, "invalid JSON: " + (at == std::string::npos ? m : m.substr(at + 2)));
   }
   const std::string baseDir = std::filesystem::path(file).parent_path().string();
   const Reader r(file, baseDir);

@@ -443,7 +443,7 @@ std::vector<MlstructPlan> readMlstructPlans(const std::string& path, const TextR
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(*text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers beyond a double (out_of_range.406)
     throw InputError(path, std::string("invalid JSON: ") + e.what());
   }
   auto fail = [&](const std::string& key, const std::string& m) -> void { throw InputError(path, key + ": " + m); };
