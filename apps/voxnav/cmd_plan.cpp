@@ -30,6 +30,8 @@
 #include <voxnav/simulation/scan_simulator.h>
 #include <voxnav/simulation/voxel_scene.h>
 
+#include <optional>
+
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
@@ -252,6 +254,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     throw std::invalid_argument("--candidates-file excludes --spacing and --candidates");
   }
   if (std::isfinite(a.spacing) && a.candidates > 0) throw std::invalid_argument("--spacing and --candidates exclude each other");
+  ensureDirectory(a.outDir);  // before the model is read and the stations planned
   Stopwatch total;
   io::ModelFile file = io::readModel(a.model);
   if (file.scheme != ClassScheme::Model) {
@@ -265,7 +268,9 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     io::refuseToOverwriteInput(out(name), {a.model, a.candidatesFile});
   }
 
+  std::optional<StepProgress> step(std::in_place, ctx, "planning the stations");
   const PlanOutcome po = makePlan(model, a, scanner, a.model);
+  step.reset();
   ctx.say(po.summary);
   const auto& space = po.space;
   const PlanTargets& targets = po.targets;
@@ -376,6 +381,7 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   }
   chart.series = {floorCov, surfCov};
   if (!a.noVerify) {
+    const StepProgress verifying(ctx, "verifying the plan: simulating, carving and comparing its stations");
     Stopwatch sw;
     ScanSimulator sim;
     sim.setScene(scene);

@@ -56,6 +56,7 @@ struct StudyArgs {
 };
 
 void runStudy(Context& ctx, const StudyArgs& a) {
+  ensureDirectory(a.outDir);  // before minutes of simulation
   Stopwatch total;
   // The model, its exit and the hand-placed stations.
   std::shared_ptr<const VoxelModel> model;
@@ -97,6 +98,7 @@ void runStudy(Context& ctx, const StudyArgs& a) {
   nlohmann::json js = nlohmann::json::array();
   std::vector<std::string> charts;
   for (const double lowest : a.lowest) {
+    const StepProgress step(ctx, "studying the scanner with its lowest beam at " + formatted("%g", lowest) + " degrees");
     ScannerArgs sa;
     sa.scanner = "demo";
     sa.hRes = a.step;
