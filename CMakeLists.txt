@@ -19,6 +19,8 @@ endif()
 option(VOXNAV_BUILD_TESTS "Build the gtest suites" ON)
 option(VOXNAV_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(VOXNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer harnesses of tests/fuzz/ (clang only; preset `fuzz`, docs/fuzzing.md).
+option(VOXNAV_FUZZ "Build the libFuzzer harnesses (clang, -fsanitize=fuzzer,address,undefined)" OFF)
 # Unity batches: each library's and test executable's sources compiled a few to a translation
 # unit, so that Eigen, gtest and our headers are parsed once a batch (CI builds twice from
 # scratch). Off for file-by-file builds while editing one file of a large batch.
@@ -29,6 +31,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(VoxnavOptions)
 include(VoxnavModule)
+include(VoxnavFuzz)     # VOXNAV_FUZZ: clang's fuzzer instrumentation and sanitizers on every target
 include(VoxnavGraph)    # the module graph check (ctest ModuleGraph.*)
 include(VoxnavInstall)  # cmake --install: headers, static libraries, voxnavConfig.cmake
 
@@ -74,6 +77,10 @@ if(VOXNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+# The fuzz harnesses (VOXNAV_FUZZ) and, in the normal test suite, their corpora replayed.
+if(VOXNAV_BUILD_TESTS OR VOXNAV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(VOXNAV_BUILD_BENCH)
   find_package(benchmark REQUIRED)

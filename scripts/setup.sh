@@ -5,6 +5,8 @@
 #   bash scripts/setup.sh test    install + Release build (library, program, tests) + every test (ctest)
 #   bash scripts/setup.sh asan    install + Debug build with ASan/UBSan (library, program, tests) + every test
 #   bash scripts/setup.sh bench   install + Release build with the benchmarks (bench/) + the benchmarks
+#   bash scripts/setup.sh fuzz    install + the libFuzzer harnesses (clang, preset fuzz) + each run for
+#                                 VOXNAV_FUZZ_SECONDS (default 15) on its corpus; fails on any finding
 #   bash scripts/setup.sh deps    only the packages
 #
 # Each command builds only what it runs: `demo` neither tests nor benchmarks, `test`/`asan` no
@@ -20,6 +22,7 @@ PACKAGES=(
   libpcl-dev libembree-dev libopencv-dev libassimp-dev libifcplusplus-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev
   liboctomap-dev librecast-dev
 )
 
@@ -48,6 +51,46 @@ build() {  # build CONFIGURE_PRESET [BUILD_PRESET]
   cmake --build --preset "${2:-$1}" -j "$(jobs)"
 }
 
+# run_fuzzer NAME SECONDS: one harness of tests/fuzz/ on a scratch copy of its seeds and regressions
+# (new inputs go to build/fuzz/fuzz-work/NAME/corpus, never into the committed corpus), with its
+# dictionary. libFuzzer exits non-zero on a crash, a sanitizer report, a leak, an input slower than
+# -timeout or an RSS above -rss_limit_mb; the reproducer lands in fuzz-work/NAME/ (docs/fuzzing.md).
+run_fuzzer() {
+  local name=$1 seconds=$2 dict=""
+  local work=build/fuzz/fuzz-work/$name
+  rm -rf "$work" && mkdir -p "$work/corpus"
+  case "$name" in
+    box_script|nrrd|pcd|ply|e57|threedtk|stations) dict=tests/fuzz/dict/$name.dict ;;
+    floorplan_config|mlstruct|routes) dict=tests/fuzz/dict/json.dict ;;
+  esac
+  local dirs=("$work/corpus" "tests/fuzz/corpus/$name")
+  [ -d "tests/fuzz/regressions/$name" ] && dirs+=("tests/fuzz/regressions/$name")
+  if timeout $((seconds + 120)) "build/fuzz/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 \
+       -rss_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$work/" ${dict:+-dict=$dict} "${dirs[@]}" \
+       >"$work/log" 2>&1; then
+    echo "fuzz: $name ok ($(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log" | grep -o '[0-9]*$') runs," \
+      "$(grep -o 'cov: [0-9]* ft: [0-9]*' "$work/log" | tail -1))"
+  else
+    echo "fuzz: $name FAILED (log and reproducer in $work):" >&2
+    grep -E -A12 "^==[0-9]+==ERROR|runtime error|uncaught exception|deadly signal|timeout|out-of-memory" "$work/log" | head -40 >&2
+    return 1
+  fi
+}
+
+fuzz_all() {  # every harness, $(jobs) at a time
+  local seconds=${VOXNAV_FUZZ_SECONDS:-15} failed=0 pids=() name
+  for name in box_script nrrd pcd ply e57 ptx threedtk stations floorplan_config mlstruct routes; do
+    run_fuzzer "$name" "$seconds" &
+    pids+=($!)
+    if [ ${#pids[@]} -ge "$(jobs)" ]; then
+      wait "${pids[0]}" || failed=1
+      pids=("${pids[@]:1}")
+    fi
+  done
+  for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
+  return $failed
+}
+
 cmd=${1:-demo}
 case "$cmd" in
   deps) install_deps ;;
@@ -71,5 +114,10 @@ case "$cmd" in
     build bench
     for b in build/release/bench/bench_*; do [ -x "$b" ] && "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; done
     ;;
-  *) echo "usage: $0 {demo|test|asan|bench|deps}" >&2; exit 2 ;;
+  fuzz)
+    install_deps
+    build fuzz
+    fuzz_all
+    ;;
+  *) echo "usage: $0 {demo|test|asan|bench|fuzz|deps}" >&2; exit 2 ;;
 esac

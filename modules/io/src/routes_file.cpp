@@ -17,7 +17,7 @@ namespace {
 
 nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
-std::string num(double v, int digits = 4) {
+std::string csvNumber(double v, int digits = 4) {
   std::ostringstream s;
   s << std::setprecision(digits) << std::fixed << v;
   return s.str();
@@ -68,8 +68,8 @@ std::string routesCsv(const RoutesData& data) {
     for (int smoothed = 0; smoothed < 2; ++smoothed) {
       const auto& pts = smoothed ? r.smoothed : r.descent;
       for (std::size_t i = 0; i < pts.size(); ++i) {
-        s << r.index << ',' << (smoothed ? "smoothed" : "descent") << ',' << r.exit << ',' << i << ',' << num(pts[i].x())
-          << ',' << num(pts[i].y()) << ',' << num(pts[i].z()) << '\n';
+        s << r.index << ',' << (smoothed ? "smoothed" : "descent") << ',' << r.exit << ',' << i << ',' << csvNumber(pts[i].x())
+          << ',' << csvNumber(pts[i].y()) << ',' << csvNumber(pts[i].z()) << '\n';
       }
     }
   }
