@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@
 #include "harnesses.h"
 
 namespace voxnav::fuzz {
+
+/// gtest prints a harness by its name (not its bytes).
+void PrintTo(const Harness& harness, std::ostream* os) { *os << harness.name; }
+
 namespace {
 
 std::vector<std::filesystem::path> filesIn(const std::filesystem::path& dir) {

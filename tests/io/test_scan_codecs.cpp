@@ -131,12 +131,13 @@ TEST(PcdFile, NormalsRoundTripInEveryEncoding) {
 
 TEST(PcdFile, AnyFieldLayoutReadsXyzAndSkipsTheRest) {
   // intensity (U2), x y z as doubles, a float field with COUNT 3, and y before x.
+  // x reaches 950 km: as far as a point may be (beyond 1e6 m it is refused, coordinates.h).
   TempDir dir;
   const std::string head =
       "# hand-made\nVERSION 0.7\nFIELDS intensity y x z normal\nSIZE 2 8 8 4 4\nTYPE U F F F F\nCOUNT 1 1 1 1 3\n"
       "WIDTH 2\nHEIGHT 1\nVIEWPOINT 1 2 3 0 0 0 1\nPOINTS 2\n";
   std::string binary = head + "DATA binary\n";
-  const double ys[2] = {0.25, -7.5}, xs[2] = {1.125, 1e10};
+  const double ys[2] = {0.25, -7.5}, xs[2] = {1.125, 9.5e5};
   const float zs[2] = {-3.0f, 0.1f}, normal[3] = {1, 2, 3};
   for (int i = 0; i < 2; ++i) {
     const std::uint16_t intensity = 513;
@@ -147,12 +148,12 @@ TEST(PcdFile, AnyFieldLayoutReadsXyzAndSkipsTheRest) {
     binary.append(reinterpret_cast<const char*>(normal), 12);
   }
   writeBytes(dir.file("b.pcd"), binary);
-  writeBytes(dir.file("a.pcd"), head + "DATA ascii\n513 0.25 1.125 -3 1 2 3\n\n513 -7.5 1e10 0.1 1 2 3\n");
+  writeBytes(dir.file("a.pcd"), head + "DATA ascii\n513 0.25 1.125 -3 1 2 3\n\n513 -7.5 9.5e5 0.1 1 2 3\n");
   for (const char* name : {"a.pcd", "b.pcd"}) {
     const OrganisedCloud c = readOrganisedCloud(dir.file(name));
     ASSERT_EQ(c.points.size(), 2u) << name;
     EXPECT_EQ(c.points[0], Eigen::Vector3f(1.125f, 0.25f, -3.0f)) << name;
-    EXPECT_EQ(c.points[1], Eigen::Vector3f(1e10f, -7.5f, 0.1f)) << name;
+    EXPECT_EQ(c.points[1], Eigen::Vector3f(9.5e5f, -7.5f, 0.1f)) << name;
     EXPECT_TRUE(c.viewpoint.position.isApprox(Eigen::Vector3d(1, 2, 3))) << name;
     EXPECT_TRUE(c.viewpoint.orientation.isApprox(Eigen::Quaterniond(0, 0, 0, 1))) << name;
   }

@@ -43,6 +43,7 @@
 
 #include <voxnav/core/errors.h>
 
+#include "coordinates.h"
 #include "e57_format.h"
 #include "file_bytes.h"
 
@@ -651,6 +652,7 @@ std::vector<ScanCloud> readE57(const std::string& path, std::vector<E57ScanInfo>
           xml.expectType(*tr, "Structure");
           cloud.pose.position =
               Eigen::Vector3d(xml.number(*tr, "x", 0.0), xml.number(*tr, "y", 0.0), xml.number(*tr, "z", 0.0));
+          detail::requirePlausible(cloud.pose.position, path, label + ": the pose translation");
         }
       }
       const XmlElement* points = scan.child("points");
@@ -699,6 +701,7 @@ std::vector<ScanCloud> readE57(const std::string& path, std::vector<E57ScanInfo>
       }
       ScanDecoder decoder(file, fields, roles, info.records, cloud.pose, cloud, info);
       decoder.run(offset, label + (info.name.empty() ? "" : " '" + info.name + "'"));
+      detail::requirePlausiblePoints(cloud.points.data(), cloud.points.size(), path, false, label + ": point");
       scans.push_back(std::move(cloud));
       infos.push_back(std::move(info));
     }

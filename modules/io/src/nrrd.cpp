@@ -45,6 +45,7 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 
+#include "coordinates.h"
 #include "text_numbers.h"
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
@@ -450,6 +451,15 @@ ParsedHeader parseHeader(std::FILE* f, const std::string& path) {
   }
   info.geometry = GridGeometry(*sizes, corner, size);
   if (!info.geometry.valid()) throw InputError(path, "invalid grid geometry " + info.geometry.describe());
+  // Both corners of the volume within the bound every reader applies to points (coordinates.h):
+  // `space directions (1e308,0,0)` is no voxel, and a volume reaching 1e6 m is no building.
+  const Eigen::Vector3d far = corner + info.geometry.dims.cast<double>() * size;
+  const std::string cornerProblem = detail::coordinateProblem(corner), farProblem = detail::coordinateProblem(far);
+  if (!cornerProblem.empty() || !farProblem.empty()) {
+    throw InputError(path, "implausible grid geometry (" + info.geometry.describe() + "): the corner " +
+                               (cornerProblem.empty() ? farProblem : cornerProblem),
+                     directionsLine);
+  }
   return h;
 }
 

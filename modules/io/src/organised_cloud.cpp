@@ -4,13 +4,15 @@
 // without a return) and its station pose to the PCD writer, with the normals as PCL's
 // PointNormal fields when the scan has them; PLY output holds the returns only (finite points),
 // with the pose in PCL's camera element. Reading dispatches by extension and keeps the layout,
-// the NaN points and the viewpoint. Cost: O(points); no copy of the points for binary PCD.
+// the NaN points and the viewpoint, and refuses non-finite or implausible points (coordinates.h).
+// Cost: O(points); no copy of the points for binary PCD.
 
 #include <voxnav/io/organised_cloud.h>
 
 #include <stdexcept>
 
 #include "cloud_codec.h"
+#include "coordinates.h"
 
 namespace voxnav::io {
 
@@ -54,7 +56,13 @@ std::size_t OrganisedCloud::finiteCount() const {
 }
 
 OrganisedCloud readOrganisedCloud(const std::string& path) {
-  return cloudFormatFromPath(path) == CloudFormat::Pcd ? detail::readPcd(path) : detail::readPly(path);
+  const bool pcd = cloudFormatFromPath(path) == CloudFormat::Pcd;
+  OrganisedCloud cloud = pcd ? detail::readPcd(path) : detail::readPly(path);
+  // NaN is a hole (a beam without a return); inf, 1e308 or a PLY read in the wrong byte order is
+  // no point: refused here, for readPointCloud and readScans alike (coordinates.h).
+  detail::requirePlausiblePoints(cloud.points.data(), cloud.points.size(), path, /*nanIsHole=*/true);
+  detail::requirePlausiblePose(cloud.viewpoint, path, pcd ? "the VIEWPOINT" : "the camera element's");
+  return cloud;
 }
 
 }  // namespace voxnav::io

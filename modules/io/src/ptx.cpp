@@ -31,6 +31,7 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 
+#include "coordinates.h"
 #include "file_bytes.h"
 #include "text_numbers.h"
 
@@ -138,6 +139,8 @@ std::vector<ScanCloud> readPtx(const std::string& path) {
     Pose pose;
     pose.position = M.block<1, 3>(3, 0).transpose();
     pose.orientation = Eigen::Quaterniond(R).normalized();
+    detail::requirePlausible(pose.position, path, "scan " + std::to_string(scan + 1) + ": the scanner position",
+                             src.line());
     const Eigen::Matrix3d Rn = pose.orientation.toRotationMatrix();
 
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -160,7 +163,12 @@ std::vector<ScanCloud> readPtx(const std::string& path) {
       if (p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0) {
         grid.emplace_back(nan, nan, nan);
       } else {
-        grid.push_back((Rn * p + pose.position).cast<float>());
+        const Eigen::Vector3d world = Rn * p + pose.position;
+        if (!detail::coordinateProblem(p).empty() || !detail::coordinateProblem(world).empty()) {
+          detail::requirePlausible(p, path, "the point", src.line());
+          detail::requirePlausible(world, path, "the point in the world frame", src.line());
+        }
+        grid.push_back(world.cast<float>());
       }
     }
     // Lines of the organised cloud = PTX columns (rows points each).

@@ -84,7 +84,13 @@ RoutesGeometry readRoutesGeoJson(const std::string& path, const std::string& kin
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, std::string("not JSON: ") + e.what());
   }
-  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc["features"].is_array()) {
+  // Looked up without nlohmann's value()/at(), which throw type_error on a "type" of another type.
+  const auto isString = [](const nlohmann::json& j, const char* key, const char* want) {
+    const auto it = j.find(key);
+    return it != j.end() && it->is_string() && it->get_ref<const std::string&>() == want;
+  };
+  if (!doc.is_object() || !isString(doc, "type", "FeatureCollection") || !doc.contains("features") ||
+      !doc["features"].is_array()) {
     throw InputError(path, "not a GeoJSON FeatureCollection");
   }
   RoutesGeometry out;

@@ -18,6 +18,7 @@
 
 #include <voxnav/core/errors.h>
 
+#include "coordinates.h"
 #include "text_numbers.h"
 
 namespace voxnav::io {
@@ -110,6 +111,8 @@ std::vector<Station> parseStations(const std::string& text, const std::string& n
     }
     double v[6] = {0, 0, 0, 0, 0, 0};
     for (std::size_t k = 1; k < f.size(); ++k) v[k - 1] = parseNumber(f[k], kColumns[k], name, lineNo);
+    // A station 1e308 m away would reach the ray caster as a non-finite origin (coordinates.h).
+    detail::requirePlausible(Eigen::Vector3d(v[0], v[1], v[2]), name, "station '" + f[0] + "' at", lineNo);
     stations.push_back({f[0], Pose::fromYawPitchRoll(Eigen::Vector3d(v[0], v[1], v[2]), v[3], v[4], v[5])});
   }
   if (headerColumns == 0) {

@@ -34,6 +34,7 @@
 #include <voxnav/core/errors.h>
 #include <voxnav/io/atomic_file.h>
 
+#include "coordinates.h"
 #include "text_numbers.h"
 
 namespace voxnav::io {
@@ -114,6 +115,12 @@ std::string poseFileOf(const std::string& path3d) {
   return p.string();
 }
 
+std::string formatNumber(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
 /// The two lines of a .pose file: position (cm), Euler angles (degrees).
 void readPoseFile(const std::string& path, Eigen::Vector3d& positionCm, Eigen::Vector3d& eulerDeg) {
   std::error_code ec;
@@ -123,7 +130,7 @@ void readPoseFile(const std::string& path, Eigen::Vector3d& positionCm, Eigen::V
   const std::string text = readWholeFile(path, "a 3DTK pose file");
   std::vector<double> values, numbers;
   std::string bad;
-  int line = 0, dataLines = 0;
+  int line = 0, dataLines = 0, positionLine = 0, angleLine = 0;
   std::size_t start = 0;
   while (start <= text.size() && dataLines < 2) {
     std::size_t end = text.find('\n', start);
@@ -141,6 +148,7 @@ void readPoseFile(const std::string& path, Eigen::Vector3d& positionCm, Eigen::V
                          line);
       }
       values.insert(values.end(), numbers.begin(), numbers.end());
+      (dataLines == 0 ? positionLine : angleLine) = line;
       ++dataLines;
     }
     if (end == text.size()) break;
@@ -152,12 +160,14 @@ void readPoseFile(const std::string& path, Eigen::Vector3d& positionCm, Eigen::V
   }
   positionCm = Eigen::Vector3d(values[0], values[1], values[2]);
   eulerDeg = Eigen::Vector3d(values[3], values[4], values[5]);
-}
-
-std::string formatNumber(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  // The position in metres within the bound of every reader (coordinates.h); angles finite (a
+  // turn of 1e308 degrees is no orientation: its sine and cosine have lost every digit).
+  detail::requirePlausible(Eigen::Vector3d(0.01 * positionCm), path, "the position (m)", positionLine);
+  if (!eulerDeg.allFinite() || eulerDeg.cwiseAbs().maxCoeff() > 1e6) {
+    std::ostringstream angles;
+    angles << '(' << eulerDeg.x() << ", " << eulerDeg.y() << ", " << eulerDeg.z() << ')';
+    throw InputError(path, "the Euler angles " + angles.str() + " are not finite angles in degrees", angleLine);
+  }
 }
 
 }  // namespace
@@ -262,6 +272,9 @@ ScanCloud readThreeDtkScan(const std::string& path, const ThreeDtkOptions& optio
                        line);
     }
     const Eigen::Vector3d s(numbers[0], numbers[1], numbers[2]);
+    // Checked before the range tests: a point 1e200 cm away is no beam at the maximum range.
+    const Eigen::Vector3d world = A * s + t;
+    detail::requirePlausible(world, path, "the point in the world frame (m)", line);
     const double r2 = s.squaredNorm();
     if (r2 < min2) continue;
     if (checkMax && r2 >= atMax2) {
@@ -269,7 +282,7 @@ ScanCloud readThreeDtkScan(const std::string& path, const ThreeDtkOptions& optio
         out.misses.push_back((toWorldDirection * s).normalized().cast<float>());
       continue;
     }
-    out.points.push_back((A * s + t).cast<float>());
+    out.points.push_back(world.cast<float>());
   }
   return out;
 }
