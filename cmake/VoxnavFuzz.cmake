@@ -13,6 +13,12 @@ if(VOXNAV_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # lld (Debian `lld`) links the ASan program against PCL's and VTK's many libraries in a few
+  # seconds where GNU ld takes tens.
+  find_program(VOXNAV_LLD ld.lld)
+  if(VOXNAV_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
 endif()
 
 # voxnav_fuzz_subset(NAME MODULE EXCLUDE_REGEX): a static library `NAME` built from the sources of

@@ -22,7 +22,7 @@ PACKAGES=(
   libpcl-dev libembree-dev libopencv-dev libassimp-dev libifcplusplus-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
   liboctomap-dev librecast-dev
 )
 

@@ -1,37 +1,26 @@
 # Fuzzing (docs/fuzzing.md). harnesses.cpp holds one body per parser; it is compiled into
-#  - with VOXNAV_FUZZ (preset `fuzz`, clang): one libFuzzer program per harness, fuzz_<name>, all
-#    built by the target `voxnav_fuzzers`; scripts/setup.sh fuzz runs them on the corpora here;
+#  - with VOXNAV_FUZZ (preset `fuzz`, clang): the libFuzzer program voxnav_fuzz with a link
+#    fuzz_<name> per harness (target `voxnav_fuzzers`); scripts/setup.sh fuzz runs them on the corpora;
 #  - with VOXNAV_BUILD_TESTS (every other preset): the gtest `test_fuzz_corpus`, which feeds every
 #    file of corpus/<name>/ and regressions/<name>/ through the same bodies (no libFuzzer).
 set(VOXNAV_FUZZ_HARNESSES box_script nrrd pcd ply e57 ptx threedtk stations floorplan_config mlstruct routes)
 
 if(VOXNAV_FUZZ)
-  # io without the IFC reader, the mesh reader/writer and the image codecs (none is a parser a
-  # harness reaches): ifc_import.cpp alone is ~70 CPU-seconds under ASan.
+  # io without the IFC reader, the mesh reader/writer and the image codecs, builders without the
+  # mesh voxelizer and the BIM filter (none is a parser a harness reaches): ifc_import.cpp alone is
+  # ~70 CPU-seconds under ASan.
   voxnav_fuzz_subset(voxnav_fuzz_io voxnav_io "src/(ifc_import|mesh_import|mesh_export|image_file)\\.cpp$")
-  add_library(voxnav_fuzz_harnesses STATIC harnesses.cpp)
-  target_link_libraries(voxnav_fuzz_harnesses PUBLIC voxnav_fuzz_io voxnav::builders voxnav::core)
-  add_custom_target(voxnav_fuzzers)
+  voxnav_fuzz_subset(voxnav_fuzz_builders voxnav_builders "src/(mesh_voxelizer|bim_elements)\\.cpp$")
+  # One program for every harness (fuzz_main.cpp), called through a link per harness: fuzz_<name>.
+  add_executable(voxnav_fuzz fuzz_main.cpp harnesses.cpp)
+  target_link_libraries(voxnav_fuzz PRIVATE voxnav_fuzz_io voxnav_fuzz_builders voxnav::core)
+  target_link_options(voxnav_fuzz PRIVATE -fsanitize=fuzzer)
   foreach(name ${VOXNAV_FUZZ_HARNESSES})
-    string(REPLACE "_" ";" words ${name})
-    set(body "fuzz")
-    foreach(word ${words})
-      string(SUBSTRING ${word} 0 1 first)
-      string(TOUPPER ${first} first)
-      string(SUBSTRING ${word} 1 -1 rest)
-      string(APPEND body ${first}${rest})
-    endforeach()
-    if(name STREQUAL "e57")
-      set(body fuzzE57)
-    elseif(name STREQUAL "threedtk")
-      set(body fuzzThreeDtk)
-    endif()
-    add_executable(fuzz_${name} fuzz_main.cpp)
-    target_compile_definitions(fuzz_${name} PRIVATE VOXNAV_FUZZ_HARNESS=${body})
-    target_link_libraries(fuzz_${name} PRIVATE voxnav_fuzz_harnesses)
-    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-    add_dependencies(voxnav_fuzzers fuzz_${name})
+    add_custom_command(TARGET voxnav_fuzz POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E create_symlink voxnav_fuzz fuzz_${name}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} VERBATIM)
   endforeach()
+  add_custom_target(voxnav_fuzzers DEPENDS voxnav_fuzz)
 endif()
 
 if(VOXNAV_BUILD_TESTS AND NOT VOXNAV_FUZZ)
