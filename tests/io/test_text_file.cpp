@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/io/text_file.h>
 
 #include "../common/temp_dir.h"
@@ -99,6 +100,26 @@ TEST(TextFile, MissingFileOrDirectoryIsAnInputErrorNamingIt) {
     EXPECT_EQ(std::string(e.what()), missing + ": cannot open routes file");
   }
   EXPECT_THROW((void)readTextFile(dir.path().string()), InputError);
+}
+
+TEST(TextFile, DevicesAreNotReadForever) {
+  // `include "/dev/zero"` in a box script never returned (issue 15): only regular files are read.
+  EXPECT_FALSE(tryReadTextFile("/dev/zero").has_value());
+  try {
+    (void)readTextFile("/dev/zero", "box script");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: cannot open box script (not a regular file)");
+  }
+}
+
+TEST(TextFile, AFileAboveTheMemoryBudgetIsRefusedBeforeReading) {
+  test::TempDir dir;
+  writeTextFile(dir.file("big.txt"), std::string(4096, 'x'));
+  setMemoryLimit(1024);
+  EXPECT_THROW((void)tryReadTextFile(dir.file("big.txt")), MemoryLimitError);
+  setMemoryLimit(0);
+  EXPECT_EQ(tryReadTextFile(dir.file("big.txt"))->size(), 4096u);
 }
 
 }  // namespace voxnav::io

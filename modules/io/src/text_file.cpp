@@ -1,5 +1,5 @@
-// Whole text files: read in one go into a string, written through the atomic writer. A stream in
-// binary mode keeps the bytes; a failure of any write (short write, disk full, a file size limit)
+// Whole text files (regular files only, within the memory budget): read in one go into a string,
+// written through the atomic writer. A stream in binary mode keeps the bytes; a failure of any write (short write, disk full, a file size limit)
 // shows in the stream's state after close(), which throws before the rename.
 
 #include <voxnav/io/text_file.h>
@@ -11,13 +11,17 @@
 #include <system_error>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
 
 namespace voxnav::io {
 
 std::optional<std::string> tryReadTextFile(const std::string& path) {
+  // Regular files only: `include "/dev/zero"` in a box script read forever (issue 15).
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return std::nullopt;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec) requireMemory(static_cast<std::size_t>(size), "the text of " + path);
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::ostringstream text;
@@ -28,7 +32,12 @@ std::optional<std::string> tryReadTextFile(const std::string& path) {
 
 std::string readTextFile(const std::string& path, const std::string& what) {
   std::optional<std::string> text = tryReadTextFile(path);
-  if (!text) throw InputError(path, "cannot open " + what);
+  if (!text) {
+    std::error_code ec;
+    const bool special = std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec) &&
+                         !std::filesystem::is_regular_file(path, ec);
+    throw InputError(path, "cannot open " + what + (special ? " (not a regular file)" : ""));
+  }
   return std::move(*text);
 }
 

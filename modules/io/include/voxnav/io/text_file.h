@@ -11,13 +11,15 @@
 
 namespace voxnav::io {
 
-/// The whole content of `path`, or nullopt when it is missing, a directory or cannot be read.
-/// It has the signature of the builders' text readers (BoxScriptReader, builders/box_script.h):
+/// The whole content of `path`, or nullopt when it is missing, not a regular file (a directory, a
+/// device such as /dev/zero or /dev/stdin, a pipe: none of them ends, or is a text) or cannot be
+/// read. A file larger than the memory budget (core/memory.h) throws MemoryLimitError. It has the signature of the builders' text readers (BoxScriptReader, builders/box_script.h):
 /// pass io::tryReadTextFile to let a script or a config read the files it names from disk.
 [[nodiscard]] std::optional<std::string> tryReadTextFile(const std::string& path);
 
 /// The whole content of `path`. Throws InputError(path, "cannot open " + what) when it is
-/// missing, a directory or cannot be read.
+/// missing, not a regular file ("... (not a regular file)") or cannot be read; MemoryLimitError
+/// when it is larger than the memory budget.
 /// \param[in] path the file.
 /// \param[in] what how the message names it, e.g. "routes file".
 [[nodiscard]] std::string readTextFile(const std::string& path, const std::string& what = "the file");
