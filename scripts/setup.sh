@@ -72,7 +72,7 @@ run_fuzzer() {
       "$(grep -o 'cov: [0-9]* ft: [0-9]*' "$work/log" | tail -1))"
   else
     echo "fuzz: $name FAILED (log and reproducer in $work):" >&2
-    grep -E -A12 "^==[0-9]+==ERROR|runtime error|uncaught exception|deadly signal|timeout|out-of-memory" "$work/log" | head -40 >&2
+    grep -E "^==[0-9]+==ERROR|runtime error|what\(\)|SUMMARY|Test unit written" "$work/log" | head -12 >&2
     return 1
   fi
 }
