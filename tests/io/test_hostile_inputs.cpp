@@ -120,6 +120,16 @@ TEST(HostilePtx, InfOr1e308Or2To32AreRefusedWithTheLine) {
       << pose;
 }
 
+TEST(HostilePtx, HeaderDeclaringMorePointsThanTheFileHoldsIsRefusedBeforeAllocation) {
+  // Found by fuzz_ptx: 46300436 x 4 points reserved 2.2 GB for a file of 1 KB.
+  TempDir dir;
+  writeText(dir.file("big.ptx"),
+            "46300436\n4\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n1 0 0 0.5\n");
+  EXPECT_EQ(inputError([&] { (void)readPtx(dir.file("big.ptx")); }),
+            dir.file("big.ptx") + ":10: scan 1: the header declares 185201744 points (46300436 columns x 4 rows), more "
+                                  "than the 10 bytes after it can hold (truncated file?)");
+}
+
 TEST(HostileE57, PointsAndPoseBeyondAThousandKilometresAreRefused) {
   TempDir dir;
   ScanCloud scan;

@@ -29,6 +29,7 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
 
 #include "coordinates.h"
@@ -57,6 +58,8 @@ class LineSource {
   }
   [[nodiscard]] int line() const { return lines_.line; }
   [[nodiscard]] const std::string& path() const { return path_; }
+  /// Bytes after the current line.
+  [[nodiscard]] std::size_t remaining() const { return static_cast<std::size_t>(lines_.end - lines_.pos); }
 
  private:
   std::string path_;
@@ -143,6 +146,17 @@ std::vector<ScanCloud> readPtx(const std::string& path) {
                              src.line());
     const Eigen::Matrix3d Rn = pose.orientation.toRotationMatrix();
 
+    // A point line is at least "0 0 0\n": a header that declares more points than the rest of the
+    // file can hold is refused before the points are allocated (a fuzzed header asked for 2.2 GB).
+    if (count > (src.remaining() + 1) / 6) {
+      throw InputError(path,
+                       "scan " + std::to_string(scan + 1) + ": the header declares " + std::to_string(count) +
+                           " points (" + std::to_string(columns) + " columns x " + std::to_string(rows) +
+                           " rows), more than the " + std::to_string(src.remaining()) +
+                           " bytes after it can hold (truncated file?)",
+                       src.line());
+    }
+    requireMemory(count * sizeof(Eigen::Vector3f), "the points of " + path);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     PointSet grid;
     grid.reserve(count);
