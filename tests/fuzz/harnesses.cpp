@@ -164,7 +164,13 @@ int fuzzPly(const std::uint8_t* data, std::size_t size) {
 }
 
 int fuzzE57(const std::uint8_t* data, std::size_t size) {
-  const std::string path = scratch().write("fuzz.e57", bytesOf(data, size));
+  // Every page's CRC-32C made right before the read: a mutated byte would otherwise end nearly
+  // every input at the checksum test (covered by test_e57), never reaching the XML and the
+  // binary sections behind it.
+  std::vector<std::uint8_t> bytes(data, data + size);
+  io::fixE57PageChecksums(bytes);
+  const std::string path =
+      scratch().write("fuzz.e57", std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   return refusalsAreClean([&] {
     std::vector<io::E57ScanInfo> info;
     (void)io::readE57(path, &info);
