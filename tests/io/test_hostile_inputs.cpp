@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include <voxnav/core/errors.h>
 #include <voxnav/io/cloud_export.h>
@@ -144,6 +145,27 @@ TEST(HostileE57, PointsAndPoseBeyondAThousandKilometresAreRefused) {
   const std::string pose = inputError([&] { (void)readScans(dir.file("pose.e57")); });
   EXPECT_EQ(pose.rfind(dir.file("pose.e57") + ": data3D[0]: the pose translation (0, 0, 1e+308) " + kBeyondBound, 0), 0u)
       << pose;
+}
+
+TEST(HostileE57, XmlSectionBeyondTheFileIsRefusedBeforeAllocation) {
+  // Found by fuzz_e57: a header claiming 989793194 bytes of XML in a 4 KB file (the reader cleared a
+  // 1 GB string first, 10 s under ASan).
+  TempDir dir;
+  ScanCloud scan;
+  scan.points = {{1, 2, 3}};
+  writeE57(dir.file("x.e57"), {scan});
+  const std::string text = test::readText(dir.file("x.e57"));
+  std::vector<std::uint8_t> bytes(text.begin(), text.end());
+  const std::uint64_t xmlLength = 989793194;
+  std::memcpy(bytes.data() + 32, &xmlLength, 8);  // the header's xmlLength (little-endian)
+  fixE57PageChecksums(bytes);
+  writeText(dir.file("x.e57"), std::string(bytes.begin(), bytes.end()));
+  const std::string message = inputError([&] { (void)readE57(dir.file("x.e57")); });
+  EXPECT_EQ(message.rfind(dir.file("x.e57") + ": the XML section (989793194 bytes at logical offset ", 0), 0u) << message;
+  EXPECT_NE(message.find(") reaches beyond the end of the file (" + std::to_string(bytes.size() / 1024 * 1020) +
+                         " bytes of data)"),
+            std::string::npos)
+      << message;
 }
 
 TEST(HostileThreeDtk, PosesAndPointsThatAreNoCoordinatesAreRefusedWithTheLine) {

@@ -42,6 +42,7 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 
 #include "coordinates.h"
 #include "e57_format.h"
@@ -610,6 +611,15 @@ std::vector<ScanCloud> readE57(const std::string& path, std::vector<E57ScanInfo>
     throw InputError(path, "bad XML section in the header (physical offset " + std::to_string(xmlPhysical) + ", " +
                                std::to_string(xmlLength) + " bytes)");
   }
+  // The section must lie in the file: a header claiming up to 1 GB of XML in a 4 KB file made
+  // the reader allocate and clear it first (found by fuzz_e57: a 10 s timeout under ASan).
+  const std::uint64_t logicalLength = file.physicalLength() / kPhysicalPage * kLogicalPage;
+  if (xmlLogical > logicalLength || xmlLength > logicalLength - xmlLogical) {
+    throw InputError(path, "the XML section (" + std::to_string(xmlLength) + " bytes at logical offset " +
+                               std::to_string(xmlLogical) + ") reaches beyond the end of the file (" +
+                               std::to_string(logicalLength) + " bytes of data)");
+  }
+  requireMemory(static_cast<std::size_t>(xmlLength), "the XML section of " + path);
   std::string text(static_cast<std::size_t>(xmlLength), '\0');
   file.read(xmlLogical, static_cast<std::size_t>(xmlLength), reinterpret_cast<std::uint8_t*>(text.data()),
             "the XML section");
