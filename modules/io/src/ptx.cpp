@@ -29,8 +29,10 @@
 #include <Eigen/Geometry>
 
 #include <voxnav/core/errors.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
 
+#include "coordinates.h"
 #include "file_bytes.h"
 #include "text_numbers.h"
 
@@ -56,6 +58,8 @@ class LineSource {
   }
   [[nodiscard]] int line() const { return lines_.line; }
   [[nodiscard]] const std::string& path() const { return path_; }
+  /// Bytes after the current line.
+  [[nodiscard]] std::size_t remaining() const { return static_cast<std::size_t>(lines_.end - lines_.pos); }
 
  private:
   std::string path_;
@@ -138,8 +142,21 @@ std::vector<ScanCloud> readPtx(const std::string& path) {
     Pose pose;
     pose.position = M.block<1, 3>(3, 0).transpose();
     pose.orientation = Eigen::Quaterniond(R).normalized();
+    detail::requirePlausible(pose.position, path, "scan " + std::to_string(scan + 1) + ": the scanner position",
+                             src.line());
     const Eigen::Matrix3d Rn = pose.orientation.toRotationMatrix();
 
+    // A point line is at least "0 0 0\n": a header that declares more points than the rest of the
+    // file can hold is refused before the points are allocated (a fuzzed header asked for 2.2 GB).
+    if (count > (src.remaining() + 1) / 6) {
+      throw InputError(path,
+                       "scan " + std::to_string(scan + 1) + ": the header declares " + std::to_string(count) +
+                           " points (" + std::to_string(columns) + " columns x " + std::to_string(rows) +
+                           " rows), more than the " + std::to_string(src.remaining()) +
+                           " bytes after it can hold (truncated file?)",
+                       src.line());
+    }
+    requireMemory(count * sizeof(Eigen::Vector3f), "the points of " + path);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     PointSet grid;
     grid.reserve(count);
@@ -160,7 +177,12 @@ std::vector<ScanCloud> readPtx(const std::string& path) {
       if (p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0) {
         grid.emplace_back(nan, nan, nan);
       } else {
-        grid.push_back((Rn * p + pose.position).cast<float>());
+        const Eigen::Vector3d world = Rn * p + pose.position;
+        if (!detail::coordinateProblem(p).empty() || !detail::coordinateProblem(world).empty()) {
+          detail::requirePlausible(p, path, "the point", src.line());
+          detail::requirePlausible(world, path, "the point in the world frame", src.line());
+        }
+        grid.push_back(world.cast<float>());
       }
     }
     // Lines of the organised cloud = PTX columns (rows points each).

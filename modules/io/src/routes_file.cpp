@@ -28,7 +28,7 @@ constexpr const char* kLocalFrameWkt =
     "LOCAL_CS[\"voxnav local frame\",LOCAL_DATUM[\"building\",0],UNIT[\"metre\",1],"
     "AXIS[\"x\",EAST],AXIS[\"y\",NORTH]]";
 
-std::string num(double v, int digits = 4) {
+std::string csvNumber(double v, int digits = 4) {
   std::ostringstream s;
   s << std::setprecision(digits) << std::fixed << v;
   return s.str();
@@ -107,8 +107,8 @@ std::string routesCsv(const RoutesData& data) {
     for (int smoothed = 0; smoothed < 2; ++smoothed) {
       const auto& pts = smoothed ? r.smoothed : r.descent;
       for (std::size_t i = 0; i < pts.size(); ++i) {
-        s << r.index << ',' << (smoothed ? "smoothed" : "descent") << ',' << r.exit << ',' << i << ',' << num(pts[i].x())
-          << ',' << num(pts[i].y()) << ',' << num(pts[i].z()) << '\n';
+        s << r.index << ',' << (smoothed ? "smoothed" : "descent") << ',' << r.exit << ',' << i << ',' << csvNumber(pts[i].x())
+          << ',' << csvNumber(pts[i].y()) << ',' << csvNumber(pts[i].z()) << '\n';
       }
     }
   }
@@ -123,7 +123,13 @@ RoutesGeometry readRoutesGeoJson(const std::string& path, const std::string& kin
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, std::string("not JSON: ") + e.what());
   }
-  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc["features"].is_array()) {
+  // Looked up without nlohmann's value()/at(), which throw type_error on a "type" of another type.
+  const auto isString = [](const nlohmann::json& j, const char* key, const char* want) {
+    const auto it = j.find(key);
+    return it != j.end() && it->is_string() && it->get_ref<const std::string&>() == want;
+  };
+  if (!doc.is_object() || !isString(doc, "type", "FeatureCollection") || !doc.contains("features") ||
+      !doc["features"].is_array()) {
     throw InputError(path, "not a GeoJSON FeatureCollection");
   }
   RoutesGeometry out;

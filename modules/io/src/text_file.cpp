@@ -20,6 +20,7 @@
 namespace voxnav::io {
 
 std::optional<std::string> tryReadTextFile(const std::string& path) {
+  // Regular files only: `include "/dev/zero"` in a box script read forever (issue 15).
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;  // missing, a directory, a device, a pipe
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
@@ -43,7 +44,12 @@ std::optional<std::string> tryReadTextFile(const std::string& path) {
 
 std::string readTextFile(const std::string& path, const std::string& what) {
   std::optional<std::string> text = tryReadTextFile(path);
-  if (!text) throw InputError(path, "cannot open " + what);
+  if (!text) {
+    std::error_code ec;
+    const bool special = std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec) &&
+                         !std::filesystem::is_regular_file(path, ec);
+    throw InputError(path, "cannot open " + what + (special ? " (not a regular file)" : ""));
+  }
   return std::move(*text);
 }
 
