@@ -56,7 +56,8 @@ StepProgress::StepProgress(const Context& ctx, std::string label) {
   if (ctx.quiet || ctx.json || ::isatty(STDERR_FILENO) != 1) return;
   impl_ = std::make_unique<Impl>();
   impl_->label = std::move(label);
-  impl_->ticker = std::thread([this] { impl_->run(); });
+  Impl* impl = impl_.get();
+  impl_->ticker = std::thread([impl] { impl->run(); });
 }
 
 StepProgress::~StepProgress() {

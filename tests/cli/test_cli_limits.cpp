@@ -98,14 +98,14 @@ TEST(CliLimits, MaxMemoryBoundsThePeakOfTheWholeCarveOrStopsItEarly) {
 TEST(CliLimits, AbsurdScanCoordinatesNameTheFileAndTheRandomSourcesAreBounded) {
   TempDir dir;
   // An ASCII PCD with a point at 3e38 m (what a float read with the wrong byte order gives): an
-  // absurd coordinate, refused naming the file, the scan and the point, exit 3, before a grid is
+  // absurd coordinate, refused by the reader naming the file and the point, exit 3, before a grid is
   // sized from it (it used to wrap an int and exit 2 with "invalid grid geometry: -2147483647 x ...").
   std::ofstream(dir.file("far.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                                         "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 1 1 0 0 0\nPOINTS 2\nDATA ascii\n"
                                         "1 2 0.5\n3e38 2 0.5\n";
   const auto far = runCli("carve " + dir.file("far.pcd") + " --voxel-size 0.05 --no-pictures -o " + dir.file("far.nrrd"));
   EXPECT_EQ(far.exitCode, 3) << far.output;
-  EXPECT_NE(far.output.find("far.pcd: scan 'far': return 2 at (3e+38, 2, 0.5) lies more than 10,000 km from the origin"),
+  EXPECT_NE(far.output.find("far.pcd: point 1 (3.0000000055e+38, 2, 0.5) is more than 1e6 m from the origin"),
             std::string::npos)
       << far.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("far.nrrd")));
