@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -46,15 +45,23 @@ class CliHostile : public ::testing::Test {
   TempDir dir_;
 };
 
-/// The number options (type FLOAT) a command's --help lists.
+/// The number options (type FLOAT) a command's --help lists: lines "  [-x,]--name[,--alias] FLOAT...".
 std::vector<std::string> floatOptions(const std::string& command) {
   const CliRun help = runCli(command + " --help");
   std::vector<std::string> names;
-  const std::regex line(R"(^\s+(?:-\w,)?(--[\w-]+)(?:,--[\w-]+)*\s+FLOAT)");
   std::istringstream in(help.output);
   for (std::string l; std::getline(in, l);) {
-    std::smatch m;
-    if (std::regex_search(l, m, line)) names.push_back(m[1]);
+    std::istringstream words(l);
+    std::string flags, type;
+    words >> flags >> type;
+    if (type.rfind("FLOAT", 0) != 0) continue;
+    std::istringstream each(flags);
+    for (std::string f; std::getline(each, f, ',');) {
+      if (f.rfind("--", 0) == 0) {
+        names.push_back(f);
+        break;
+      }
+    }
   }
   return names;
 }
