@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
@@ -71,25 +72,29 @@ StepProgress::~StepProgress() {
   if (impl_->shown) std::fprintf(stderr, "\rvoxnav: %s: %.1f s\n", impl_->label.c_str(), impl_->seconds());
 }
 
-Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
+std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t minCount,
+                                 std::size_t maxCount, const std::string& expected) {
   std::vector<std::string> parts;
   std::stringstream s(text);
   for (std::string part; std::getline(s, part, ',');) parts.push_back(part);
-  Eigen::Vector3d v;
-  bool ok = parts.size() == 3 && text.back() != ',';
-  for (std::size_t k = 0; ok && k < 3; ++k) {
+  std::vector<double> v;
+  bool ok = parts.size() >= minCount && parts.size() <= maxCount && !text.empty() && text.back() != ',';
+  for (std::size_t k = 0; ok && k < parts.size(); ++k) {
     std::size_t used = 0;
     try {
-      v[static_cast<int>(k)] = std::stod(parts[k], &used);
+      v.push_back(std::stod(parts[k], &used));
     } catch (const std::exception&) {
       used = 0;
     }
-    ok = used > 0 && parts[k].find_first_not_of(" \t", used) == std::string::npos;
+    ok = used > 0 && parts[k].find_first_not_of(" \t", used) == std::string::npos && std::isfinite(v.back());
   }
-  if (!ok || !v.allFinite()) {
-    throw std::invalid_argument(option + " expects X,Y,Z in metres (e.g. 1.5,2,0.1), got '" + text + "'");
-  }
+  if (!ok) throw std::invalid_argument(option + " expects " + expected + ", got '" + text + "'");
   return v;
+}
+
+Eigen::Vector3d parseVec3(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parseNumbers(text, option, 3, 3, "X,Y,Z in metres (e.g. 1.5,2,0.1)");
+  return {v[0], v[1], v[2]};
 }
 
 void MarkdownReport::line(const std::string& s) {

@@ -100,6 +100,10 @@ class MarkdownReport {
   std::string text_;
 };
 
+/// "A,B,..." -> minCount..maxCount finite numbers; throws std::invalid_argument("OPTION expects
+/// EXPECTED, got 'TEXT'") otherwise.
+[[nodiscard]] std::vector<double> parseNumbers(const std::string& text, const std::string& option, std::size_t minCount,
+                                               std::size_t maxCount, const std::string& expected);
 /// "X,Y,Z" in metres -> vector; throws std::invalid_argument naming the option.
 [[nodiscard]] Eigen::Vector3d parseVec3(const std::string& text, const std::string& option);
 

@@ -58,7 +58,11 @@ NavigationOptions toOptions(const NavigateArgs& a) {
     o.exits.push_back({parseVec3(a.exits[i], "--exit"), a.exitNames.empty() ? "exit " + std::to_string(i) : a.exitNames[i]});
   }
   for (const auto& f : a.from) o.from.push_back(parseVec3(f, "--from"));
-  if (!a.georef.empty()) o.georef = io::parseGeoReference(a.georef, "--georef");
+  if (!a.georef.empty()) {
+    const std::vector<double> v =
+        parseNumbers(a.georef, "--georef", 2, 4, "EAST,NORTH[,HEIGHT[,ROTATION_DEG]] (metres, degrees)");
+    o.georef = io::GeoReference{v[0], v[1], v.size() > 2 ? v[2] : 0.0, v.size() > 3 ? v[3] : 0.0};
+  }
   if (a.epsg != 0) {
     if (a.epsg < 1024 || a.epsg > 999999) throw std::invalid_argument("--epsg expects an EPSG code of a projected system (e.g. 25832), got " + std::to_string(a.epsg));
     if (!o.georef) o.georef = io::GeoReference{};

@@ -5,9 +5,7 @@
 /// names the file, and the line for text), 4 would exceed the memory limit, 5 a scan did not
 /// converge (`register`; its outputs are written and say so).
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <iostream>
@@ -21,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.h"
+#include "cli_validators.h"
 #include "json_summary.h"
 
 using voxnav::ExitCode;
@@ -32,14 +31,7 @@ int code(ExitCode c) { return static_cast<int>(c); }
 /// CLI11 reads "nan" and "inf" as doubles, and several options use NaN for "the preset's value",
 /// so without this `--h-res nan` would silently mean the default.
 void requireFiniteNumbers(CLI::App& app) {
-  const CLI::Validator finite(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (end != text.c_str() && !std::isfinite(v)) return "not a finite number: " + text;
-        return {};
-      },
-      "", "finite");
+  const CLI::Validator finite = voxnav::cli::finiteNumber();
   for (CLI::Option* o : app.get_options()) {
     if (o->get_type_name().find("FLOAT") != std::string::npos) o->check(finite);
   }

@@ -19,6 +19,7 @@
 
 #include "../common/temp_dir.h"
 #include "cli_runner.h"
+#include "cli_worlds.h"
 
 using voxnav::test::CliRun;
 using voxnav::test::runCli;
@@ -26,18 +27,11 @@ using voxnav::test::TempDir;
 
 namespace {
 
-// Two rooms 3 m wide joined by a 1 m door; the floor's top at z = 0.1 m.
-const char* kHostileRooms =
-    "grid(size = (6.2, 3.2, 2.6), voxel = 5cm)\n"
-    "add box((0, 0, 0), (6.2, 3.2, 0.1))\n"
-    "add box((3.0, 0, 0.1), (3.1, 3.2, 2.6))\n"
-    "sub box((3.0, 1.1, 0.1), (3.1, 2.1, 2.2))\n";
-
 class CliHostile : public ::testing::Test {
  protected:
   /// rooms.nrrd, built once per test.
   std::string rooms() {
-    std::ofstream(dir_.file("rooms.boxes")) << kHostileRooms;
+    std::ofstream(dir_.file("rooms.boxes")) << voxnav::test::kTwoRooms;
     const CliRun r = runCli("-q build boxes " + dir_.file("rooms.boxes") + " -o " + dir_.file("rooms.nrrd"));
     EXPECT_EQ(r.exitCode, 0) << r.output;
     return dir_.file("rooms.nrrd");
@@ -166,7 +160,7 @@ TEST_F(CliHostile, AnExitFarFromTheFloorSaysWhereTheNearestFloorIs) {
   EXPECT_NE(r.output.find("at (1.525, 1.625, 0.075)"), std::string::npos) << r.output;
   // Two rooms without the door: --keep largest keeps one (the rooms are equal: the first), and an
   // exit in the other is reachable with --keep exits or all, which the message says.
-  std::ofstream(dir_.file("closed.boxes")) << kHostileRooms << "add box((3.0, 1.1, 0.1), (3.1, 2.1, 2.2))\n";
+  std::ofstream(dir_.file("closed.boxes")) << voxnav::test::kTwoRooms << "add box((3.0, 1.1, 0.1), (3.1, 2.1, 2.2))\n";
   ASSERT_EQ(runCli("-q build boxes " + dir_.file("closed.boxes") + " -o " + dir_.file("closed.nrrd")).exitCode, 0);
   const std::string nav = "navigate " + dir_.file("closed.nrrd") + " -o " + dir_.file("nav2");
   const CliRun west = runCli(nav + " --keep largest --exit 1.5,1.6,0.1");

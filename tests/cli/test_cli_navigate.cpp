@@ -8,22 +8,16 @@
 
 #include "../common/temp_dir.h"
 #include "cli_runner.h"
+#include "cli_worlds.h"
 
 using voxnav::test::runCli;
 using voxnav::test::TempDir;
 
-namespace {
-// Two rooms of 3 x 3 m joined by a 1 m door in a wall at x = 3 m; 5 cm voxels, 2.4 m high.
-const char* kRooms =
-    "grid(size = (6.2, 3.2, 2.6), voxel = 5cm)\n"
-    "add box((0, 0, 0), (6.2, 3.2, 0.1))\n"
-    "add box((3.0, 0, 0.1), (3.1, 3.2, 2.6))\n"
-    "sub box((3.0, 1.1, 0.1), (3.1, 2.1, 2.2))\n";
-}  // namespace
+using voxnav::test::kTwoRooms;
 
 TEST(CliNavigate, WritesFieldLabelsRoutesAndASummaryWithTheGeometrysNumbers) {
   TempDir dir;
-  std::ofstream(dir.file("rooms.boxes")) << kRooms;
+  std::ofstream(dir.file("rooms.boxes")) << kTwoRooms;
   ASSERT_EQ(runCli("-q build boxes " + dir.file("rooms.boxes") + " -o " + dir.file("rooms.nrrd")).exitCode, 0);
   const auto r = runCli("--json navigate " + dir.file("rooms.nrrd") + " --exit 0.5,1.6,0.1 --exit-name west --from 5.5,0.4,0.1 "
                         "--random-sources 5 --seed 3 -o " + dir.file("nav"), true);
@@ -54,7 +48,7 @@ TEST(CliNavigate, WritesFieldLabelsRoutesAndASummaryWithTheGeometrysNumbers) {
 
 TEST(CliNavigate, AnExitAwayFromTheFloorIsBadUsageAndNamesTheExit) {
   TempDir dir;
-  std::ofstream(dir.file("rooms.boxes")) << kRooms;
+  std::ofstream(dir.file("rooms.boxes")) << kTwoRooms;
   ASSERT_EQ(runCli("-q build boxes " + dir.file("rooms.boxes") + " -o " + dir.file("rooms.nrrd")).exitCode, 0);
   const auto r = runCli("navigate " + dir.file("rooms.nrrd") + " --exit 1,1,2.0 --exit-name roof -o " + dir.file("nav"));
   EXPECT_EQ(r.exitCode, 2);
@@ -64,7 +58,7 @@ TEST(CliNavigate, AnExitAwayFromTheFloorIsBadUsageAndNamesTheExit) {
 
 TEST(CliNavigate, BadRoutesFileIsBadInputNamingIt) {
   TempDir dir;
-  std::ofstream(dir.file("rooms.boxes")) << kRooms;
+  std::ofstream(dir.file("rooms.boxes")) << kTwoRooms;
   ASSERT_EQ(runCli("-q build boxes " + dir.file("rooms.boxes") + " -o " + dir.file("rooms.nrrd")).exitCode, 0);
   std::ofstream(dir.file("bad.geojson")) << "{\"type\": \"Feature\"}";
   const auto r = runCli("render " + dir.file("rooms.nrrd") + " --routes " + dir.file("bad.geojson") + " -o " + dir.file("r.png"));

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
-#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -154,30 +153,6 @@ RoutesGeometry readRoutesGeoJson(const std::string& path, const std::string& kin
     throw InputError(path, std::string("malformed feature: ") + e.what());
   }
   return out;
-}
-
-GeoReference parseGeoReference(const std::string& text, const std::string& option) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  bool ok = !text.empty() && text.back() != ',';
-  for (std::string part; ok && std::getline(in, part, ',');) {
-    std::size_t used = 0;
-    try {
-      v.push_back(std::stod(part, &used));
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    ok = used > 0 && part.find_first_not_of(" \t", used) == std::string::npos && std::isfinite(v.back());
-  }
-  if (!ok || v.size() < 2 || v.size() > 4) {
-    throw std::invalid_argument(option + " expects EAST,NORTH[,HEIGHT[,ROTATION_DEG]] (metres, degrees), got '" + text + "'");
-  }
-  GeoReference g;
-  g.east = v[0];
-  g.north = v[1];
-  if (v.size() > 2) g.height = v[2];
-  if (v.size() > 3) g.rotationDeg = v[3];
-  return g;
 }
 
 void writeRoutesGeoJson(const std::string& path, const RoutesData& data) { writeTextFile(path, routesGeoJson(data)); }

@@ -82,9 +82,6 @@ struct RoutesData {
   std::optional<GeoReference> georef;    ///< empty: coordinates stay in the local frame
 };
 
-/// Parses "EAST,NORTH[,HEIGHT[,ROTATION_DEG]]" (metres, degrees); std::invalid_argument naming
-/// `option` otherwise.
-[[nodiscard]] GeoReference parseGeoReference(const std::string& text, const std::string& option);
 
 /// The GeoJSON text of `data` (see the file comment).
 [[nodiscard]] std::string routesGeoJson(const RoutesData& data);
