@@ -50,7 +50,6 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   if (!a.like.empty() && std::isfinite(a.voxelSize)) {
     throw std::invalid_argument("give --like MODEL or --voxel-size M, not both");
   }
-  Stopwatch total;
 
   pipeline::CarveSettings settings;
   settings.method = a.method == "projection" ? CarvingMethod::Projection : CarvingMethod::Walk;
