@@ -88,6 +88,8 @@ Command addFloorplanCommand(CLI::App& app);
 Command addRegisterCommand(CLI::App& app);
 Command addCarveCommand(CLI::App& app);
 Command addPlanCommand(CLI::App& app);
+Command addExportCommand(CLI::App& app);
+Command addViewCommand(CLI::App& app);
 Command addStudyCommand(CLI::App& app);
 
 /// The lines of a Markdown report (report.md), written atomically at the end.

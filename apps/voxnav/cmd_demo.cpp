@@ -291,6 +291,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   nav.randomSources = 20;
   nav.seed = 1;
   nav.prefix = "nav_";
+  nav.modelPath = out(ds.name + ".nrrd");
   const NavigationOutcome navOut = runNavigation(model, ClassScheme::Model, nav, o.outDir);
   const nlohmann::json& ns = navOut.summary;
   steps["navigation"] = ns["seconds"];

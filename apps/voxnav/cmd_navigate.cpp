@@ -50,6 +50,7 @@ NavigationOptions toOptions(const NavigateArgs& a) {
   o.minArea = a.minArea;
   o.metric = parseDistanceMetric(a.metric);
   o.snap = a.snap;
+  o.modelPath = a.model;
   if (a.exits.empty()) throw std::invalid_argument("navigate needs at least one --exit X,Y,Z");
   if (!a.exitNames.empty() && a.exitNames.size() != a.exits.size()) {
     throw std::invalid_argument("--exit-name must be given once per --exit (or not at all)");

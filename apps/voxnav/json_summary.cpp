@@ -33,6 +33,9 @@ const char* fileKindName(FileKind kind) {
     case FileKind::Picture: return "picture";
     case FileKind::Report: return "report";
     case FileKind::Data: return "data";
+    case FileKind::Scene: return "scene";
+    case FileKind::Page: return "page";
+    case FileKind::NavigationResult: return "navigation_result";
   }
   return "data";
 }
@@ -48,6 +51,8 @@ FileKind fileKindOf(const std::string& name) {
   if (ext == ".nrrd") return endsWith("distance.nrrd") ? FileKind::Field : FileKind::Labels;
   if (endsWith("routes.geojson") || endsWith("routes.csv")) return FileKind::Routes;
   if (ext == ".md") return FileKind::Report;
+  if (ext == ".glb") return FileKind::Scene;
+  if (ext == ".html") return FileKind::Page;
   if (ext == ".json") return FileKind::Data;
   if (endsWith("poses.csv")) return FileKind::Poses;
   if (ext == ".csv") return FileKind::Stations;

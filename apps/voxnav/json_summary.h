@@ -52,6 +52,9 @@ enum class FileKind {
   Picture,          ///< a PNG for people
   Report,           ///< a Markdown report
   Data,             ///< a JSON file of figures (registration.json, plan.json, study.json)
+  Scene,            ///< a 3D scene for viewers (glTF binary, .glb)
+  Page,             ///< an interactive page (voxnav view's index.html)
+  NavigationResult, ///< a folder written by voxnav navigate (its navigation.json)
 };
 
 /// The name of a kind as it appears in the JSON ("model", "carved_model", ...).

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
       voxnav::cli::addNavigateCommand(app), voxnav::cli::addSimulateCommand(app), voxnav::cli::addRenderCommand(app),
       voxnav::cli::addInfoCommand(app), voxnav::cli::addFloorplanCommand(app), voxnav::cli::addRegisterCommand(app),
       voxnav::cli::addCarveCommand(app), voxnav::cli::addPlanCommand(app),
-      voxnav::cli::addStudyCommand(app)};
+      voxnav::cli::addStudyCommand(app), voxnav::cli::addExportCommand(app), voxnav::cli::addViewCommand(app)};
 
   requireFiniteNumbers(app);
   try {

@@ -13,6 +13,7 @@
 #include <voxnav/io/image_file.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/routes_file.h>
+#include <voxnav/io/text_file.h>
 #include <voxnav/render/render.h>
 
 #include "cli.h"
@@ -117,6 +118,32 @@ io::RoutesData routesData(const std::vector<Route>& routes, const DistanceFieldR
   return data;
 }
 
+nlohmann::json navigationManifest(const NavigationOptions& o, const DistanceFieldResult& field, const std::vector<Route>& routes) {
+  nlohmann::json exits = nlohmann::json::array();
+  for (std::size_t e = 0; e < field.exits.size(); ++e) {
+    const Eigen::Vector3i& v = field.exitVoxels[e];
+    const Eigen::Vector3d& p = field.exits[e].position;
+    exits.push_back({{"name", field.exits[e].name}, {"voxel", {v.x(), v.y(), v.z()}}, {"position_m", {p.x(), p.y(), p.z()}}});
+  }
+  nlohmann::json lines = nlohmann::json::array();
+  for (const Route& r : routes) {
+    if (!r.reached) continue;
+    nlohmann::json pts = nlohmann::json::array();
+    for (const Eigen::Vector3d& p : r.points) pts.push_back({p.x(), p.y(), p.z()});
+    lines.push_back(pts);
+  }
+  std::string model;
+  if (!o.modelPath.empty()) model = std::filesystem::absolute(o.modelPath).lexically_normal().string();
+  return {{"voxnav_navigation", 1},
+          {"model", model},
+          {"prefix", o.prefix},
+          {"metric", distanceMetricName(o.metric)},
+          {"snap_m", o.snap},
+          {"actor", o.actor.name},
+          {"exits", exits},
+          {"descent_routes_m", lines}};
+}
+
 NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o, const std::string& outDir,
                                 const Context* ctx) {
   std::optional<StepProgress> step;
@@ -163,8 +190,9 @@ NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, con
   routeFiles.georef = o.georef;
   io::writeRoutesGeoJson(out("routes.geojson"), routeFiles);
   io::writeRoutesCsv(out("routes.csv"), routeFiles);
+  io::writeTextFile(out("navigation.json"), navigationManifest(o, field, res.routes).dump(1) + "\n");
   res.files = {o.prefix + "navigable.nrrd", o.prefix + "navigable_floor.pcd", o.prefix + "distance.nrrd",
-               o.prefix + "nearest_exit.nrrd", o.prefix + "routes.geojson", o.prefix + "routes.csv"};
+               o.prefix + "nearest_exit.nrrd", o.prefix + "routes.geojson", o.prefix + "routes.csv", o.prefix + "navigation.json"};
   seconds["write"] = sw.seconds();
 
   // 5. Pictures like the paper's Figs. 1-3, one cut-away per storey.

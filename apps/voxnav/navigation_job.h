@@ -24,6 +24,7 @@ struct NavigationOptions : pipeline::NavigationSettings {
   bool pictures = true;
   std::string prefix;  ///< file name prefix inside the output directory
   std::optional<io::GeoReference> georef;  ///< routes.geojson in a projected system (--georef, --epsg)
+  std::string modelPath;  ///< the model's file, recorded in navigation.json for `voxnav export` / `view` ("" when none)
 };
 
 struct NavigationOutcome {
@@ -41,6 +42,13 @@ struct NavigationOutcome {
 /// `outDir`, and summarises it. With `ctx`, its steps show on a terminal (StepProgress).
 [[nodiscard]] NavigationOutcome runNavigation(const VoxelModel& model, ClassScheme scheme, const NavigationOptions& o,
                                               const std::string& outDir, const Context* ctx = nullptr);
+
+/// navigation.json, the folder's manifest: the model's file (absolute), the prefix, metric, snap
+/// distance and actor, the exits (name, snapped floor voxel, position) and the reached routes'
+/// descent polylines (m, local frame): what `voxnav export` and `voxnav view` read with the
+/// .nrrd files beside it (docs/formats.md).
+[[nodiscard]] nlohmann::json navigationManifest(const NavigationOptions& o, const DistanceFieldResult& field,
+                                                const std::vector<Route>& routes);
 
 /// The reached routes and the exits as the plain data io writes as GeoJSON and CSV
 /// (io/routes_file.h). With `reliability` (one per route), each route also carries how much of it

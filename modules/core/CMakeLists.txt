@@ -7,6 +7,7 @@ voxnav_add_module(core
     src/grid_operator.cpp
     src/image.cpp
     src/memory.cpp
+    src/merged_surface.cpp
     src/point_set.cpp
     src/progress.cpp
     src/voxel_class.cpp

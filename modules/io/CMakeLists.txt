@@ -28,6 +28,7 @@ voxnav_add_module(io
     src/image_file.cpp
     src/text_file.cpp
     src/routes_file.cpp
+    src/gltf.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
   PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs
     nlohmann_json::nlohmann_json ${IFCPP_LIBRARY} ${IFCPP_CARVE_LIBRARY})

@@ -12,4 +12,5 @@ voxnav_add_module(pipeline
     src/navigate.cpp
     src/panels.cpp
     src/scan_pictures.cpp
+    src/scene.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor voxnav::navigation voxnav::render voxnav::carving)
