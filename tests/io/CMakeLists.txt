@@ -3,7 +3,7 @@ voxnav_add_test(test_io
     test_organised_cloud.cpp test_scan_codecs.cpp test_scan_codecs_pcl.cpp
     test_e57.cpp test_threedtk.cpp test_ptx.cpp test_scan_file.cpp
     test_image_file.cpp test_text_file.cpp test_routes_file.cpp test_mesh_import_fbx.cpp test_ifc_import.cpp
-    test_hostile_inputs.cpp
+    test_hostile_inputs.cpp test_gltf.cpp
   DEPS voxnav::io opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json ${PCL_LIBRARIES} assimp::assimp)
 # test_image_file.cpp reads and writes a few files with OpenCV directly, to check io's codecs
 # against an independent decoder.
