@@ -17,6 +17,7 @@
 #include <voxnav/io/mesh_export.h>
 #include <voxnav/io/nrrd.h>
 #include <voxnav/io/stations.h>
+#include <voxnav/pipeline/scene.h>
 #include <voxnav/render/render.h>
 #include <voxnav/simulation/voxel_scene.h>
 
@@ -28,11 +29,15 @@
 #include "simulation_job.h"
 #include "demo_carving.h"
 #include "demo_office.h"
+#include "view_page.h"
 #include "embedded_datasets.h"
 #include "navigation_job.h"
 
 namespace voxnav::cli {
 namespace {
+
+/// Scan points on the demo's page: every k-th return of the seven scans, about 2 MB of the .glb.
+constexpr std::size_t kDemoViewScanPoints = 120000;
 
 /// What the demo knows about a dataset beyond its script.
 struct Storey {
@@ -336,6 +341,27 @@ void runDemo(Context& ctx, const DemoOptions& o) {
     carving["planned"] = runPlannedDemo(ctx, report, carvingIn, o.outDir, pictures);
     steps["planned_section"] = sw.seconds();
   }
+  // 6. The interactive page (voxnav view): the navigation with the stations and their scans.
+  sw = Stopwatch();
+  {
+    Scene view = pipeline::navigationScene(model, ClassScheme::Model, navOut.field.get(), navOut.routes);
+    std::vector<std::pair<std::string, Eigen::Vector3d>> marks;
+    for (const Station& st : stations) marks.emplace_back("station " + st.name, st.pose.position);
+    pipeline::addMarkers(view, "stations", marks, 0.25, Rgb{40, 90, 220});
+    std::vector<ScanCloud> clouds;
+    for (const ScanResult& scan : simOut.scans) clouds.push_back(scanCloudFrom(scan));
+    std::vector<const ScanCloud*> cloudPtrs;
+    for (const ScanCloud& c : clouds) cloudPtrs.push_back(&c);
+    pipeline::addScanPoints(view, cloudPtrs, kDemoViewScanPoints);
+    const ViewNavigation viewNav = viewNavigation(*navOut.field, nav.snap);
+    (void)writeViewPage(out("view"), "apartment: distance to the exit, routes, the seven stations and their scans", view, &viewNav);
+  }
+  steps["view"] = sw.seconds();
+  report.line("## In 3D");
+  report.line();
+  report.line("Open `view/index.html` in a browser (no server needed): turn the model, cut it at a height, toggle the floor, "
+              "routes, stations and scans, and click the floor for its distance and route (docs/viewing.md).");
+  report.line();
   report.write(out("report.md"));
 
   ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh, scans and report.md to " +
@@ -357,6 +383,8 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   }
   addOutputs(ctx.summary, o.outDir, pictures);
   addOutput(ctx.summary, out("report.md"), FileKind::Report);
+  addOutput(ctx.summary, out("view/index.html"), FileKind::Page);
+  addOutput(ctx.summary, out("view/scene.glb"), FileKind::Scene);
   ctx.summary["navigation"] = ns;
   ctx.summary["simulation"] = sim;
   ctx.summary["carving"] = carving;

@@ -3,6 +3,7 @@
 ///        model or a navigation result folder (with scans and stations) as a glTF scene, and as
 ///        an interactive page around it (view_page.h).
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -67,13 +68,31 @@ void checkSameGrid(const GridGeometry& a, const GridGeometry& b, const std::stri
 
 /// A navigation folder: the model (its manifest's or --model), the space and distances from the
 /// .nrrd files, the exits and descent routes from navigation.json.
-void addNavigationFolder(Context& ctx, const ExportArgs& a, SceneSource& src) {
-  const fs::path dir(a.input);
-  const std::string manifestPath = (dir / "navigation.json").string();
-  if (!fs::is_regular_file(manifestPath)) {
-    // The demo writes its files with prefixes: nav_navigation.json, carved_navigation.json.
-    throw InputError(a.input, "holds no navigation.json: give a folder written by voxnav navigate, or a model (.nrrd)");
+bool isManifest(const fs::path& p) {
+  const std::string name = p.filename().string(), suffix = "navigation.json";
+  return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// The manifest of INPUT: the file itself, or the folder's navigation.json, or its one
+/// PREFIXnavigation.json (the demos write nav_navigation.json, paper_navigation.json, ...).
+std::string manifestOf(const std::string& input) {
+  if (!fs::is_directory(input)) return input;
+  if (fs::is_regular_file(fs::path(input) / "navigation.json")) return (fs::path(input) / "navigation.json").string();
+  std::vector<std::string> found;
+  for (const fs::directory_entry& e : fs::directory_iterator(input)) {
+    if (e.is_regular_file() && isManifest(e.path())) found.push_back(e.path().string());
   }
+  std::sort(found.begin(), found.end());
+  if (found.size() == 1) return found[0];
+  if (found.empty()) throw InputError(input, "holds no navigation.json: give a folder written by voxnav navigate, or a model (.nrrd)");
+  std::string list;
+  for (const std::string& f : found) list += (list.empty() ? "" : ", ") + fs::path(f).filename().string();
+  throw InputError(input, "holds several navigations (" + list + "): give one of these files instead of the folder");
+}
+
+void addNavigationFolder(Context& ctx, const ExportArgs& a, SceneSource& src) {
+  const std::string manifestPath = manifestOf(a.input);
+  const fs::path dir = fs::path(manifestPath).parent_path();
   const nlohmann::json m = readManifest(manifestPath);
   const std::string prefix = m.value("prefix", "");
   std::string modelPath = a.model.empty() ? m.value("model", "") : a.model;
@@ -152,12 +171,12 @@ void addNavigationFolder(Context& ctx, const ExportArgs& a, SceneSource& src) {
   addInput(ctx.summary, manifestPath, FileKind::NavigationResult);
   addInput(ctx.summary, modelPath, model.scheme == ClassScheme::Carved ? FileKind::CarvedModel : FileKind::Model);
   ctx.summary["grid"] = gridJson(g);
-  ctx.summary["navigable_floor_voxels"] = src.scene.nodes.empty() ? 0 : floor.floor.size();
+  ctx.summary["navigable_floor_voxels"] = floor.floor.size();
 }
 
 SceneSource loadScene(Context& ctx, const ExportArgs& a) {
   SceneSource src;
-  if (fs::is_directory(a.input)) {
+  if (fs::is_directory(a.input) || isManifest(a.input)) {
     addNavigationFolder(ctx, a, src);
   } else {
     const io::ModelFile model = io::readModel(a.input);
@@ -197,7 +216,7 @@ void summarise(Context& ctx, const SceneSource& src, std::size_t glbBytes) {
 
 void addSceneOptions(CLI::App* c, ExportArgs& a) {
   c->add_option("input", a.input,
-                "A model or carved model (.nrrd), or a folder written by voxnav navigate (its navigation.json names the model)")
+                "A model or carved model (.nrrd), or what voxnav navigate wrote: its folder or the folder's navigation.json (which names the model)")
       ->required()
       ->check(CLI::ExistingPath);
   c->add_option("--model", a.model, "The model of a navigation folder, when it moved since voxnav navigate ran")->check(CLI::ExistingFile);

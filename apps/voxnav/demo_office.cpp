@@ -33,10 +33,12 @@
 #include <voxnav/navigation/label_grids.h>
 #include <voxnav/pipeline/floor_census.h>
 #include <voxnav/pipeline/panels.h>
+#include <voxnav/pipeline/scene.h>
 #include <voxnav/render/render.h>
 
 #include "navigation_job.h"
 #include "office_plans.h"
+#include "view_page.h"
 
 namespace voxnav::cli {
 namespace {
@@ -504,7 +506,15 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   steps["render"] = sw.seconds();
   ctx.say("rendered the figures (" + formatted("%.1f", steps["render"].get<double>()) + " s)");
 
-  // 4. report.md.
+  // 4. The interactive page (voxnav view) of the pedestrian's navigation, then report.md.
+  sw = Stopwatch();
+  {
+    const Variant& walk = run.variants.back();
+    const Scene view = pipeline::navigationScene(model, ClassScheme::Model, walk.outcome.field.get(), walk.outcome.routes);
+    const ViewNavigation viewNav = viewNavigation(*walk.outcome.field, walk.options.snap);
+    (void)writeViewPage(out("view"), "office (" + walk.key + "): distance to the nearest exit and routes", view, &viewNav);
+  }
+  steps["view"] = sw.seconds();
   writeOfficeReport(run, o, total, out("report.md"));
 
   // 5. Summary.
@@ -533,6 +543,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   for (const Variant& v : variants) addOutputs(ctx.summary, o.outDir, v.outcome.files);
   addOutputs(ctx.summary, o.outDir, figures);
   addOutput(ctx.summary, out("report.md"), FileKind::Report);
+  addOutput(ctx.summary, out("view/index.html"), FileKind::Page);
+  addOutput(ctx.summary, out("view/scene.glb"), FileKind::Scene);
   // One level of steps (each navigation's own are in navigation.<variant>.seconds).
   for (const auto& [step, value] : steps.items()) {
     setSeconds(ctx.summary, step, value.is_number() ? value.get<double>() : value.value("total", secondsSum(value)));

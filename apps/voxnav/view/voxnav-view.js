@@ -276,7 +276,7 @@
       var label = document.createElement('label'), box1 = document.createElement('input');
       box1.type = 'checkbox';
       box1.id = 'layer-' + layer;
-      box1.checked = layer !== 'floor-exits';
+      box1.checked = layer !== 'floor-exits' && layer !== 'scans';  // shown on request: they hide the floor
       layers[layer].forEach(function (o) { o.visible = box1.checked; });
       box1.addEventListener('change', function () {
         layers[layer].forEach(function (o) { o.visible = box1.checked; });

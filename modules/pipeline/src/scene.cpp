@@ -247,25 +247,26 @@ FloorValues floorValues(const DistanceFieldResult& field) {
   return v;
 }
 
-Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const NavigationRun& run, const SceneOptions& o) {
+Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const DistanceFieldResult* field,
+                      const std::vector<Route>& routes, const SceneOptions& o) {
   Scene scene;
   const GridGeometry& g = model.geometry();
   addGridExtras(scene, g);
   addModelSurface(scene, model, scheme);
-  if (run.field) {
-    const FloorValues fv = floorValues(*run.field);
+  if (field != nullptr) {
+    const FloorValues fv = floorValues(*field);
     addDistanceFloor(scene, g, fv.floor, fv.distance, o.distanceBands);
     std::vector<std::string> names;
     std::vector<std::pair<std::string, Eigen::Vector3d>> exits;
-    for (std::size_t e = 0; e < run.field->exits.size(); ++e) {
-      names.push_back(run.field->exits[e].name);
-      const Eigen::Vector3i v = run.field->exitVoxels[e];
+    for (std::size_t e = 0; e < field->exits.size(); ++e) {
+      names.push_back(field->exits[e].name);
+      const Eigen::Vector3i v = field->exitVoxels[e];
       const Eigen::Vector3d c = g.center(v);
-      exits.emplace_back("exit " + run.field->exits[e].name, Eigen::Vector3d(c.x(), c.y(), c.z() + 0.5 * g.voxelSize));
+      exits.emplace_back("exit " + field->exits[e].name, Eigen::Vector3d(c.x(), c.y(), c.z() + 0.5 * g.voxelSize));
     }
     addNearestExitFloor(scene, g, fv.floor, fv.exit, names);
     std::vector<std::vector<Eigen::Vector3d>> lines;
-    for (const Route& r : run.routes) {
+    for (const Route& r : routes) {
       if (r.reached) lines.push_back(r.points);
     }
     addRoutes(scene, lines, o.routeWidth > 0 ? o.routeWidth : 1.2 * g.voxelSize);

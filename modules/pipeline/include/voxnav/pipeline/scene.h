@@ -68,10 +68,10 @@ void addScanPoints(Scene& scene, const std::vector<const ScanCloud*>& scans, std
 /// picked point back to voxels.
 void addGridExtras(Scene& scene, const GridGeometry& g);
 
-/// The whole scene of a navigation run on its model: the surface, the floor by distance and by
-/// nearest exit, the routes (descent polylines), the exits.
-[[nodiscard]] Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const NavigationRun& run,
-                                    const SceneOptions& options = {});
+/// The whole scene of a navigation on its model: the surface, the floor by distance and by
+/// nearest exit, the reached routes (descent polylines), the exits. Without a field, the surface.
+[[nodiscard]] Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const DistanceFieldResult* field,
+                                    const std::vector<Route>& routes, const SceneOptions& options = {});
 
 /// The floor voxels of a run's field with their distances and nearest exits (for the builders).
 struct FloorValues {
