@@ -220,7 +220,7 @@ void addSceneOptions(CLI::App* c, ExportArgs& a) {
       ->required()
       ->check(CLI::ExistingPath);
   c->add_option("--model", a.model, "The model of a navigation folder, when it moved since voxnav navigate ran")->check(CLI::ExistingFile);
-  c->add_option("--stations", a.stations, "Scanner stations to mark (CSV name,x,y,z,yaw,pitch,roll)")->check(CLI::ExistingFile);
+  c->add_option("--stations", a.stations, "Scanner stations to mark (CSV name,x,y,z[,yaw_deg,pitch_deg,roll_deg])")->check(CLI::ExistingFile);
   c->add_option("--scans", a.scans, "Scan files to show as points (.pcd, .ply, .3d, .ptx, .e57)")->check(CLI::ExistingFile);
   c->add_option("--scan-points", a.scanPoints, "At most this many scan points in all (every k-th return of each scan)")
       ->check(CLI::Range(1, 50000000))

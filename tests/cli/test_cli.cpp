@@ -155,6 +155,8 @@ TEST_F(Cli, DemoWritesTheModelPicturesAndReport) {
   EXPECT_EQ(j["grid"]["dims"], nlohmann::json({208, 240, 98}));
   for (const auto& f : j["outputs"]) EXPECT_TRUE(fs::exists(f["path"].get<std::string>())) << f;
   EXPECT_TRUE(fs::exists(path("demo/report.md")));
+  EXPECT_TRUE(fs::exists(path("demo/view/index.html")));
+  EXPECT_TRUE(fs::exists(path("demo/view/scene-data.js")));
   EXPECT_TRUE(fs::exists(path("demo/apartment.nrrd")));
   EXPECT_TRUE(fs::exists(path("demo/apartment_hard.pcd")));
   EXPECT_TRUE(fs::exists(path("demo/apartment_surface.ply")));

@@ -29,7 +29,8 @@ void checkFiles(const nlohmann::json& summary, const std::filesystem::path& d) {
   EXPECT_NEAR(summary["grid"]["voxel_size_m"].get<double>(), 0.09144, 1e-9);
   for (const char* f : {"plans/office.json", "plans/slab_ground.png", "plans/walls_third.png", "office.nrrd", "report.md",
                         "office_fig8.png", "office_fig9.png", "office_fig10.png", "office_nearest_exit.png",
-                        "office_routes.png", "paper_distance.nrrd", "pedestrian_routes.geojson"}) {
+                        "office_routes.png", "paper_distance.nrrd", "pedestrian_routes.geojson", "view/index.html",
+                        "view/scene.glb", "view/scene-data.js", "view/three.min.js"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(d / f)) << f;
   }
 }
