@@ -236,6 +236,21 @@ TEST(CliJson, RenderAndNavigate) {
   }
 }
 
+TEST(CliJson, ExportAndView) {
+  LRoom l;
+  ASSERT_EQ(runCli("-q navigate " + l.model + " --exit 1.5,8,0.1 --from 8,1.5,0.1 --no-pictures -o " + l.dir.file("nav")).exitCode, 0);
+  auto j = runJson("export " + l.dir.file("nav") + " --stations " + l.stations + " -o " + l.dir.file("l.glb"), 0, "export");
+  EXPECT_EQ(j["grid"], kLGrid);
+  EXPECT_EQ(listed(j, "outputs", "scene"), std::vector<std::string>({l.dir.file("l.glb")}));
+  EXPECT_EQ(listed(j, "inputs", "navigation_result"), std::vector<std::string>({l.dir.file("nav/navigation.json")}));
+  EXPECT_EQ(listed(j, "inputs", "model"), std::vector<std::string>({l.model}));
+  EXPECT_EQ(j["layers"]["stations"], 2);
+  j = runJson("view " + l.model + " -o " + l.dir.file("page"), 0, "view");
+  EXPECT_EQ(listed(j, "outputs", "page"), std::vector<std::string>({l.dir.file("page/index.html")}));
+  EXPECT_EQ(j["layers"], nlohmann::json({{"model", 1}}));
+  for (const char* step : {"read", "write", "total"}) EXPECT_TRUE(j["seconds"].contains(step)) << step;
+}
+
 TEST(CliJson, SimulateCarveAndRegister) {
   LRoom l;
   auto j = runJson("simulate " + l.model + " --stations " + l.stations + " --scanner demo --h-res 4 --v-res 4 -o " +
