@@ -2,7 +2,7 @@
 # voxnav set-up on Debian 12: installs the Debian packages that are missing, builds, and runs.
 #
 #   bash scripts/setup.sh demo    install + Release build of the `voxnav` program only + `voxnav demo` into out/demo
-#   bash scripts/setup.sh test    install + Release build (library, program, tests) + every test (ctest)
+#   bash scripts/setup.sh test    install (+ chromium for tests/browser) + Release build (library, program, tests) + every test (ctest)
 #   bash scripts/setup.sh asan    install + Debug build with ASan/UBSan (library, program, tests) + every test
 #   bash scripts/setup.sh bench   install + Release build with the benchmarks (bench/) + the benchmarks
 #   bash scripts/setup.sh fuzz    install + the libFuzzer harnesses (clang, preset fuzz) + each run for
@@ -24,17 +24,21 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev lld
   liboctomap-dev librecast-dev
+  libjs-three
 )
+# Only for the test suite: the page of `voxnav view` opened in a real browser (tests/browser).
+TEST_PACKAGES=(chromium)
 
 install_deps() {
-  local missing=()
-  for p in "${PACKAGES[@]}"; do
+  local missing=() wanted=("${PACKAGES[@]}")
+  [ "${1:-}" = "test" ] && wanted+=("${TEST_PACKAGES[@]}")
+  for p in "${wanted[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$p")
     fi
   done
   if [ ${#missing[@]} -eq 0 ]; then
-    echo "setup: all ${#PACKAGES[@]} Debian packages are installed"
+    echo "setup: all ${#wanted[@]} Debian packages are installed"
     return
   fi
   echo "setup: installing ${missing[*]}"
@@ -100,7 +104,7 @@ case "$cmd" in
     ./build/release/apps/voxnav/voxnav demo -o out/demo
     ;;
   test)
-    install_deps
+    install_deps test
     build release
     ctest --preset release -j "$(jobs)"
     ;;

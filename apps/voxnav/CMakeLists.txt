@@ -57,7 +57,7 @@ target_include_directories(voxnav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxnav PRIVATE
   voxnav::core voxnav::io voxnav::builders voxnav::navigation voxnav::render voxnav::simulation voxnav::registration voxnav::carving
   voxnav::pipeline voxnav::planning voxnav_office_dataset
-  CLI11::CLI11 nlohmann_json::nlohmann_json voxnav_warnings voxnav_sanitize)
+  CLI11::CLI11 nlohmann_json::nlohmann_json ZLIB::ZLIB voxnav_warnings voxnav_sanitize)
 
 # The command files share most of what they compile (CLI11's and nlohmann-json's templates, Eigen,
 # our headers): built as two unity batches (one per core), the program compiles that twice instead

@@ -343,7 +343,9 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   }
   // 6. The interactive page (voxnav view): the navigation with the stations and their scans.
   sw = Stopwatch();
-  {
+  const bool page = threeJsInstalled();
+  if (!page) ctx.warn("no view/ page: three.js is not installed (apt install libjs-three)");
+  if (page) {
     Scene view = pipeline::navigationScene(model, ClassScheme::Model, navOut.field.get(), navOut.routes);
     std::vector<std::pair<std::string, Eigen::Vector3d>> marks;
     for (const Station& st : stations) marks.emplace_back("station " + st.name, st.pose.position);
@@ -357,11 +359,13 @@ void runDemo(Context& ctx, const DemoOptions& o) {
     (void)writeViewPage(out("view"), "apartment: distance to the exit, routes, the seven stations and their scans", view, &viewNav);
   }
   steps["view"] = sw.seconds();
-  report.line("## In 3D");
-  report.line();
-  report.line("Open `view/index.html` in a browser (no server needed): turn the model, cut it at a height, toggle the floor, "
-              "routes, stations and scans, and click the floor for its distance and route (docs/viewing.md).");
-  report.line();
+  if (page) {
+    report.line("## In 3D");
+    report.line();
+    report.line("Open `view/index.html` in a browser (no server needed): turn the model, cut it at a height, toggle the floor, "
+                "routes, stations and scans, and click the floor for its distance and route (docs/viewing.md).");
+    report.line();
+  }
   report.write(out("report.md"));
 
   ctx.say("wrote " + std::to_string(pictures.size()) + " pictures, the model, cloud, mesh, scans and report.md to " +
@@ -383,8 +387,10 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   }
   addOutputs(ctx.summary, o.outDir, pictures);
   addOutput(ctx.summary, out("report.md"), FileKind::Report);
-  addOutput(ctx.summary, out("view/index.html"), FileKind::Page);
-  addOutput(ctx.summary, out("view/scene.glb"), FileKind::Scene);
+  if (page) {
+    addOutput(ctx.summary, out("view/index.html"), FileKind::Page);
+    addOutput(ctx.summary, out("view/scene.glb"), FileKind::Scene);
+  }
   ctx.summary["navigation"] = ns;
   ctx.summary["simulation"] = sim;
   ctx.summary["carving"] = carving;

@@ -231,6 +231,7 @@ nlohmann::json runCarvingDemo(Context& ctx, MarkdownReport& report, const Carvin
   nav.keep = pipeline::KeepComponents::Containing;
   nav.seedPoint = nav.exits.front().position;
   nav.prefix = "carved_nav_";
+  nav.modelPath = (std::filesystem::path(outDir) / "carved.nrrd").string();  // written below, navigated in step 3
   nav.from.clear();
   for (const Route& r : in.truthNavigation->routes) nav.from.push_back(r.from);
   nav.randomSources = 0;

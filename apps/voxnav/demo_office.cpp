@@ -487,6 +487,7 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
     v.options.randomSources = 20;
     v.options.seed = 1;
     v.options.prefix = v.key + "_";
+    v.options.modelPath = out("office.nrrd");
     sw = Stopwatch();
     v.outcome = runNavigation(model, ClassScheme::Model, v.options, o.outDir);
     steps[v.key] = v.outcome.summary["seconds"];
@@ -508,7 +509,9 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
 
   // 4. The interactive page (voxnav view) of the pedestrian's navigation, then report.md.
   sw = Stopwatch();
-  {
+  const bool page = threeJsInstalled();
+  if (!page) ctx.warn("no view/ page: three.js is not installed (apt install libjs-three)");
+  if (page) {
     const Variant& walk = run.variants.back();
     const Scene view = pipeline::navigationScene(model, ClassScheme::Model, walk.outcome.field.get(), walk.outcome.routes);
     const ViewNavigation viewNav = viewNavigation(*walk.outcome.field, walk.options.snap);
@@ -543,8 +546,10 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
   for (const Variant& v : variants) addOutputs(ctx.summary, o.outDir, v.outcome.files);
   addOutputs(ctx.summary, o.outDir, figures);
   addOutput(ctx.summary, out("report.md"), FileKind::Report);
-  addOutput(ctx.summary, out("view/index.html"), FileKind::Page);
-  addOutput(ctx.summary, out("view/scene.glb"), FileKind::Scene);
+  if (page) {
+    addOutput(ctx.summary, out("view/index.html"), FileKind::Page);
+    addOutput(ctx.summary, out("view/scene.glb"), FileKind::Scene);
+  }
   // One level of steps (each navigation's own are in navigation.<variant>.seconds).
   for (const auto& [step, value] : steps.items()) {
     setSeconds(ctx.summary, step, value.is_number() ? value.get<double>() : value.value("total", secondsSum(value)));

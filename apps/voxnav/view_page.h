@@ -36,6 +36,9 @@ struct ViewNavigation {
 /// Where Debian's libjs-three keeps three.js ($VOXNAV_THREE_DIR overrides it, for other systems).
 [[nodiscard]] std::string threeJsDirectory();
 
+/// Whether threeJsDirectory() holds the three files the page copies.
+[[nodiscard]] bool threeJsInstalled();
+
 /// Writes the page into `dir` (created when missing): index.html, voxnav-view.js, scene-data.js,
 /// scene.glb, three.min.js, GLTFLoader.js, OrbitControls.js. Throws InputError when three.js is
 /// not installed (naming the package). Returns the files written, relative to `dir`.

@@ -77,25 +77,55 @@
   controls.addEventListener('change', requestDraw);
   window.addEventListener('resize', requestDraw);
 
-  // --- navigation data: the space voxels (sorted linear indices), distances, kinds ---------------
+  // --- navigation data: the navigable space as column runs, distances, floor bits (deflated) -----
+  // Layout (view_page.cpp): runs x uint32 column (x + nx y), runs x uint16 z0, runs x uint16
+  // length, voxels x distance (u16/u32 in distance_unit_m, all ones = unreached; or f32 metres),
+  // ceil(voxels / 8) floor bits; each array starts 4-aligned.
   var nav = null;
-  if (data.nav) {
-    nav = data.nav;
-    nav.index = new Uint32Array(decodeBase64(nav.index));
-    nav.distance = new Float32Array(decodeBase64(nav.distance));
-    nav.kind = new Uint8Array(decodeBase64(nav.kind));
+  function inflate(bytes) {
+    if (typeof DecompressionStream === 'undefined') return Promise.reject(new Error('this browser has no DecompressionStream'));
+    var stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate'));
+    return new Response(stream).arrayBuffer();
+  }
+  function prepareNav() {
+    if (!data.nav) return Promise.resolve();
+    return inflate(decodeBase64(data.nav.space)).then(function (buf) {
+      var n = data.nav, R = n.runs, N = n.voxels, at = 0;
+      function take(Type, count) {
+        var a = new Type(buf, at, count);
+        at += count * Type.BYTES_PER_ELEMENT;
+        at = (at + 3) & ~3;
+        return a;
+      }
+      if (buf.byteLength !== n.bytes) throw new Error('the navigation data is ' + buf.byteLength + ' bytes, not ' + n.bytes);
+      n.runColumn = take(Uint32Array, R);
+      n.runZ0 = take(Uint16Array, R);
+      n.runLength = take(Uint16Array, R);
+      n.dist = take(n.distance_encoding === 'u16' ? Uint16Array : n.distance_encoding === 'u32' ? Uint32Array : Float32Array, N);
+      n.floorBits = take(Uint8Array, (N + 7) >> 3);
+      n.unreached = n.distance_encoding === 'u16' ? 65535 : n.distance_encoding === 'u32' ? 4294967295 : Infinity;
+      n.runFirst = new Uint32Array(R);
+      n.columnRun = new Int32Array(n.dims[0] * n.dims[1]).fill(-1);
+      for (var r = 0, first = 0; r < R; ++r) {
+        n.runFirst[r] = first;
+        first += n.runLength[r];
+        if (n.columnRun[n.runColumn[r]] < 0) n.columnRun[n.runColumn[r]] = r;
+      }
+      nav = n;
+    });
   }
   function findVoxel(x, y, z) {
     var d = nav.dims;
     if (x < 0 || y < 0 || z < 0 || x >= d[0] || y >= d[1] || z >= d[2]) return -1;
-    var key = x + d[0] * (y + d[1] * z), lo = 0, hi = nav.index.length - 1;
-    while (lo <= hi) {
-      var mid = (lo + hi) >>> 1, v = nav.index[mid];
-      if (v === key) return mid;
-      if (v < key) lo = mid + 1; else hi = mid - 1;
+    var column = x + d[0] * y;
+    for (var r = nav.columnRun[column]; r >= 0 && r < nav.runs && nav.runColumn[r] === column; ++r) {
+      if (z >= nav.runZ0[r] && z < nav.runZ0[r] + nav.runLength[r]) return nav.runFirst[r] + z - nav.runZ0[r];
     }
     return -1;
   }
+  function reached(i) { return nav.dist[i] !== nav.unreached && isFinite(nav.dist[i]); }
+  function isFloor(i) { return (nav.floorBits[i >> 3] >> (i & 7)) & 1; }
+  function metres(i) { return nav.dist[i] * nav.distance_unit_m; }
   function centre(v) {
     var s = nav.voxel, o = nav.origin;
     return [o[0] + (v[0] + 0.5) * s, o[1] + (v[1] + 0.5) * s, o[2] + (v[2] + 0.5) * s];
@@ -105,7 +135,7 @@
     var z = v[2];
     while (z >= 0) {
       var i = findVoxel(v[0], v[1], z);
-      if (i < 0 || nav.kind[i] === 2) break;
+      if (i < 0 || isFloor(i)) break;
       --z;
     }
     var c = centre([v[0], v[1], z]);
@@ -120,7 +150,7 @@
       for (var xx = c[0] - reach; xx <= c[0] + reach; ++xx) {
         for (var zz = c[2] - reach; zz <= c[2] + reach; ++zz) {
           var i = findVoxel(xx, yy, zz);
-          if (i < 0 || !isFinite(nav.distance[i])) continue;
+          if (i < 0 || !reached(i)) continue;
           var p = centre([xx, yy, zz]);
           var dd = Math.sqrt((p[0] - x) * (p[0] - x) + (p[1] - y) * (p[1] - y) + (p[2] - z) * (p[2] - z));
           if (dd < best) { best = dd; start = i; sv = [xx, yy, zz]; }
@@ -130,8 +160,8 @@
     if (start < 0 || best > tol + 0.5 * Math.sqrt(3) * s) {
       return { reached: false, why: 'no navigable voxel connected to an exit within ' + tol + ' m' };
     }
-    var i0 = start, v = sv, voxels = [v.slice()], distance = nav.distance[start], guard = nav.index.length + 1;
-    while (nav.distance[i0] > 0 && guard-- > 0) {
+    var i0 = start, v = sv, voxels = [v.slice()], distance = metres(start), guard = nav.voxels + 1;
+    while (nav.dist[i0] > 0 && guard-- > 0) {
       var next = -1, nextV = null;
       for (var m = 0; m < nav.moves.length; ++m) {
         var mv = nav.moves[m], w = [v[0] + mv[0], v[1] + mv[1], v[2] + mv[2]];
@@ -140,7 +170,7 @@
         var ok = true, crossed = mv[3] || [];
         for (var k = 0; k < crossed.length && ok; ++k) ok = findVoxel(v[0] + crossed[k][0], v[1] + crossed[k][1], v[2] + crossed[k][2]) >= 0;
         if (!ok) continue;
-        if (next < 0 ? nav.distance[j] < nav.distance[i0] : nav.distance[j] < nav.distance[next]) { next = j; nextV = w; }
+        if (next < 0 ? nav.dist[j] < nav.dist[i0] : nav.dist[j] < nav.dist[next]) { next = j; nextV = w; }
       }
       if (next < 0) return { reached: false, why: 'the descent found no lower neighbour (not a distance field?)' };
       i0 = next;
@@ -296,7 +326,7 @@
     });
   }
 
-  try {
+  prepareNav().then(function () {
     new THREE.GLTFLoader().parse(decodeBase64(data.glb), '', function (gltf) {
       var root = gltf.scene;
       root.traverse(function (o) {
@@ -335,7 +365,5 @@
         api.state = 'ready';
       });
     }, function (e) { fail('the scene could not be read: ' + (e && e.message ? e.message : e)); });
-  } catch (e) {
-    fail(e && e.message ? e.message : e);
-  }
+  }).catch(function (e) { fail(e && e.message ? e.message : e); });
 })();
