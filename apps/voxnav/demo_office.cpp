@@ -207,6 +207,7 @@ struct OfficeRun {
   std::vector<ExitPoint> exits;   ///< main entrance, emergency exit
   std::vector<Variant> variants;  ///< paper, pedestrian
   nlohmann::json steps = nlohmann::json::object();  ///< seconds per step
+  bool page = false;  ///< view/ written (three.js installed)
 };
 
 /// The two variants: the paper's air layer and the pedestrian's actor test.
@@ -436,6 +437,11 @@ void writeOfficeReport(const OfficeRun& run, const OfficeDemoOptions& o, const S
          "`pedestrian_`) `navigable.nrrd`, `navigable_floor.pcd`, `distance.nrrd` and `nearest_exit.nrrd` (both exits), "
          "`routes.geojson`, `routes.csv`.");
   r.line();
+  if (run.page) {
+    r.line("In 3D: open `view/index.html` in a browser (no server needed) for the pedestrian's navigation: turn the building, cut "
+           "it at a height, click the floor for its distance and route (docs/viewing.md).");
+    r.line();
+  }
   r.line("Time: " + formatted("%.1f", total.seconds()) + " s for everything up to this report (the pictures " +
          formatted("%.1f", steps["render"].get<double>()) + " s on " + std::to_string(std::thread::hardware_concurrency()) + " threads), peak memory " +
          formatted("%.0f", static_cast<double>(peakResidentBytes()) / 1048576.0) + " MB.");
@@ -509,7 +515,8 @@ void runOfficeDemo(Context& ctx, const OfficeDemoOptions& o) {
 
   // 4. The interactive page (voxnav view) of the pedestrian's navigation, then report.md.
   sw = Stopwatch();
-  const bool page = threeJsInstalled();
+  run.page = threeJsInstalled();
+  const bool page = run.page;
   if (!page) ctx.warn("no view/ page: three.js is not installed (apt install libjs-three)");
   if (page) {
     const Variant& walk = run.variants.back();
