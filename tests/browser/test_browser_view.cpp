@@ -1,0 +1,590 @@
+// The page of `voxnav view` in a real browser: headless Chromium, driven over the DevTools Protocol
+// (cdp_client.h), opens index.html from file:// as a person would (no --allow-file-access-from-files),
+// waits for window.voxnav.state === 'ready' and checks what is seen and done there: a picture that is
+// not blank and shows the floor's distance colours (window.voxnav.legend), a cut slider and
+// setCut() that change the picture and agree with each other, a real mouse click on the floor that
+// picks a route, and routeFrom() against the routes `voxnav navigate` wrote for the same starts.
+// Any console error, uncaught exception or failed load on the page fails the test.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <signal.h>
+
+#include <nlohmann/json.hpp>
+
+#include <voxnav/core/image.h>
+#include <voxnav/io/image_file.h>
+#include <voxnav/io/nrrd.h>
+
+#include "../cli/cli_runner.h"
+#include "../cli/cli_worlds.h"
+#include "cdp_client.h"
+
+namespace voxnav::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kViewWidth = 1000;
+constexpr int kViewHeight = 700;
+/// How far (per channel) a drawn floor pixel may be from its legend colour: the floor is unlit, so
+/// this only absorbs antialiasing and colour-space rounding.
+constexpr int kLegendTolerance = 40;
+/// Two pixels differ when a channel differs by more than this (ignores dithering noise).
+constexpr int kPixelDifference = 24;
+
+/// Writes the viewer page of the navigation output `navDir` into `pageDir` (index.html and what it
+/// loads). The only step of these tests that depends on the `voxnav view` command.
+CliRun writeViewerPage(const std::string& navDir, const std::string& pageDir) {
+  return runCli("-q view " + navDir + " -o " + pageDir);
+}
+
+/// True when this build of voxnav lists a `view` command in its help (`voxnav view --help` of a
+/// program without it prints the main help with status 0).
+bool voxnavHasView() {
+  const CliRun help = runCli("--help");
+  return help.exitCode == 0 && help.output.find("\n  view ") != std::string::npos;
+}
+
+/// One band of window.voxnav.legend: floor at a distance in [from, to) m drawn in `rgb`.
+struct FloorBand {
+  double from = 0.0, to = 0.0;
+  Rgb rgb;
+};
+
+std::vector<FloorBand> legendOf(const nlohmann::json& legend) {
+  if (!legend.is_array() || legend.empty()) throw CdpError("window.voxnav.legend is not a non-empty array: " + legend.dump());
+  std::vector<FloorBand> bands;
+  for (const auto& b : legend) {
+    if (!b.is_object() || !b.contains("from_m") || !b["from_m"].is_number() || !b.contains("to_m") || !b["to_m"].is_number() ||
+        !b.contains("rgb") || !b["rgb"].is_array() || b["rgb"].size() != 3) {
+      throw CdpError("a legend entry is not {from_m, to_m, rgb:[r,g,b]} with numbers: " + b.dump());
+    }
+    FloorBand f;
+    f.from = b["from_m"];
+    f.to = b["to_m"];
+    const auto channel = [&](int k) { return static_cast<std::uint8_t>(std::clamp(b["rgb"][k].get<int>(), 0, 255)); };
+    f.rgb = {channel(0), channel(1), channel(2)};
+    bands.push_back(f);
+  }
+  return bands;
+}
+
+int colourDistance(Rgb a, Rgb b) {
+  return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+}
+
+/// The band whose colour is nearest to c when within `tolerance`, else -1.
+int bandOf(Rgb c, const std::vector<FloorBand>& legend, int tolerance) {
+  int best = -1, bestDistance = tolerance + 1;
+  for (std::size_t k = 0; k < legend.size(); ++k) {
+    const int d = colourDistance(c, legend[k].rgb);
+    if (d < bestDistance) best = static_cast<int>(k), bestDistance = d;
+  }
+  return best;
+}
+
+struct PictureStats {
+  std::size_t distinctColours = 0;
+  double commonestShare = 0.0;  ///< of the pixels, the share of the commonest colour
+  double legendShare = 0.0;     ///< of the pixels, the share within kLegendTolerance of a legend colour
+};
+
+PictureStats statsOf(const Image& img, const std::vector<FloorBand>& legend) {
+  std::unordered_map<std::uint32_t, std::size_t> counts;
+  std::size_t onLegend = 0;
+  for (const Rgb& p : img.pixels) {
+    ++counts[(std::uint32_t{p.r} << 16) | (std::uint32_t{p.g} << 8) | p.b];
+    if (bandOf(p, legend, kLegendTolerance) >= 0) ++onLegend;
+  }
+  std::size_t commonest = 0;
+  for (const auto& [colour, n] : counts) commonest = std::max(commonest, n);
+  const double n = static_cast<double>(img.pixels.size());
+  return {counts.size(), static_cast<double>(commonest) / n, static_cast<double>(onLegend) / n};
+}
+
+/// The share of pixels that differ between two pictures of the same size.
+double differingShare(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height) return 1.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) n += colourDistance(a.pixels[i], b.pixels[i]) > kPixelDifference ? 1 : 0;
+  return static_cast<double>(n) / static_cast<double>(a.pixels.size());
+}
+
+/// A pixel to click on the floor: the centre of a 9 x 9 patch whose pixels all lie within
+/// `tolerance` of the same legend colour (not an edge, where a wall or another band is next); of
+/// those, the one nearest the picture's centre. x = -1 when there is none.
+struct FloorPixel {
+  int x = -1, y = -1;
+  int band = -1;
+};
+
+FloorPixel findFloorPixel(const Image& img, const std::vector<FloorBand>& legend, int tolerance) {
+  std::vector<int> band(img.pixels.size());
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) band[i] = bandOf(img.pixels[i], legend, tolerance);
+  const auto at = [&](int x, int y) {
+    return band[static_cast<std::size_t>(x) + static_cast<std::size_t>(img.width) * static_cast<std::size_t>(y)];
+  };
+  FloorPixel best;
+  double bestDistance = 1e300;
+  constexpr int r = 4;
+  for (int y = r; y < img.height - r; ++y) {
+    for (int x = r; x < img.width - r; ++x) {
+      const int b = at(x, y);
+      if (b < 0) continue;
+      const double d = std::hypot(x - img.width / 2.0, y - img.height / 2.0);
+      if (d >= bestDistance) continue;
+      bool uniform = true;
+      for (int dy = -r; dy <= r && uniform; ++dy) {
+        for (int dx = -r; dx <= r && uniform; ++dx) uniform = at(x + dx, y + dy) == b;
+      }
+      if (uniform) best = {x, y, b}, bestDistance = d;
+    }
+  }
+  return best;
+}
+
+/// Per legend band, the share of the floor's columns whose distance (the lowest finite value of
+/// the column in distance.nrrd, where one stands) lies in [from, to).
+std::vector<double> floorShareByBand(const std::string& distanceNrrd, const std::vector<FloorBand>& legend) {
+  const DenseGrid<float> field = io::readNrrd<float>(distanceNrrd);
+  const Eigen::Vector3i n = field.dims();
+  std::vector<double> share(legend.size(), 0.0);
+  std::size_t columns = 0;
+  for (int y = 0; y < n.y(); ++y) {
+    for (int x = 0; x < n.x(); ++x) {
+      for (int z = 0; z < n.z(); ++z) {
+        const float d = field.at(x, y, z);
+        if (!std::isfinite(d)) continue;
+        ++columns;
+        for (std::size_t k = 0; k < legend.size(); ++k) {
+          if (d >= legend[k].from && (d < legend[k].to || (k + 1 == legend.size() && d <= legend[k].to))) share[k] += 1.0;
+        }
+        break;
+      }
+    }
+  }
+  for (double& v : share) v /= static_cast<double>(std::max<std::size_t>(columns, 1));
+  return share;
+}
+
+/// Per legend band, the share of the pixels nearest to its colour (within kLegendTolerance).
+std::vector<double> pixelShareByBand(const Image& img, const std::vector<FloorBand>& legend) {
+  std::vector<double> share(legend.size(), 0.0);
+  for (const Rgb& p : img.pixels) {
+    const int b = bandOf(p, legend, kLegendTolerance);
+    if (b >= 0) share[static_cast<std::size_t>(b)] += 1.0;
+  }
+  for (double& v : share) v /= static_cast<double>(img.pixels.size());
+  return share;
+}
+
+/// A route as the page returns it ({reached, distance_m, exit, points}), checked for its shape.
+struct PageRoute {
+  double distance = 0.0;
+  std::string exit;
+  std::vector<std::array<double, 3>> points;
+};
+
+PageRoute pageRouteOf(const nlohmann::json& j, const std::string& what) {
+  const auto bad = [&](const std::string& why) { return CdpError(what + " " + why + ": " + j.dump().substr(0, 600)); };
+  if (!j.is_object()) throw bad("is not an object");
+  if (!j.contains("reached") || j["reached"] != true) throw bad("is not reached:true");
+  if (!j.contains("distance_m") || !j["distance_m"].is_number()) throw bad("has no numeric distance_m");
+  if (!j.contains("exit") || !j["exit"].is_string()) throw bad("has no string exit");
+  if (!j.contains("points") || !j["points"].is_array() || j["points"].size() < 2) throw bad("has no points array of two or more");
+  PageRoute r;
+  r.distance = j["distance_m"];
+  r.exit = j["exit"];
+  for (const auto& p : j["points"]) {
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number()) {
+      throw bad("has a point that is not [x,y,z]");
+    }
+    r.points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+  }
+  return r;
+}
+
+using RoutePoints = std::vector<std::array<double, 3>>;
+
+/// The descent polylines of routes.csv (`route,kind,exit,point,x,y,z`), by route number.
+std::map<int, RoutePoints> descentsOfCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  if (line != "route,kind,exit,point,x,y,z") throw std::runtime_error(path + ": unexpected header " + line);
+  std::map<int, RoutePoints> routes;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string route, kind, exit, point, x, y, z;
+    std::getline(s, route, ',');
+    std::getline(s, kind, ',');
+    std::getline(s, exit, ',');
+    std::getline(s, point, ',');
+    std::getline(s, x, ',');
+    std::getline(s, y, ',');
+    std::getline(s, z, ',');
+    if (kind == "descent") routes[std::stoi(route)].push_back({std::stod(x), std::stod(y), std::stod(z)});
+  }
+  return routes;
+}
+
+double polylineLength(const RoutePoints& p) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    length += std::hypot(p[i][0] - p[i - 1][0], p[i][1] - p[i - 1][1], p[i][2] - p[i - 1][2]);
+  }
+  return length;
+}
+
+std::string pointText(const std::array<double, 3>& p) {
+  std::ostringstream s;
+  s.precision(6);
+  s << std::fixed << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+  return s.str();
+}
+
+class Browser : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    chromiumBinary_ = findChromium();
+    if (chromiumBinary_.empty()) {
+      GTEST_SKIP() << "Chromium is not installed (apt install chromium): set CHROMIUM to its binary or put chromium in PATH";
+    }
+    std::string pattern = (fs::temp_directory_path() / "voxnav_browser_XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) FAIL() << "cannot create a temporary directory " << pattern;
+    dir_ = pattern;
+  }
+
+  void TearDown() override {
+    if (chromium_ && HasFailure()) {
+      std::cout << "--- Chromium's log (" << chromium_->logPath() << ") ---\n" << chromium_->log() << "\n";
+      if (!chromium_->consoleErrors().empty()) std::cout << "--- the page's errors ---\n" << chromium_->consoleErrorText();
+    }
+    chromium_.reset();  // kills Chromium before its profile is removed
+    if (dir_.empty()) return;
+    if (HasFailure()) {
+      std::cout << "The test's files are kept in " << dir_.string() << "\n";
+    } else {
+      std::error_code ec;
+      fs::remove_all(dir_, ec);
+    }
+  }
+
+  [[nodiscard]] std::string file(const std::string& name) const { return (dir_ / name).string(); }
+
+  /// Starts Chromium and opens a page of kViewWidth x kViewHeight on `indexHtml`, waiting until
+  /// window.voxnav.state is 'ready' (throws on 'error', on a console error and after 60 s).
+  Page openViewer(const std::string& indexHtml) {
+    const auto t0 = std::chrono::steady_clock::now();
+    chromium_ = std::make_unique<Chromium>(chromiumBinary_, dir_.string(), kViewWidth, kViewHeight);
+    Page page(*chromium_, chromium_->openPage());
+    page.setViewport(kViewWidth, kViewHeight);
+    page.navigate("file://" + fs::absolute(indexHtml).string());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::string state;
+    for (;;) {
+      state = page.evaluate("(() => { const v = window.voxnav; return v ? String(v.state) : 'no window.voxnav'; })()");
+      if (state == "ready" || state == "error") break;
+      if (!chromium_->consoleErrors().empty()) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        throw CdpError("the page is not ready after 60 s (window.voxnav.state: " + state + ")\n" + chromium_->consoleErrorText());
+      }
+      chromium_->drainEvents(0.1);
+    }
+    chromium_->drainEvents(0.05);
+    if (state != "ready" || !chromium_->consoleErrors().empty()) {
+      throw CdpError("the page reported errors while loading (window.voxnav.state: " + state + "):\n" +
+                     chromium_->consoleErrorText());
+    }
+    std::cout << chromium_->version() << ": the page is ready "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s after Chromium's start\n";
+    return page;
+  }
+
+  /// The page's picture now, kept as `<name>.png` in the test's directory (and in
+  /// $VOXNAV_SCREENSHOT_DIR when set).
+  Image screenshot(Page& page, const std::string& name) {
+    const std::string png = page.screenshotPng();
+    const std::string path = file(name + ".png");
+    std::ofstream(path, std::ios::binary) << png;
+    if (const char* docs = std::getenv("VOXNAV_SCREENSHOT_DIR"); docs != nullptr && *docs != '\0') {
+      fs::create_directories(docs);
+      fs::copy_file(path, fs::path(docs) / (name + ".png"), fs::copy_options::overwrite_existing);
+    }
+    Image img = io::readImage(path);
+    if (img.width != kViewWidth || img.height != kViewHeight) {
+      throw CdpError(name + ": the screenshot is " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                     ", not the viewport");
+    }
+    return img;
+  }
+
+  /// Waits (up to 10 s) until window.voxnav.frames exceeds `before`; returns the new count.
+  long waitForFrame(Page& page, long before) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    for (;;) {
+      const long now = page.evaluate("window.voxnav.frames").get<long>();
+      if (now > before) return now;
+      if (std::chrono::steady_clock::now() > deadline) {
+        throw CdpError("no frame drawn within 10 s (window.voxnav.frames stays " + std::to_string(now) + ")");
+      }
+      chromium_->drainEvents(0.05);
+    }
+  }
+
+  /// The checks every viewer page passes; `prefix` names the screenshots. Returns the legend and
+  /// the route the mouse click picked (its start is compared with voxnav by the caller).
+  struct SeenPage {
+    std::vector<FloorBand> legend;
+    Image cut;  ///< the picture with the walls cut (setCut(cutHeight)), where the floor shows most
+    PageRoute picked;
+  };
+  SeenPage checkViewer(Page& page, const std::string& prefix, double cutHeight) {
+    SeenPage seen;
+    seen.legend = legendOf(page.evaluate("window.voxnav.legend"));
+    const nlohmann::json firstFrame = page.evaluate("window.voxnav.firstFrameMs");
+    EXPECT_TRUE(firstFrame.is_number() && firstFrame.get<double>() > 0.0) << "window.voxnav.firstFrameMs: " << firstFrame.dump();
+    if (firstFrame.is_number()) {
+      RecordProperty("first_frame_ms", std::to_string(firstFrame.get<double>()));
+      std::cout << prefix << ": first frame " << firstFrame.get<double>() << " ms after navigation start\n";
+    }
+    EXPECT_TRUE(page.evaluate("window.voxnav.lastPick == null").get<bool>()) << "a pick before any click";
+
+    // 1. The first picture: not blank, and the floor's distance colours are on it.
+    const Image first = screenshot(page, prefix + "_1_initial");
+    const PictureStats s = statsOf(first, seen.legend);
+    EXPECT_GE(s.distinctColours, 50u) << "a nearly blank picture";
+    EXPECT_LE(s.commonestShare, 0.97) << "one colour covers almost the whole picture";
+    EXPECT_GE(s.legendShare, 0.005) << "hardly any pixel has a legend colour: the floor's distance colours are not drawn";
+    std::cout << prefix << ": " << s.distinctColours << " colours, the commonest on " << 100.0 * s.commonestShare
+              << " %, legend colours on " << 100.0 * s.legendShare << " % of the pixels\n";
+
+    // 2. The cut slider, moved as a person would (value + an input event): a new frame, another picture.
+    const nlohmann::json slider = page.evaluate(
+        "(() => { const c = document.getElementById('cut');"
+        " return c ? {type: c.type, value: c.value, min: c.min, max: c.max} : null; })()");
+    if (!slider.is_object() || slider["type"] != "range") throw CdpError("no <input type=range id=cut>: " + slider.dump());
+    const std::string initialCut = slider["value"];
+    long frames = page.evaluate("window.voxnav.frames").get<long>();
+    const std::string cutValue = page.evaluate(
+        "(() => { const c = document.getElementById('cut'); c.value = '" + std::to_string(cutHeight) +
+        "'; c.dispatchEvent(new Event('input', {bubbles: true})); return c.value; })()");
+    frames = waitForFrame(page, frames);
+    std::cout << prefix << ": the cut slider " << slider.dump() << " moved to " << cutValue << "\n";
+    const Image cut = screenshot(page, prefix + "_2_cut");
+    const double cutChange = differingShare(first, cut);
+    EXPECT_GE(cutChange, 0.01) << "moving the cut slider from " << initialCut << " to " << cutValue << " changed "
+                               << 100.0 * cutChange << " % of the pixels";
+
+    // 3. setCut() back to the first height gives the first picture again, and to the slider's value the cut one.
+    page.evaluate("window.voxnav.setCut(" + initialCut + ")", true);
+    const double backChange = differingShare(first, screenshot(page, prefix + "_3_setcut_back"));
+    EXPECT_LE(backChange, 0.002) << "setCut(" << initialCut << ") does not restore the first picture (" << 100.0 * backChange
+                                 << " % differ)";
+    page.evaluate("window.voxnav.setCut(" + cutValue + ")", true);
+    seen.cut = screenshot(page, prefix + "_4_setcut");
+    const double againChange = differingShare(cut, seen.cut);
+    EXPECT_LE(againChange, 0.002) << "setCut(" << cutValue << ") and the slider at " << cutValue << " draw different pictures ("
+                                  << 100.0 * againChange << " % differ)";
+    EXPECT_EQ(page.evaluate("document.getElementById('cut').value").get<std::string>(), cutValue)
+        << "setCut() does not move the slider";
+
+    // 4. A real click on a floor pixel picks the route from there.
+    const FloorPixel at = findFloorPixel(seen.cut, seen.legend, 16);
+    if (at.x < 0) throw CdpError(prefix + ": no 9 x 9 patch of one legend colour (within 16) to click on");
+    const FloorBand& band = seen.legend[static_cast<std::size_t>(at.band)];
+    std::cout << prefix << ": clicking (" << at.x << ", " << at.y << "), legend band " << band.from << "-" << band.to << " m\n";
+    page.click(at.x, at.y);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    nlohmann::json pick;
+    while ((pick = page.evaluate("window.voxnav.lastPick")).is_null() && std::chrono::steady_clock::now() < deadline) {
+      chromium_->drainEvents(0.05);
+    }
+    seen.picked = pageRouteOf(pick, "window.voxnav.lastPick after a click on the floor");
+    double farthest = 0.0;
+    for (const auto& b : seen.legend) farthest = std::max(farthest, b.to);
+    EXPECT_GE(seen.picked.distance, 0.0);
+    EXPECT_LE(seen.picked.distance, farthest) << "beyond the legend's last band";
+    // The clicked pixel's colour is the band of the floor under it; the pick snaps to a voxel nearby.
+    EXPECT_GE(seen.picked.distance, band.from - 0.15) << "the click landed on the " << band.from << "-" << band.to << " m band";
+    EXPECT_LE(seen.picked.distance, band.to + 0.15) << "the click landed on the " << band.from << "-" << band.to << " m band";
+    const std::string info = page.evaluate("(document.getElementById('info') || {}).textContent || ''");
+    const nlohmann::json shown = page.evaluate("[0, 1, 2, 3].map(d => window.voxnav.lastPick.distance_m.toFixed(d))");
+    bool mentioned = false;
+    for (const auto& t : shown) mentioned = mentioned || info.find(t.get<std::string>()) != std::string::npos;
+    EXPECT_TRUE(mentioned) << "#info does not mention the distance " << seen.picked.distance << " m: \"" << info << "\"";
+
+    chromium_->drainEvents(0.05);
+    EXPECT_TRUE(chromium_->consoleErrors().empty()) << chromium_->consoleErrorText();
+    return seen;
+  }
+
+  std::string chromiumBinary_;
+  fs::path dir_;
+  std::unique_ptr<Chromium> chromium_;
+};
+
+// The client itself, on a page of its own: what the viewer tests rely on to fail. Every kind of page
+// error is seen, console.log is not an error, a failing command names itself, and destroying the
+// client leaves no Chromium process.
+TEST_F(Browser, ClientSeesEveryKindOfPageErrorAndLeavesNoProcessBehind) {
+  std::ofstream(file("errors.html")) << "<!DOCTYPE html><html><body><p>errors</p>\n"
+                                        "<script>console.log('vx-log'); console.warn('vx-warn'); console.error('vx-error', 42);\n"
+                                        "console.assert(1 === 2, 'vx-assert');</script>\n"
+                                        "<script src=\"vx-missing.js\"></script>\n"
+                                        "<script>throw new Error('vx-throw');</script>\n"
+                                        "<script>window.vxDone = true;</script></body></html>\n";
+  chromium_ = std::make_unique<Chromium>(chromiumBinary_, dir_.string(), 400, 300);
+  Page page(*chromium_, chromium_->openPage());
+  page.navigate("file://" + file("errors.html"));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!(page.evaluate("window.vxDone === true").get<bool>() && chromium_->consoleErrors().size() >= 4) &&
+         std::chrono::steady_clock::now() < deadline) {
+    chromium_->drainEvents(0.1);
+  }
+  chromium_->drainEvents(0.2);
+  const std::string seen = chromium_->consoleErrorText();
+  EXPECT_NE(seen.find("console.error: vx-error 42"), std::string::npos) << seen;
+  EXPECT_NE(seen.find("console.assert: vx-assert"), std::string::npos) << seen;
+  EXPECT_NE(seen.find("exception: Uncaught Error: vx-throw"), std::string::npos) << seen;
+  EXPECT_NE(seen.find("vx-missing.js"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("vx-log"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("vx-warn"), std::string::npos) << seen;
+  EXPECT_EQ(chromium_->consoleErrors().size(), 4u) << seen;
+
+  try {
+    (void)page.call("Voxnav.noSuchMethod");
+    ADD_FAILURE() << "an unknown method did not throw";
+  } catch (const CdpError& e) {
+    EXPECT_NE(std::string(e.what()).find("Voxnav.noSuchMethod failed: "), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)page.evaluate("null.x"), CdpError);
+  EXPECT_EQ(page.evaluate("Promise.resolve(6 * 7)", true), 42);
+
+  const pid_t group = chromium_->pid();
+  ASSERT_GT(group, 0);
+  ASSERT_EQ(::kill(-group, 0), 0) << "Chromium's process group is not there while it runs";
+  chromium_.reset();
+  errno = 0;
+  EXPECT_EQ(::kill(-group, 0), -1) << "a process of Chromium's group " << group << " is still there";
+  EXPECT_EQ(errno, ESRCH);
+}
+
+/// The page's route from `start` (x, y, z in m, z up) as window.voxnav.routeFrom returns it.
+PageRoute routeFromPage(Page& page, const std::array<double, 3>& start) {
+  std::ostringstream call;
+  call.precision(17);
+  call << "window.voxnav.routeFrom(" << start[0] << ", " << start[1] << ", " << start[2] << ")";
+  return pageRouteOf(page.evaluate(call.str(), true), call.str());
+}
+
+TEST_F(Browser, TwoRoomsViewerDrawsCutsPicksAndRoutesLikeNavigate) {
+  if (!voxnavHasView()) GTEST_SKIP() << "this build of voxnav has no `view` command";
+  std::ofstream(file("rooms.boxes")) << kTwoRooms;
+  ASSERT_EQ(runCli("-q build boxes " + file("rooms.boxes") + " -o " + file("rooms.nrrd")).exitCode, 0);
+  const std::string exits = " --exit 6.0,1.6,0.1 --exit-name east";
+  const CliRun nav = runCli("-q navigate " + file("rooms.nrrd") + exits + " -o " + file("nav"));
+  ASSERT_EQ(nav.exitCode, 0) << nav.output;
+  const CliRun view = writeViewerPage(file("nav"), file("page"));
+  ASSERT_EQ(view.exitCode, 0) << view.output;
+  ASSERT_TRUE(fs::exists(file("page/index.html"))) << view.output;
+
+  Page page = openViewer(file("page/index.html"));
+  // A cut at 1 m takes the wall (0.1-2.6 m) down to under half its height.
+  const SeenPage seen = checkViewer(page, "two_rooms", 1.0);
+  // Every distance band that covers a good part of the floor (5 %) shows in its colour: the floor
+  // is coloured by the field, not by a legend that merely lists the colours used.
+  const std::vector<double> floorShare = floorShareByBand(file("nav/distance.nrrd"), seen.legend);
+  const std::vector<double> pixelShare = pixelShareByBand(seen.cut, seen.legend);
+  for (std::size_t k = 0; k < seen.legend.size(); ++k) {
+    const FloorBand& b = seen.legend[k];
+    std::cout << "band " << b.from << "-" << b.to << " m: " << 100.0 * floorShare[k] << " % of the floor, "
+              << 100.0 * pixelShare[k] << " % of the pixels\n";
+    if (floorShare[k] >= 0.05) {
+      EXPECT_GE(pixelShare[k], 0.001) << "the band " << b.from << "-" << b.to << " m covers " << 100.0 * floorShare[k]
+                                      << " % of the floor but its colour is not drawn";
+    }
+  }
+
+  // Starts on voxel centres (5 cm voxels from 0): one in the far (west) room, behind the door, and
+  // one near the exit; with the clicked floor point, voxnav routes them all below.
+  const std::vector<std::array<double, 3>> starts = {{1.025, 0.825, 0.1}, {4.525, 2.525, 0.1}, seen.picked.points.front()};
+  std::vector<PageRoute> onPage;
+  for (std::size_t k = 0; k < 2; ++k) onPage.push_back(routeFromPage(page, starts[k]));
+  onPage.push_back(seen.picked);
+  chromium_->drainEvents(0.05);
+  EXPECT_TRUE(chromium_->consoleErrors().empty()) << chromium_->consoleErrorText();
+
+  std::string from;
+  for (const auto& s : starts) {
+    from += " --from " + std::to_string(s[0]) + "," + std::to_string(s[1]) + "," + std::to_string(s[2]);
+  }
+  const CliRun ref =
+      runCli("--json navigate " + file("rooms.nrrd") + exits + from + " --no-pictures -o " + file("reference"), true);
+  ASSERT_EQ(ref.exitCode, 0) << ref.output;
+  const nlohmann::json summary = nlohmann::json::parse(ref.output);
+  const std::map<int, RoutePoints> descents = descentsOfCsv(file("reference/routes.csv"));
+  ASSERT_EQ(summary["routes"].size(), starts.size());
+  const char* names[] = {"routeFrom in the west room", "routeFrom near the exit", "the clicked route"};
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    SCOPED_TRACE(names[k]);
+    const nlohmann::json& r = summary["routes"][k];
+    ASSERT_TRUE(r["reached"].get<bool>()) << r.dump();
+    ASSERT_EQ(descents.count(static_cast<int>(k)), 1u);
+    const RoutePoints& written = descents.at(static_cast<int>(k));
+    const PageRoute& mine = onPage[k];
+    EXPECT_NEAR(mine.distance, r["field_distance_m"].get<double>(), 1e-4);
+    EXPECT_EQ(mine.exit, summary["exits"][r["exit"].get<std::size_t>()]["name"].get<std::string>());
+    // The ends of the unsmoothed descent at standing height: routes.csv has 4 decimals, and these
+    // voxel centres (multiples of 0.025 m) are exact in 4 decimals.
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(mine.points.front()[c], written.front()[c], 1e-6)
+          << "start " << pointText(mine.points.front()) << " vs " << pointText(written.front());
+      EXPECT_NEAR(mine.points.back()[c], written.back()[c], 1e-6)
+          << "end " << pointText(mine.points.back()) << " vs " << pointText(written.back());
+    }
+    // The descent, not a smoothed line: from voxel to neighbouring voxel (at most a 5 cm cube's
+    // diagonal), all on the floor's top at 0.1 m.
+    for (std::size_t i = 0; i < mine.points.size(); ++i) {
+      EXPECT_NEAR(mine.points[i][2], 0.1, 1e-6) << "point " << i << " " << pointText(mine.points[i]);
+      if (i > 0) {
+        const RoutePoints step = {mine.points[i - 1], mine.points[i]};
+        EXPECT_LE(polylineLength(step), 0.05 * std::sqrt(3.0) + 1e-6) << "step " << i << " is longer than a voxel's diagonal";
+      }
+    }
+    std::cout << names[k] << ": page " << mine.points.size() << " points, " << polylineLength(mine.points)
+              << " m, field distance " << mine.distance << " m; voxnav " << written.size() << " points, "
+              << r["length_m"].get<double>() << " m, " << r["field_distance_m"].get<double>() << " m\n";
+  }
+}
+
+TEST_F(Browser, DemoApartmentViewerDrawsCutsAndPicks) {
+  if (!voxnavHasView()) GTEST_SKIP() << "this build of voxnav has no `view` command";
+  const CliRun demo = runCli("-q demo -o " + file("demo"));
+  ASSERT_EQ(demo.exitCode, 0) << demo.output;
+  if (!fs::exists(file("demo/view/index.html"))) GTEST_SKIP() << "voxnav demo writes no view/index.html";
+  Page page = openViewer(file("demo/view/index.html"));
+  checkViewer(page, "apartment", 1.0);
+}
+
+}  // namespace
+}  // namespace voxnav::test
