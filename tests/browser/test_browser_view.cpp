@@ -4,7 +4,8 @@
 // not blank and shows the floor's distance colours (window.voxnav.legend), a cut slider and
 // setCut() that change the picture and agree with each other, a real mouse click on the floor that
 // picks a route, and routeFrom() against the routes `voxnav navigate` wrote for the same starts.
-// Any console error, uncaught exception or failed load on the page fails the test.
+// Pictures are judged on the canvas's pixels that no HTML element (the panel, its legend swatches)
+// covers. Any console error, uncaught exception or failed load on the page fails the test.
 
 #include <gtest/gtest.h>
 
@@ -101,34 +102,47 @@ int bandOf(Rgb c, const std::vector<FloorBand>& legend, int tolerance) {
   return best;
 }
 
+/// Per pixel of a screenshot, 1 where it shows the 3D scene, 0 where an HTML element of the page
+/// (its panel, legend swatches, slider, texts) lies over the canvas: pictures are judged on the
+/// scene only (the legend's swatches alone would otherwise pass for a coloured floor).
+using SceneMask = std::vector<std::uint8_t>;
+
+double sceneShare(std::size_t n, const SceneMask& scene) {
+  const auto pixels = static_cast<std::size_t>(std::count(scene.begin(), scene.end(), 1));
+  return static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(pixels, 1));
+}
+
 struct PictureStats {
   std::size_t distinctColours = 0;
-  double commonestShare = 0.0;  ///< of the pixels, the share of the commonest colour
-  double legendShare = 0.0;     ///< of the pixels, the share within kLegendTolerance of a legend colour
+  double commonestShare = 0.0;  ///< of the scene's pixels, the share of the commonest colour
+  double legendShare = 0.0;     ///< of the scene's pixels, the share within kLegendTolerance of a legend colour
 };
 
-PictureStats statsOf(const Image& img, const std::vector<FloorBand>& legend) {
+PictureStats statsOf(const Image& img, const std::vector<FloorBand>& legend, const SceneMask& scene) {
   std::unordered_map<std::uint32_t, std::size_t> counts;
   std::size_t onLegend = 0;
-  for (const Rgb& p : img.pixels) {
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    if (!scene[i]) continue;
+    const Rgb p = img.pixels[i];
     ++counts[(std::uint32_t{p.r} << 16) | (std::uint32_t{p.g} << 8) | p.b];
     if (bandOf(p, legend, kLegendTolerance) >= 0) ++onLegend;
   }
   std::size_t commonest = 0;
   for (const auto& [colour, n] : counts) commonest = std::max(commonest, n);
-  const double n = static_cast<double>(img.pixels.size());
-  return {counts.size(), static_cast<double>(commonest) / n, static_cast<double>(onLegend) / n};
+  return {counts.size(), sceneShare(commonest, scene), sceneShare(onLegend, scene)};
 }
 
-/// The share of pixels that differ between two pictures of the same size.
-double differingShare(const Image& a, const Image& b) {
+/// The share of the scene's pixels that differ between two pictures of the same size.
+double differingShare(const Image& a, const Image& b, const SceneMask& scene) {
   if (a.width != b.width || a.height != b.height) return 1.0;
   std::size_t n = 0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) n += colourDistance(a.pixels[i], b.pixels[i]) > kPixelDifference ? 1 : 0;
-  return static_cast<double>(n) / static_cast<double>(a.pixels.size());
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    n += scene[i] && colourDistance(a.pixels[i], b.pixels[i]) > kPixelDifference ? 1 : 0;
+  }
+  return sceneShare(n, scene);
 }
 
-/// A pixel to click on the floor: the centre of a 9 x 9 patch whose pixels all lie within
+/// A pixel to click on the floor: the centre of a 9 x 9 patch of scene pixels that all lie within
 /// `tolerance` of the same legend colour (not an edge, where a wall or another band is next); of
 /// those, the one nearest the picture's centre. x = -1 when there is none.
 struct FloorPixel {
@@ -136,9 +150,9 @@ struct FloorPixel {
   int band = -1;
 };
 
-FloorPixel findFloorPixel(const Image& img, const std::vector<FloorBand>& legend, int tolerance) {
+FloorPixel findFloorPixel(const Image& img, const std::vector<FloorBand>& legend, int tolerance, const SceneMask& scene) {
   std::vector<int> band(img.pixels.size());
-  for (std::size_t i = 0; i < img.pixels.size(); ++i) band[i] = bandOf(img.pixels[i], legend, tolerance);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) band[i] = scene[i] ? bandOf(img.pixels[i], legend, tolerance) : -1;
   const auto at = [&](int x, int y) {
     return band[static_cast<std::size_t>(x) + static_cast<std::size_t>(img.width) * static_cast<std::size_t>(y)];
   };
@@ -185,14 +199,15 @@ std::vector<double> floorShareByBand(const std::string& distanceNrrd, const std:
   return share;
 }
 
-/// Per legend band, the share of the pixels nearest to its colour (within kLegendTolerance).
-std::vector<double> pixelShareByBand(const Image& img, const std::vector<FloorBand>& legend) {
-  std::vector<double> share(legend.size(), 0.0);
-  for (const Rgb& p : img.pixels) {
-    const int b = bandOf(p, legend, kLegendTolerance);
-    if (b >= 0) share[static_cast<std::size_t>(b)] += 1.0;
+/// Per legend band, the share of the scene's pixels nearest to its colour (within kLegendTolerance).
+std::vector<double> pixelShareByBand(const Image& img, const std::vector<FloorBand>& legend, const SceneMask& scene) {
+  std::vector<std::size_t> n(legend.size(), 0);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    const int b = scene[i] ? bandOf(img.pixels[i], legend, kLegendTolerance) : -1;
+    if (b >= 0) ++n[static_cast<std::size_t>(b)];
   }
-  for (double& v : share) v /= static_cast<double>(img.pixels.size());
+  std::vector<double> share;
+  for (const std::size_t k : n) share.push_back(sceneShare(k, scene));
   return share;
 }
 
@@ -262,6 +277,14 @@ std::string pointText(const std::array<double, 3>& p) {
   return s.str();
 }
 
+/// The page's route from `start` (x, y, z in m, z up) as window.voxnav.routeFrom returns it.
+PageRoute routeFromPage(Page& page, const std::array<double, 3>& start) {
+  std::ostringstream call;
+  call.precision(17);
+  call << "window.voxnav.routeFrom(" << start[0] << ", " << start[1] << ", " << start[2] << ")";
+  return pageRouteOf(page.evaluate(call.str(), true), call.str());
+}
+
 class Browser : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -276,7 +299,8 @@ class Browser : public ::testing::Test {
 
   void TearDown() override {
     if (chromium_ && HasFailure()) {
-      std::cout << "--- Chromium's log (" << chromium_->logPath() << ") ---\n" << chromium_->log() << "\n";
+      const std::string log = chromium_->log();
+      std::cout << "--- Chromium's log (" << chromium_->logPath() << ") ---\n" << (log.empty() ? "(nothing but D-Bus noise)\n" : log);
       if (!chromium_->consoleErrors().empty()) std::cout << "--- the page's errors ---\n" << chromium_->consoleErrorText();
     }
     chromium_.reset();  // kills Chromium before its profile is removed
@@ -312,8 +336,10 @@ class Browser : public ::testing::Test {
     }
     chromium_->drainEvents(0.05);
     if (state != "ready" || !chromium_->consoleErrors().empty()) {
-      throw CdpError("the page reported errors while loading (window.voxnav.state: " + state + "):\n" +
-                     chromium_->consoleErrorText());
+      // window.voxnav.error: the page's own message, where it gives one.
+      const std::string error = page.evaluate("String((window.voxnav && window.voxnav.error) || '')");
+      throw CdpError("the page reported errors while loading (window.voxnav.state: " + state +
+                     (error.empty() ? "" : ", window.voxnav.error: " + error) + "):\n" + chromium_->consoleErrorText());
     }
     std::cout << chromium_->version() << ": the page is ready "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s after Chromium's start\n";
@@ -351,11 +377,45 @@ class Browser : public ::testing::Test {
     }
   }
 
+  /// Which pixels of the viewport show the canvas, not covered by another visible element (each
+  /// element's box grown by 6 px for its shadow).
+  SceneMask sceneMask(Page& page) {
+    const nlohmann::json boxes = page.evaluate(R"((() => {
+      const canvas = document.querySelector('canvas');
+      if (!canvas) return null;
+      const box = r => [r.left, r.top, r.right, r.bottom];
+      const covers = [];
+      for (const e of document.body.querySelectorAll('*')) {
+        if (e === canvas || e.contains(canvas) || e.tagName === 'SCRIPT') continue;
+        const st = getComputedStyle(e);
+        if (st.display === 'none' || st.visibility === 'hidden' || Number(st.opacity) === 0) continue;
+        for (const r of e.getClientRects()) if (r.width > 0 && r.height > 0) covers.push(box(r));
+      }
+      return {canvas: box(canvas.getBoundingClientRect()), covers: covers};
+    })())");
+    if (!boxes.is_object()) throw CdpError("the page has no <canvas>");
+    SceneMask scene(static_cast<std::size_t>(kViewWidth) * kViewHeight, 0);
+    const auto paint = [&](const nlohmann::json& b, int grow, std::uint8_t value) {
+      const int x0 = std::max(0, static_cast<int>(std::floor(b[0].get<double>())) - grow);
+      const int y0 = std::max(0, static_cast<int>(std::floor(b[1].get<double>())) - grow);
+      const int x1 = std::min(kViewWidth, static_cast<int>(std::ceil(b[2].get<double>())) + grow);
+      const int y1 = std::min(kViewHeight, static_cast<int>(std::ceil(b[3].get<double>())) + grow);
+      for (int y = y0; y < y1; ++y) {
+        const std::size_t row = static_cast<std::size_t>(kViewWidth) * static_cast<std::size_t>(y);
+        for (int x = x0; x < x1; ++x) scene[row + static_cast<std::size_t>(x)] = value;
+      }
+    };
+    paint(boxes["canvas"], 0, 1);
+    for (const auto& b : boxes["covers"]) paint(b, 6, 0);
+    return scene;
+  }
+
   /// The checks every viewer page passes; `prefix` names the screenshots. Returns the legend and
   /// the route the mouse click picked (its start is compared with voxnav by the caller).
   struct SeenPage {
     std::vector<FloorBand> legend;
-    Image cut;  ///< the picture with the walls cut (setCut(cutHeight)), where the floor shows most
+    Image cut;  ///< the picture at the lower of the slider's two positions, where the floor shows most
+    SceneMask scene;
     PageRoute picked;
   };
   SeenPage checkViewer(Page& page, const std::string& prefix, double cutHeight) {
@@ -370,8 +430,13 @@ class Browser : public ::testing::Test {
     EXPECT_TRUE(page.evaluate("window.voxnav.lastPick == null").get<bool>()) << "a pick before any click";
 
     // 1. The first picture: not blank, and the floor's distance colours are on it.
+    const SceneMask scene = sceneMask(page);
+    seen.scene = scene;
+    std::cout << prefix << ": the scene shows on " << 100.0 * static_cast<double>(std::count(scene.begin(), scene.end(), 1)) /
+                                                            static_cast<double>(scene.size())
+              << " % of the viewport (the rest under the page's panels)\n";
     const Image first = screenshot(page, prefix + "_1_initial");
-    const PictureStats s = statsOf(first, seen.legend);
+    const PictureStats s = statsOf(first, seen.legend, scene);
     EXPECT_GE(s.distinctColours, 50u) << "a nearly blank picture";
     EXPECT_LE(s.commonestShare, 0.97) << "one colour covers almost the whole picture";
     EXPECT_GE(s.legendShare, 0.005) << "hardly any pixel has a legend colour: the floor's distance colours are not drawn";
@@ -384,34 +449,47 @@ class Browser : public ::testing::Test {
         " return c ? {type: c.type, value: c.value, min: c.min, max: c.max} : null; })()");
     if (!slider.is_object() || slider["type"] != "range") throw CdpError("no <input type=range id=cut>: " + slider.dump());
     const std::string initialCut = slider["value"];
+    // From the first view to a cut through the walls, or, when the first view already cuts near
+    // that height, to the slider's top (nothing cut).
+    const bool firstCutsThere = std::abs(std::stod(initialCut) - cutHeight) < 0.5;
+    const std::string target = firstCutsThere ? slider["max"].get<std::string>() : std::to_string(cutHeight);
     long frames = page.evaluate("window.voxnav.frames").get<long>();
     const std::string cutValue = page.evaluate(
-        "(() => { const c = document.getElementById('cut'); c.value = '" + std::to_string(cutHeight) +
+        "(() => { const c = document.getElementById('cut'); c.value = '" + target +
         "'; c.dispatchEvent(new Event('input', {bubbles: true})); return c.value; })()");
     frames = waitForFrame(page, frames);
     std::cout << prefix << ": the cut slider " << slider.dump() << " moved to " << cutValue << "\n";
     const Image cut = screenshot(page, prefix + "_2_cut");
-    const double cutChange = differingShare(first, cut);
+    const double cutChange = differingShare(first, cut, scene);
     EXPECT_GE(cutChange, 0.01) << "moving the cut slider from " << initialCut << " to " << cutValue << " changed "
                                << 100.0 * cutChange << " % of the pixels";
 
     // 3. setCut() back to the first height gives the first picture again, and to the slider's value the cut one.
     page.evaluate("window.voxnav.setCut(" + initialCut + ")", true);
-    const double backChange = differingShare(first, screenshot(page, prefix + "_3_setcut_back"));
+    const Image back = screenshot(page, prefix + "_3_setcut_back");
+    const double backChange = differingShare(first, back, scene);
     EXPECT_LE(backChange, 0.002) << "setCut(" << initialCut << ") does not restore the first picture (" << 100.0 * backChange
                                  << " % differ)";
     page.evaluate("window.voxnav.setCut(" + cutValue + ")", true);
-    seen.cut = screenshot(page, prefix + "_4_setcut");
-    const double againChange = differingShare(cut, seen.cut);
+    const Image again = screenshot(page, prefix + "_4_setcut");
+    const double againChange = differingShare(cut, again, scene);
     EXPECT_LE(againChange, 0.002) << "setCut(" << cutValue << ") and the slider at " << cutValue << " draw different pictures ("
                                   << 100.0 * againChange << " % differ)";
     EXPECT_EQ(page.evaluate("document.getElementById('cut').value").get<std::string>(), cutValue)
         << "setCut() does not move the slider";
+    // The rest on the lower of the two cuts, where the walls are cut and the floor shows most.
+    if (firstCutsThere) {
+      page.evaluate("window.voxnav.setCut(" + initialCut + ")", true);
+      seen.cut = back;
+    } else {
+      seen.cut = again;
+    }
 
     // 4. A real click on a floor pixel picks the route from there.
-    const FloorPixel at = findFloorPixel(seen.cut, seen.legend, 16);
+    const FloorPixel at = findFloorPixel(seen.cut, seen.legend, 16, scene);
     if (at.x < 0) throw CdpError(prefix + ": no 9 x 9 patch of one legend colour (within 16) to click on");
     const FloorBand& band = seen.legend[static_cast<std::size_t>(at.band)];
+    const Rgb clicked = seen.cut.at(at.x, at.y);
     std::cout << prefix << ": clicking (" << at.x << ", " << at.y << "), legend band " << band.from << "-" << band.to << " m\n";
     page.click(at.x, at.y);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -425,8 +503,12 @@ class Browser : public ::testing::Test {
     EXPECT_GE(seen.picked.distance, 0.0);
     EXPECT_LE(seen.picked.distance, farthest) << "beyond the legend's last band";
     // The clicked pixel's colour is the band of the floor under it; the pick snaps to a voxel nearby.
-    EXPECT_GE(seen.picked.distance, band.from - 0.15) << "the click landed on the " << band.from << "-" << band.to << " m band";
-    EXPECT_LE(seen.picked.distance, band.to + 0.15) << "the click landed on the " << band.from << "-" << band.to << " m band";
+    std::ostringstream where;
+    where << "the click landed on a pixel of colour (" << int{clicked.r} << ", " << int{clicked.g} << ", " << int{clicked.b}
+          << "), nearest to the legend's (" << int{band.rgb.r} << ", " << int{band.rgb.g} << ", " << int{band.rgb.b} << ") of "
+          << band.from << "-" << band.to << " m";
+    EXPECT_GE(seen.picked.distance, band.from - 0.15) << where.str();
+    EXPECT_LE(seen.picked.distance, band.to + 0.15) << where.str();
     const std::string info = page.evaluate("(document.getElementById('info') || {}).textContent || ''");
     const nlohmann::json shown = page.evaluate("[0, 1, 2, 3].map(d => window.voxnav.lastPick.distance_m.toFixed(d))");
     bool mentioned = false;
@@ -436,6 +518,97 @@ class Browser : public ::testing::Test {
     chromium_->drainEvents(0.05);
     EXPECT_TRUE(chromium_->consoleErrors().empty()) << chromium_->consoleErrorText();
     return seen;
+  }
+
+  /// `voxnav navigate MODEL EXITS -o nav`, then the page of nav/ into page/ (writeViewerPage).
+  void navigateAndView(const std::string& model, const std::string& exits) {
+    const CliRun nav = runCli("-q navigate " + model + exits + " -o " + file("nav"));
+    ASSERT_EQ(nav.exitCode, 0) << nav.output;
+    const CliRun view = writeViewerPage(file("nav"), file("page"));
+    ASSERT_EQ(view.exitCode, 0) << view.output;
+    ASSERT_TRUE(fs::exists(file("page/index.html"))) << view.output;
+  }
+
+  /// Every distance band that covers a good part of the floor (5 % of its columns, nav/distance.nrrd)
+  /// shows in its colour on the cut picture: the floor is coloured by the field, not merely next to
+  /// a legend that lists colours.
+  void expectFloorBandsDrawn(const SeenPage& seen) {
+    const std::vector<double> floorShare = floorShareByBand(file("nav/distance.nrrd"), seen.legend);
+    const std::vector<double> pixelShare = pixelShareByBand(seen.cut, seen.legend, seen.scene);
+    std::ostringstream missing;
+    std::size_t large = 0, absent = 0;
+    for (std::size_t k = 0; k < seen.legend.size(); ++k) {
+      const FloorBand& b = seen.legend[k];
+      std::cout << "band " << b.from << "-" << b.to << " m: " << 100.0 * floorShare[k] << " % of the floor, "
+                << 100.0 * pixelShare[k] << " % of the scene's pixels\n";
+      if (floorShare[k] < 0.05) continue;
+      ++large;
+      if (pixelShare[k] >= 0.001) continue;
+      ++absent;
+      missing << "\n  " << b.from << "-" << b.to << " m, rgb (" << int{b.rgb.r} << ", " << int{b.rgb.g} << ", " << int{b.rgb.b}
+              << "): " << 100.0 * floorShare[k] << " % of the floor, " << 100.0 * pixelShare[k] << " % of the pixels";
+    }
+    EXPECT_EQ(absent, 0u) << absent << " of the " << large << " bands that cover 5 % of the floor or more are not drawn in their "
+                          << "legend colour (within " << kLegendTolerance << " per channel; pictures in " << dir_.string() << "):"
+                          << missing.str();
+  }
+
+  struct RouteStart {
+    std::string name;
+    std::array<double, 3> at;
+  };
+  /// routeFrom() on the page for each start, then the routes of `voxnav navigate MODEL EXITS --from
+  /// ...` for the same starts and the clicked one (seen.picked, whose start is a standing point):
+  /// the same field distance (1e-4 m), the same exit, and the page's polyline starts and ends where
+  /// the descent of routes.csv does (1e-6 m: voxel centres on a 5 cm grid from 0 are exact in the
+  /// file's 4 decimals). The page's polyline is the descent itself, not a smoothed line: each step
+  /// goes to a neighbouring column (at most a voxel's diagonal across). Returns the page's routes,
+  /// the clicked one last.
+  std::vector<PageRoute> expectRoutesLikeNavigate(Page& page, const SeenPage& seen, std::vector<RouteStart> starts,
+                                                  const std::string& model, const std::string& exits, double voxel) {
+    std::vector<PageRoute> onPage;
+    for (const RouteStart& s : starts) onPage.push_back(routeFromPage(page, s.at));
+    starts.push_back({"the clicked route", seen.picked.points.front()});
+    onPage.push_back(seen.picked);
+    chromium_->drainEvents(0.05);
+    EXPECT_TRUE(chromium_->consoleErrors().empty()) << chromium_->consoleErrorText();
+
+    std::string from;
+    for (const RouteStart& s : starts) {
+      from += " --from " + std::to_string(s.at[0]) + "," + std::to_string(s.at[1]) + "," + std::to_string(s.at[2]);
+    }
+    const CliRun ref = runCli("--json navigate " + model + exits + from + " --no-pictures -o " + file("reference"), true);
+    EXPECT_EQ(ref.exitCode, 0) << ref.output;
+    if (ref.exitCode != 0) return onPage;
+    const nlohmann::json summary = nlohmann::json::parse(ref.output);
+    const std::map<int, RoutePoints> descents = descentsOfCsv(file("reference/routes.csv"));
+    EXPECT_EQ(summary["routes"].size(), starts.size());
+    for (std::size_t k = 0; k < starts.size() && k < summary["routes"].size(); ++k) {
+      SCOPED_TRACE(starts[k].name);
+      const nlohmann::json& r = summary["routes"][k];
+      const PageRoute& mine = onPage[k];
+      if (!r["reached"].get<bool>() || descents.count(static_cast<int>(k)) == 0) {
+        ADD_FAILURE() << "voxnav navigate has no route from " << pointText(starts[k].at) << ": " << r.dump();
+        continue;
+      }
+      const RoutePoints& written = descents.at(static_cast<int>(k));
+      EXPECT_NEAR(mine.distance, r["field_distance_m"].get<double>(), 1e-4);
+      EXPECT_EQ(mine.exit, summary["exits"][r["exit"].get<std::size_t>()]["name"].get<std::string>());
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(mine.points.front()[c], written.front()[c], 1e-6)
+            << "start " << pointText(mine.points.front()) << " vs " << pointText(written.front());
+        EXPECT_NEAR(mine.points.back()[c], written.back()[c], 1e-6)
+            << "end " << pointText(mine.points.back()) << " vs " << pointText(written.back());
+      }
+      for (std::size_t i = 1; i < mine.points.size(); ++i) {
+        const double across = std::hypot(mine.points[i][0] - mine.points[i - 1][0], mine.points[i][1] - mine.points[i - 1][1]);
+        EXPECT_LE(across, voxel * std::sqrt(2.0) + 1e-6) << "step " << i << " jumps " << across << " m across: not the descent";
+      }
+      std::cout << starts[k].name << ": page " << mine.points.size() << " points, " << polylineLength(mine.points)
+                << " m, field distance " << mine.distance << " m; voxnav " << written.size() << " points, "
+                << r["length_m"].get<double>() << " m, " << r["field_distance_m"].get<double>() << " m\n";
+    }
+    return onPage;
   }
 
   std::string chromiumBinary_;
@@ -489,101 +662,50 @@ TEST_F(Browser, ClientSeesEveryKindOfPageErrorAndLeavesNoProcessBehind) {
   EXPECT_EQ(errno, ESRCH);
 }
 
-/// The page's route from `start` (x, y, z in m, z up) as window.voxnav.routeFrom returns it.
-PageRoute routeFromPage(Page& page, const std::array<double, 3>& start) {
-  std::ostringstream call;
-  call.precision(17);
-  call << "window.voxnav.routeFrom(" << start[0] << ", " << start[1] << ", " << start[2] << ")";
-  return pageRouteOf(page.evaluate(call.str(), true), call.str());
-}
-
 TEST_F(Browser, TwoRoomsViewerDrawsCutsPicksAndRoutesLikeNavigate) {
   if (!voxnavHasView()) GTEST_SKIP() << "this build of voxnav has no `view` command";
   std::ofstream(file("rooms.boxes")) << kTwoRooms;
   ASSERT_EQ(runCli("-q build boxes " + file("rooms.boxes") + " -o " + file("rooms.nrrd")).exitCode, 0);
   const std::string exits = " --exit 6.0,1.6,0.1 --exit-name east";
-  const CliRun nav = runCli("-q navigate " + file("rooms.nrrd") + exits + " -o " + file("nav"));
-  ASSERT_EQ(nav.exitCode, 0) << nav.output;
-  const CliRun view = writeViewerPage(file("nav"), file("page"));
-  ASSERT_EQ(view.exitCode, 0) << view.output;
-  ASSERT_TRUE(fs::exists(file("page/index.html"))) << view.output;
+  ASSERT_NO_FATAL_FAILURE(navigateAndView(file("rooms.nrrd"), exits));
 
   Page page = openViewer(file("page/index.html"));
   // A cut at 1 m takes the wall (0.1-2.6 m) down to under half its height.
   const SeenPage seen = checkViewer(page, "two_rooms", 1.0);
-  // Every distance band that covers a good part of the floor (5 %) shows in its colour: the floor
-  // is coloured by the field, not by a legend that merely lists the colours used.
-  const std::vector<double> floorShare = floorShareByBand(file("nav/distance.nrrd"), seen.legend);
-  const std::vector<double> pixelShare = pixelShareByBand(seen.cut, seen.legend);
-  for (std::size_t k = 0; k < seen.legend.size(); ++k) {
-    const FloorBand& b = seen.legend[k];
-    std::cout << "band " << b.from << "-" << b.to << " m: " << 100.0 * floorShare[k] << " % of the floor, "
-              << 100.0 * pixelShare[k] << " % of the pixels\n";
-    if (floorShare[k] >= 0.05) {
-      EXPECT_GE(pixelShare[k], 0.001) << "the band " << b.from << "-" << b.to << " m covers " << 100.0 * floorShare[k]
-                                      << " % of the floor but its colour is not drawn";
-    }
-  }
-
+  expectFloorBandsDrawn(seen);
   // Starts on voxel centres (5 cm voxels from 0): one in the far (west) room, behind the door, and
-  // one near the exit; with the clicked floor point, voxnav routes them all below.
-  const std::vector<std::array<double, 3>> starts = {{1.025, 0.825, 0.1}, {4.525, 2.525, 0.1}, seen.picked.points.front()};
-  std::vector<PageRoute> onPage;
-  for (std::size_t k = 0; k < 2; ++k) onPage.push_back(routeFromPage(page, starts[k]));
-  onPage.push_back(seen.picked);
-  chromium_->drainEvents(0.05);
-  EXPECT_TRUE(chromium_->consoleErrors().empty()) << chromium_->consoleErrorText();
-
-  std::string from;
-  for (const auto& s : starts) {
-    from += " --from " + std::to_string(s[0]) + "," + std::to_string(s[1]) + "," + std::to_string(s[2]);
-  }
-  const CliRun ref =
-      runCli("--json navigate " + file("rooms.nrrd") + exits + from + " --no-pictures -o " + file("reference"), true);
-  ASSERT_EQ(ref.exitCode, 0) << ref.output;
-  const nlohmann::json summary = nlohmann::json::parse(ref.output);
-  const std::map<int, RoutePoints> descents = descentsOfCsv(file("reference/routes.csv"));
-  ASSERT_EQ(summary["routes"].size(), starts.size());
-  const char* names[] = {"routeFrom in the west room", "routeFrom near the exit", "the clicked route"};
-  for (std::size_t k = 0; k < starts.size(); ++k) {
-    SCOPED_TRACE(names[k]);
-    const nlohmann::json& r = summary["routes"][k];
-    ASSERT_TRUE(r["reached"].get<bool>()) << r.dump();
-    ASSERT_EQ(descents.count(static_cast<int>(k)), 1u);
-    const RoutePoints& written = descents.at(static_cast<int>(k));
-    const PageRoute& mine = onPage[k];
-    EXPECT_NEAR(mine.distance, r["field_distance_m"].get<double>(), 1e-4);
-    EXPECT_EQ(mine.exit, summary["exits"][r["exit"].get<std::size_t>()]["name"].get<std::string>());
-    // The ends of the unsmoothed descent at standing height: routes.csv has 4 decimals, and these
-    // voxel centres (multiples of 0.025 m) are exact in 4 decimals.
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_NEAR(mine.points.front()[c], written.front()[c], 1e-6)
-          << "start " << pointText(mine.points.front()) << " vs " << pointText(written.front());
-      EXPECT_NEAR(mine.points.back()[c], written.back()[c], 1e-6)
-          << "end " << pointText(mine.points.back()) << " vs " << pointText(written.back());
-    }
-    // The descent, not a smoothed line: from voxel to neighbouring voxel (at most a 5 cm cube's
-    // diagonal), all on the floor's top at 0.1 m.
-    for (std::size_t i = 0; i < mine.points.size(); ++i) {
-      EXPECT_NEAR(mine.points[i][2], 0.1, 1e-6) << "point " << i << " " << pointText(mine.points[i]);
-      if (i > 0) {
-        const RoutePoints step = {mine.points[i - 1], mine.points[i]};
-        EXPECT_LE(polylineLength(step), 0.05 * std::sqrt(3.0) + 1e-6) << "step " << i << " is longer than a voxel's diagonal";
-      }
-    }
-    std::cout << names[k] << ": page " << mine.points.size() << " points, " << polylineLength(mine.points)
-              << " m, field distance " << mine.distance << " m; voxnav " << written.size() << " points, "
-              << r["length_m"].get<double>() << " m, " << r["field_distance_m"].get<double>() << " m\n";
+  // one near the exit; and the clicked floor point.
+  const std::vector<RouteStart> starts = {{"routeFrom in the west room", {1.025, 0.825, 0.1}},
+                                          {"routeFrom near the exit", {4.525, 2.525, 0.1}}};
+  const std::vector<PageRoute> onPage = expectRoutesLikeNavigate(page, seen, starts, file("rooms.nrrd"), exits, 0.05);
+  // One storey: every point of every descent stands on the floor's top at 0.1 m.
+  for (const PageRoute& r : onPage) {
+    for (std::size_t i = 0; i < r.points.size(); ++i) EXPECT_NEAR(r.points[i][2], 0.1, 1e-6) << "point " << i;
   }
 }
 
-TEST_F(Browser, DemoApartmentViewerDrawsCutsAndPicks) {
+// The embedded apartment of `voxnav demo`, from the same box script (datasets/apartment): two
+// storeys joined by stairs, furniture, one exit at the entrance. The demo itself writes no page and
+// its folder (prefixed files) is not one `voxnav view` reads, so the model is built and navigated
+// here as the demo does it.
+TEST_F(Browser, ApartmentViewerDrawsCutsPicksAndRoutesDownTheStairs) {
   if (!voxnavHasView()) GTEST_SKIP() << "this build of voxnav has no `view` command";
-  const CliRun demo = runCli("-q demo -o " + file("demo"));
-  ASSERT_EQ(demo.exitCode, 0) << demo.output;
-  if (!fs::exists(file("demo/view/index.html"))) GTEST_SKIP() << "voxnav demo writes no view/index.html";
-  Page page = openViewer(file("demo/view/index.html"));
-  checkViewer(page, "apartment", 1.0);
+  const std::string script = std::string(VOXNAV_SOURCE_DIR) + "/datasets/apartment/apartment.boxes";
+  ASSERT_EQ(runCli("-q build boxes " + script + " -o " + file("apartment.nrrd")).exitCode, 0);
+  const std::string exits = " --exit 10.125,5.125,0.10 --exit-name entrance";
+  ASSERT_NO_FATAL_FAILURE(navigateAndView(file("apartment.nrrd"), exits));
+
+  Page page = openViewer(file("page/index.html"));
+  // A cut at 1 m: the upper storey gone, the ground storey's walls at under half their height.
+  const SeenPage seen = checkViewer(page, "apartment", 1.0);
+  expectFloorBandsDrawn(seen);
+  // Voxel centres: the living room upstairs (its route comes down the stairs) and the guest room.
+  const std::vector<RouteStart> starts = {{"routeFrom in the living room upstairs", {5.025, 8.525, 2.5}},
+                                          {"routeFrom in the guest room", {7.525, 7.525, 0.1}}};
+  const std::vector<PageRoute> onPage = expectRoutesLikeNavigate(page, seen, starts, file("apartment.nrrd"), exits, 0.05);
+  ASSERT_GE(onPage.size(), 1u);
+  EXPECT_NEAR(onPage[0].points.front()[2], 2.5, 1e-6) << "the upstairs route does not start on the upper floor";
+  EXPECT_NEAR(onPage[0].points.back()[2], 0.1, 1e-6) << "the upstairs route does not end on the ground floor";
 }
 
 }  // namespace
