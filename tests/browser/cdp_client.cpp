@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -25,6 +26,36 @@ namespace voxnav::test {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// The children of this process whose command line mentions `text`, and its Chromium children that
+/// are zombies already (a zombie has no command line left; its name is still "chrom...").
+std::vector<pid_t> orphansOf(const std::string& text) {
+  std::vector<pid_t> found;
+  const std::string self = std::to_string(::getpid());
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    // pid (comm) state ppid ...: comm may hold spaces and parentheses, so read after the last ')'.
+    const std::size_t close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    const std::size_t open = line.find('(');
+    const std::string comm = open == std::string::npos ? "" : line.substr(open + 1, close - open - 1);
+    std::istringstream rest(line.substr(close + 1));
+    std::string state, ppid;
+    rest >> state >> ppid;
+    if (ppid != self) continue;
+    std::ifstream cmd(entry.path() / "cmdline", std::ios::binary);
+    const std::string cmdline((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    if (cmdline.find(text) != std::string::npos || (state == "Z" && comm.rfind("chrom", 0) == 0)) {
+      found.push_back(static_cast<pid_t>(std::stol(name)));
+    }
+  }
+  return found;
+}
 
 bool isExecutableFile(const std::string& path) {
   struct stat st {};
@@ -90,7 +121,7 @@ std::string decodeBase64(const std::string& text) {
 }
 
 Chromium::Chromium(const std::string& binary, const std::string& workDir, int width, int height)
-    : logPath_(workDir + "/chromium.log") {
+    : workDir_(workDir), logPath_(workDir + "/chromium.log") {
   // A write to the pipe of a Chromium that died must fail with EPIPE, not kill the test.
   std::signal(SIGPIPE, SIG_IGN);
   // Chromium's helper processes become this process's children when the browser dies, not init's,
@@ -118,6 +149,17 @@ Chromium::Chromium(const std::string& binary, const std::string& workDir, int wi
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // Chromium's crash handler keeps its database under $XDG_CONFIG_HOME/chromium whatever the
+  // profile: there it lands in workDir, and its command line names workDir (see stop()).
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, "XDG_CONFIG_HOME=", 16) != 0 && std::strncmp(*e, "XDG_CACHE_HOME=", 15) != 0) env.emplace_back(*e);
+  }
+  env.push_back("XDG_CONFIG_HOME=" + workDir + "/xdg-config");
+  env.push_back("XDG_CACHE_HOME=" + workDir + "/xdg-cache");
+  std::vector<char*> envp;
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   int toChild[2], fromChild[2];
   if (::pipe2(toChild, O_CLOEXEC) != 0) throw CdpError(std::string("pipe: ") + std::strerror(errno));
   if (::pipe2(fromChild, O_CLOEXEC) != 0) {
@@ -145,7 +187,7 @@ Chromium::Chromium(const std::string& binary, const std::string& workDir, int wi
     if (::dup2(nullFd, 0) < 0 || ::dup2(logFd, 1) < 0 || ::dup2(logFd, 2) < 0 || ::dup2(in, 3) < 0 || ::dup2(out, 4) < 0) {
       ::_exit(125);
     }
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     const char msg[] = "cdp_client: execv of Chromium failed\n";
     (void)!::write(2, msg, sizeof msg - 1);
     ::_exit(127);
@@ -196,6 +238,12 @@ void Chromium::stop() {
     const pid_t r = ::waitpid(-pid_, &status, WNOHANG);
     if (r < 0) break;  // ECHILD: no process of the group is left
     if (r == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // chrome_crashpad_handler runs in a session of its own, out of the group's reach; orphaned, it
+  // became a child of this process. It is found by its command line, which names workDir.
+  for (const pid_t p : orphansOf(workDir_)) {
+    ::kill(p, SIGKILL);
+    ::waitpid(p, &status, 0);
   }
   pid_ = -1;
 }

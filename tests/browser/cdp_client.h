@@ -9,9 +9,11 @@
 /// events that arrive in between. Page commands go to a page target attached with
 /// `Target.attachToTarget {flatten: true}`, i.e. they carry that target's `sessionId`.
 ///
-/// Chromium runs in its own process group with its stdout and stderr in `<workDir>/chromium.log`
-/// and its profile in `<workDir>/profile`; the destructor kills the whole group (and waits for the
-/// browser), so no Chromium process outlives its Chromium object, whatever the test did.
+/// Chromium runs in its own process group with its stdout and stderr in `<workDir>/chromium.log`,
+/// its profile in `<workDir>/profile` and its XDG config and cache (where the crash handler keeps
+/// its database) in `<workDir>/xdg-*`. The destructor kills the whole group and the crash handler
+/// (a session of its own) and reaps them all (the test process is made a child subreaper), so no
+/// Chromium process outlives its Chromium object, whatever the test did.
 
 #include <cstdint>
 #include <stdexcept>
@@ -104,6 +106,7 @@ class Chromium {
   std::vector<nlohmann::json> responses_;  ///< responses not yet claimed by call()
   std::vector<nlohmann::json> events_;
   std::vector<ConsoleError> errors_;
+  std::string workDir_;
   std::string logPath_;
   std::string version_;
 };

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -277,6 +278,37 @@ std::string pointText(const std::array<double, 3>& p) {
   return s.str();
 }
 
+/// The processes (pids) whose command line mentions `text`, zombies included.
+std::vector<std::string> processesMentioning(const std::string& text) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream cmd(entry.path() / "cmdline", std::ios::binary);
+    const std::string cmdline((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    if (cmdline.find(text) != std::string::npos) found.push_back(name);
+  }
+  return found;
+}
+
+/// The zombie children of this process (pids): processes that ended and were not reaped.
+std::vector<std::string> zombieChildren() {
+  std::vector<std::string> found;
+  const std::string self = std::to_string(::getpid());
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line) || line.rfind(')') == std::string::npos) continue;
+    std::istringstream rest(line.substr(line.rfind(')') + 1));
+    std::string state, ppid;
+    rest >> state >> ppid;
+    if (state == "Z" && ppid == self) found.push_back(entry.path().filename().string());
+  }
+  return found;
+}
+
 /// The page's route from `start` (x, y, z in m, z up) as window.voxnav.routeFrom returns it.
 PageRoute routeFromPage(Page& page, const std::array<double, 3>& start) {
   std::ostringstream call;
@@ -300,7 +332,8 @@ class Browser : public ::testing::Test {
   void TearDown() override {
     if (chromium_ && HasFailure()) {
       const std::string log = chromium_->log();
-      std::cout << "--- Chromium's log (" << chromium_->logPath() << ") ---\n" << (log.empty() ? "(nothing but D-Bus noise)\n" : log);
+      std::cout << "--- Chromium's log (" << chromium_->logPath() << ") ---\n"
+                << (log.empty() ? "(nothing but D-Bus noise)\n" : log);
       if (!chromium_->consoleErrors().empty()) std::cout << "--- the page's errors ---\n" << chromium_->consoleErrorText();
     }
     chromium_.reset();  // kills Chromium before its profile is removed
@@ -656,10 +689,18 @@ TEST_F(Browser, ClientSeesEveryKindOfPageErrorAndLeavesNoProcessBehind) {
   const pid_t group = chromium_->pid();
   ASSERT_GT(group, 0);
   ASSERT_EQ(::kill(-group, 0), 0) << "Chromium's process group is not there while it runs";
+  EXPECT_GE(processesMentioning(dir_.string()).size(), 3u) << "Chromium's processes do not name their profile";
   chromium_.reset();
   errno = 0;
   EXPECT_EQ(::kill(-group, 0), -1) << "a process of Chromium's group " << group << " is still there";
   EXPECT_EQ(errno, ESRCH);
+  // Not even one outside the group (the crash handler runs in a session of its own).
+  std::string left;
+  for (const std::string& pid : processesMentioning(dir_.string())) left += " " + pid;
+  EXPECT_TRUE(left.empty()) << "processes naming " << dir_.string() << " are still there:" << left;
+  std::string zombies;
+  for (const std::string& pid : zombieChildren()) zombies += " " + pid;
+  EXPECT_TRUE(zombies.empty()) << "Chromium's processes ended but were not reaped:" << zombies;
 }
 
 TEST_F(Browser, TwoRoomsViewerDrawsCutsPicksAndRoutesLikeNavigate) {
