@@ -67,6 +67,8 @@ TEST(CliExport, ANavigationIsAWellFormedSceneWithItsLayersLegendAndFloor) {
     EXPECT_NEAR(pos["min"][1].get<double>(), 0.1025, 1e-5);
     EXPECT_NEAR(pos["max"][1].get<double>(), 0.1025, 1e-5);
     EXPECT_TRUE(mesh["attributes"].contains("COLOR_0"));
+    // glTF multiplies COLOR_0 by the base colour: white, so the floor shows the legend's colours.
+    EXPECT_EQ(glb.json["materials"][mesh["material"].get<int>()]["pbrMetallicRoughness"]["baseColorFactor"], nlohmann::json({1.0, 1.0, 1.0, 1.0}));
   }
   // The legend spans 0 to the farthest floor voxel's distance, in 20 bands.
   const auto& legends = glb.json["scenes"][0]["extras"]["legends"];

@@ -24,6 +24,7 @@ namespace {
 constexpr Rgb kHardGrey{205, 205, 200};
 constexpr Rgb kUnknownGrey{150, 150, 170};
 constexpr Rgb kNoValue{128, 128, 128};
+constexpr Rgb kWhite{255, 255, 255};
 constexpr double kFloorLift = 0.05;       // voxels: the floor above the model's coincident top faces
 constexpr std::size_t kStoreyShare = 15;  // % of the floor voxels a height needs to count as a storey
 
@@ -49,6 +50,7 @@ void addLabelledFloor(Scene& scene, const GridGeometry& g, const std::string& na
   for (std::size_t i = 0; i < labels.size(); ++i) colours[i] = colourOfLabel[labels[i]];
   SceneNode& node = scene.add(name, layer, SceneMode::Triangles);
   fillMesh(node, mesh, &colours);
+  node.material.colour = kWhite;  // glTF multiplies COLOR_0 by the base colour
   node.material.unlit = true;
   node.extras.emplace_back("voxels", static_cast<double>(cells.size()));
 }
@@ -208,6 +210,7 @@ void addScanPoints(Scene& scene, const std::vector<const ScanCloud*>& scans, std
   const float span = std::max(1e-3f, zHi - zLo);
   for (const ScanCloud* s : scans) {
     SceneNode& node = scene.add("scan " + s->name, "scans", SceneMode::Points);
+    node.material.colour = kWhite;
     node.material.unlit = true;
     for (std::size_t i = 0; i < s->points.size(); i += step) {
       const Eigen::Vector3f& p = s->points[i];

@@ -27,7 +27,7 @@ using SceneExtras = std::vector<std::pair<std::string, SceneValue>>;
 enum class SceneMode { Triangles, Lines, Points };
 
 struct SceneMaterial {
-  Rgb colour{200, 200, 200};
+  Rgb colour{200, 200, 200};  ///< the base colour; a node with per-vertex colours is drawn in their product with it (white: as they are)
   float opacity = 1.0f;     ///< < 1: blended
   bool unlit = false;       ///< drawn in its own colours with no lighting (KHR_materials_unlit): colour-coded data
   bool doubleSided = false;
