@@ -458,7 +458,8 @@ class Browser : public ::testing::Test {
     EXPECT_TRUE(firstFrame.is_number() && firstFrame.get<double>() > 0.0) << "window.voxnav.firstFrameMs: " << firstFrame.dump();
     if (firstFrame.is_number()) {
       RecordProperty("first_frame_ms", std::to_string(firstFrame.get<double>()));
-      std::cout << prefix << ": first frame " << firstFrame.get<double>() << " ms after navigation start\n";
+      std::cout << prefix << ": first frame " << firstFrame.get<double>() << " ms after navigation start (steps: "
+                << page.evaluate("window.voxnav.timings").dump() << ")\n";
     }
     EXPECT_TRUE(page.evaluate("window.voxnav.lastPick == null").get<bool>()) << "a pick before any click";
 

@@ -10,7 +10,8 @@
 // 'error'), firstFrameMs, frames, legend, setCut(h), routeFrom(x, y, z), lastPick.
 (function () {
   'use strict';
-  var api = { state: 'loading', error: '', firstFrameMs: null, frames: 0, legend: [], lastPick: null };
+  var api = { state: 'loading', error: '', firstFrameMs: null, frames: 0, legend: [], lastPick: null,
+              timings: { scriptMs: performance.now() } };
   window.voxnav = api;
 
   function fail(message) {
@@ -39,6 +40,7 @@
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.gammaOutput = true;  // r111: colours are linear in the scene, sRGB on the screen
   renderer.gammaFactor = 2.2;
+  api.timings.rendererMs = performance.now();  // a WebGL context: the browser's GPU process starts here
   var scene3 = new THREE.Scene();
   scene3.background = new THREE.Color(0xf4f4f2);
   scene3.add(new THREE.HemisphereLight(0xffffff, 0x8a8a80, 0.85));
@@ -327,12 +329,24 @@
   }
 
   prepareNav().then(function () {
+    api.timings.navigationMs = performance.now();
     new THREE.GLTFLoader().parse(decodeBase64(data.glb), '', function (gltf) {
+      api.timings.sceneMs = performance.now();
       var root = gltf.scene;
       root.traverse(function (o) {
         var layer = o.userData && o.userData.layer;
         if (layer && o !== root) (layers[layer] = layers[layer] || []).push(o);
         if (o.isPoints && o.material) { o.material.size = 2; o.material.sizeAttenuation = false; }
+        // Lit surfaces as Phong with flat shading rather than glTF's physically based material: the
+        // same look for grey voxel faces, and a far smaller shader to compile (software WebGL
+        // compiles the PBR one for a second).
+        if (o.isMesh && o.material && o.material.isMeshStandardMaterial) {
+          var m = o.material;
+          o.material = new THREE.MeshPhongMaterial({ color: m.color, opacity: m.opacity, transparent: m.transparent,
+                                                     side: m.side, vertexColors: m.vertexColors, flatShading: true,
+                                                     shininess: 0, specular: 0x000000, depthWrite: m.depthWrite });
+          m.dispose();
+        }
         // The floor lies on the model's top faces: drawn in front of them at equal depth.
         if ((layer === 'floor' || layer === 'floor-exits') && o.material) {
           o.material.polygonOffset = true;
