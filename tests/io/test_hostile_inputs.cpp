@@ -102,6 +102,21 @@ TEST(HostilePly, WrongByteOrderIsRefusedAsImplausiblePoints) {
       << message;
 }
 
+TEST(HostilePly, AnElementOfNoPropertiesAndAHugeCountCostsNothing) {
+  // Found by fuzzing: 777777777777777773 records of no properties were walked one by one (a
+  // timeout). They take no bytes, so the one vertex after them is read at once.
+  TempDir dir;
+  const float xyz[3] = {1.0f, 2.0f, 3.0f};
+  std::string bytes = "ply\nformat binary_little_endian 1.0\nelement nothing 777777777777777773\nelement vertex 1\n"
+                      "property float x\nproperty float y\nproperty float z\nend_header\n";
+  bytes.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  writeText(dir.file("empty_elements.ply"), bytes);
+  const std::vector<ScanCloud> scans = readScans(dir.file("empty_elements.ply"));
+  ASSERT_EQ(scans.size(), 1u);
+  ASSERT_EQ(scans[0].points.size(), 1u);
+  EXPECT_EQ(scans[0].points[0], Eigen::Vector3f(1.0f, 2.0f, 3.0f));
+}
+
 /// A one-scan PTX of 1 x 1 points, with `matrixRow4` as the translation row and `point` as its point.
 std::string hostilePtx(const std::string& matrixRow4, const std::string& point) {
   return "1\n1\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n" + matrixRow4 + "\n" + point + "\n";

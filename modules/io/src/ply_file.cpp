@@ -194,6 +194,9 @@ const char* walkBinary(const std::string& path, const PlyElement& el, const char
   const std::size_t fixed = el.minRecordBytes();
   checkRecordsFit(path, el, fixed, static_cast<std::size_t>(end - p));
   const bool lists = el.hasLists();
+  // Records of no properties take no bytes and hold nothing: a count of 10^18 of them (found by
+  // fuzzing) must not cost 10^18 iterations.
+  if (!lists && fixed == 0) return p;
   for (std::uint64_t i = 0; i < el.count; ++i) {
     const char* r = p;
     if (!lists) {
