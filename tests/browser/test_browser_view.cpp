@@ -548,6 +548,17 @@ class Browser : public ::testing::Test {
     bool mentioned = false;
     for (const auto& t : shown) mentioned = mentioned || info.find(t.get<std::string>()) != std::string::npos;
     EXPECT_TRUE(mentioned) << "#info does not mention the distance " << seen.picked.distance << " m: \"" << info << "\"";
+    // The picked route is drawn (a magenta tube, 0xff00c0) once the page has drawn its next frame.
+    page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))", true);
+    const Image routed = screenshot(page, prefix + "_5_route");
+    int magenta = 0;
+    for (int y = 0; y < routed.height; ++y) {
+      for (int x = 0; x < routed.width; ++x) {
+        const Rgb c = routed.at(x, y);
+        magenta += c.r > 200 && c.g < 90 && c.b > 140 && c.b < 240;
+      }
+    }
+    EXPECT_GT(magenta, 20) << "no picked route (magenta) on the picture after the click";
 
     chromium_->drainEvents(0.05);
     EXPECT_TRUE(chromium_->consoleErrors().empty()) << chromium_->consoleErrorText();
