@@ -347,9 +347,7 @@ void runDemo(Context& ctx, const DemoOptions& o) {
   if (!page) ctx.warn("no view/ page: three.js is not installed (apt install libjs-three)");
   if (page) {
     Scene view = pipeline::navigationScene(model, ClassScheme::Model, navOut.field.get(), navOut.routes);
-    std::vector<std::pair<std::string, Eigen::Vector3d>> marks;
-    for (const Station& st : stations) marks.emplace_back("station " + st.name, st.pose.position);
-    pipeline::addMarkers(view, "stations", marks, 0.25, Rgb{40, 90, 220});
+    pipeline::addStations(view, stations);
     std::vector<ScanCloud> clouds;
     for (const ScanResult& scan : simOut.scans) clouds.push_back(scanCloudFrom(scan));
     std::vector<const ScanCloud*> cloudPtrs;

@@ -146,12 +146,7 @@ void addNavigationFolder(Context& ctx, const ExportArgs& a, SceneSource& src) {
   }
   if (floor.floor.empty()) throw InputError(labelsPath, "holds no navigable floor (label 2)");
 
-  pipeline::addGridExtras(src.scene, g);
-  src.triangles += pipeline::addModelSurface(src.scene, model.grid, model.scheme);
-  pipeline::addDistanceFloor(src.scene, g, floor.floor, floor.distance, a.bands);
-  pipeline::addNearestExitFloor(src.scene, g, floor.floor, floor.exit, nav.exits);
   std::vector<std::vector<Eigen::Vector3d>> routes;
-  std::vector<std::pair<std::string, Eigen::Vector3d>> exits;
   try {
     for (const nlohmann::json& line : m.at("descent_routes_m")) {
       routes.emplace_back();
@@ -160,12 +155,11 @@ void addNavigationFolder(Context& ctx, const ExportArgs& a, SceneSource& src) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(manifestPath, std::string("malformed routes: ") + e.what());
   }
-  for (std::size_t e = 0; e < nav.exits.size(); ++e) {
-    const Eigen::Vector3d c = g.center(nav.exitVoxels[e]);
-    exits.emplace_back("exit " + nav.exits[e], Eigen::Vector3d(c.x(), c.y(), c.z() + 0.5 * g.voxelSize));
-  }
-  pipeline::addRoutes(src.scene, routes, 1.2 * g.voxelSize);
-  pipeline::addMarkers(src.scene, "exits", exits, std::max(0.3, 4 * g.voxelSize), Rgb{20, 160, 60});
+  pipeline::addGridExtras(src.scene, g);
+  src.triangles += pipeline::addModelSurface(src.scene, model.grid, model.scheme);
+  pipeline::SceneOptions options;
+  options.distanceBands = a.bands;
+  pipeline::addNavigation(src.scene, g, floor, nav.exits, nav.exitVoxels, routes, options);
   src.nav = std::move(nav);
   src.title = fs::path(modelPath).stem().string() + ": navigation (" + m.value("actor", std::string("actor")) + ")";
   addInput(ctx.summary, manifestPath, FileKind::NavigationResult);
@@ -187,9 +181,7 @@ SceneSource loadScene(Context& ctx, const ExportArgs& a) {
     ctx.summary["grid"] = gridJson(model.grid.geometry());
   }
   if (!a.stations.empty()) {
-    std::vector<std::pair<std::string, Eigen::Vector3d>> markers;
-    for (const Station& s : io::readStations(a.stations)) markers.emplace_back("station " + s.name, s.pose.position);
-    pipeline::addMarkers(src.scene, "stations", markers, 0.25, Rgb{40, 90, 220});
+    pipeline::addStations(src.scene, io::readStations(a.stations));
     addInput(ctx.summary, a.stations, FileKind::Stations);
   }
   if (!a.scans.empty()) {

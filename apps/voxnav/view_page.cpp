@@ -161,24 +161,19 @@ ViewNavigation viewNavigation(const DistanceFieldResult& field, double snap) {
   n.snap = snap;
   for (const ExitPoint& e : field.exits) n.exits.push_back(e.name);
   n.exitVoxels = field.exitVoxels;
-  // Linear index order is z-major: gather per column, then sort.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> order;  // (linear index, space index)
-  order.reserve(field.space.voxelCount());
+  n.index.reserve(field.space.voxelCount());
   for (int y = 0; y < g.dims.y(); ++y) {
     for (int x = 0; x < g.dims.x(); ++x) {
       for (std::uint32_t k = field.space.columnBegin(x, y); k < field.space.columnEnd(x, y); ++k) {
         const auto& run = field.space.runs()[k];
         for (int z = run.z0; z < run.z1; ++z) {
-          order.emplace_back(static_cast<std::uint32_t>(g.index(x, y, z)), run.first + static_cast<std::uint32_t>(z - run.z0));
+          const std::uint32_t i = run.first + static_cast<std::uint32_t>(z - run.z0);
+          n.index.push_back(static_cast<std::uint32_t>(g.index(x, y, z)));
+          n.distance.push_back(field.distance[i]);
+          n.kind.push_back(field.kind[i]);
         }
       }
     }
-  }
-  std::sort(order.begin(), order.end());
-  for (const auto& [linear, i] : order) {
-    n.index.push_back(linear);
-    n.distance.push_back(field.distance[i]);
-    n.kind.push_back(field.kind[i]);
   }
   return n;
 }

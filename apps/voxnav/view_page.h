@@ -16,7 +16,8 @@
 namespace voxnav::cli {
 
 /// What the page needs to find routes itself (the descent of navigation/routes.h): the navigable
-/// space (floor and layer voxels, by linear index x + nx (y + ny z), ascending), their distances
+/// space (floor and layer voxels, by linear index x + nx (y + ny z), in any order: the page's
+/// encoding orders them by column), their distances
 /// (+inf where no exit is reached), their kind (NavLabel), the field's moves and snap distance,
 /// and the exits with their floor voxels.
 struct ViewNavigation {

@@ -250,6 +250,26 @@ FloorValues floorValues(const DistanceFieldResult& field) {
   return v;
 }
 
+void addNavigation(Scene& scene, const GridGeometry& g, const FloorValues& floor, const std::vector<std::string>& exitNames,
+                   const std::vector<Eigen::Vector3i>& exitVoxels, const std::vector<std::vector<Eigen::Vector3d>>& routes,
+                   const SceneOptions& o) {
+  addDistanceFloor(scene, g, floor.floor, floor.distance, o.distanceBands);
+  addNearestExitFloor(scene, g, floor.floor, floor.exit, exitNames);
+  addRoutes(scene, routes, o.routeWidth > 0 ? o.routeWidth : 1.2 * g.voxelSize);
+  std::vector<std::pair<std::string, Eigen::Vector3d>> exits;
+  for (std::size_t e = 0; e < exitNames.size() && e < exitVoxels.size(); ++e) {
+    const Eigen::Vector3d c = g.center(exitVoxels[e]);
+    exits.emplace_back("exit " + exitNames[e], Eigen::Vector3d(c.x(), c.y(), c.z() + 0.5 * g.voxelSize));
+  }
+  addMarkers(scene, "exits", exits, o.markerSize > 0 ? o.markerSize : std::max(0.3, 4 * g.voxelSize), Rgb{20, 160, 60});
+}
+
+void addStations(Scene& scene, const std::vector<Station>& stations) {
+  std::vector<std::pair<std::string, Eigen::Vector3d>> markers;
+  for (const Station& s : stations) markers.emplace_back("station " + s.name, s.pose.position);
+  addMarkers(scene, "stations", markers, 0.25, Rgb{40, 90, 220});
+}
+
 Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const DistanceFieldResult* field,
                       const std::vector<Route>& routes, const SceneOptions& o) {
   Scene scene;
@@ -257,23 +277,13 @@ Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const Distanc
   addGridExtras(scene, g);
   addModelSurface(scene, model, scheme);
   if (field != nullptr) {
-    const FloorValues fv = floorValues(*field);
-    addDistanceFloor(scene, g, fv.floor, fv.distance, o.distanceBands);
     std::vector<std::string> names;
-    std::vector<std::pair<std::string, Eigen::Vector3d>> exits;
-    for (std::size_t e = 0; e < field->exits.size(); ++e) {
-      names.push_back(field->exits[e].name);
-      const Eigen::Vector3i v = field->exitVoxels[e];
-      const Eigen::Vector3d c = g.center(v);
-      exits.emplace_back("exit " + field->exits[e].name, Eigen::Vector3d(c.x(), c.y(), c.z() + 0.5 * g.voxelSize));
-    }
-    addNearestExitFloor(scene, g, fv.floor, fv.exit, names);
+    for (const ExitPoint& e : field->exits) names.push_back(e.name);
     std::vector<std::vector<Eigen::Vector3d>> lines;
     for (const Route& r : routes) {
       if (r.reached) lines.push_back(r.points);
     }
-    addRoutes(scene, lines, o.routeWidth > 0 ? o.routeWidth : 1.2 * g.voxelSize);
-    addMarkers(scene, "exits", exits, o.markerSize > 0 ? o.markerSize : std::max(0.3, 4 * g.voxelSize), Rgb{20, 160, 60});
+    addNavigation(scene, g, floorValues(*field), names, field->exitVoxels, lines, o);
   }
   return scene;
 }

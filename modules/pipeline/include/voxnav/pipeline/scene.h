@@ -19,6 +19,7 @@
 #include <voxnav/core/voxel_class.h>
 #include <voxnav/pipeline/navigate.h>
 #include <voxnav/sensor/scan_cloud.h>
+#include <voxnav/sensor/scan_result.h>
 
 namespace voxnav::pipeline {
 
@@ -68,17 +69,29 @@ void addScanPoints(Scene& scene, const std::vector<const ScanCloud*>& scans, std
 /// picked point back to voxels.
 void addGridExtras(Scene& scene, const GridGeometry& g);
 
+/// The floor voxels of a run's field with their distances and nearest exits (for the builders).
+struct FloorValues {
+  std::vector<Eigen::Vector3i> floor;
+  std::vector<float> distance;
+  std::vector<int> exit;  ///< exit index, -1 where none is reached
+};
+[[nodiscard]] FloorValues floorValues(const DistanceFieldResult& field);
+
+/// What a navigation adds to a scene, from plain data (a run in memory or the files it wrote):
+/// the floor by distance (options.distanceBands) and by nearest exit, the routes (polylines at
+/// standing height) and the exits as markers named "exit NAME" standing on the floor voxels they
+/// snapped to.
+void addNavigation(Scene& scene, const GridGeometry& g, const FloorValues& floor, const std::vector<std::string>& exitNames,
+                   const std::vector<Eigen::Vector3i>& exitVoxels, const std::vector<std::vector<Eigen::Vector3d>>& routes,
+                   const SceneOptions& options = {});
+
+/// Scanner stations as markers named "station NAME" (layer "stations").
+void addStations(Scene& scene, const std::vector<Station>& stations);
+
 /// The whole scene of a navigation on its model: the surface, the floor by distance and by
 /// nearest exit, the reached routes (descent polylines), the exits. Without a field, the surface.
 [[nodiscard]] Scene navigationScene(const VoxelModel& model, ClassScheme scheme, const DistanceFieldResult* field,
                                     const std::vector<Route>& routes, const SceneOptions& options = {});
 
-/// The floor voxels of a run's field with their distances and nearest exits (for the builders).
-struct FloorValues {
-  std::vector<Eigen::Vector3i> floor;
-  std::vector<float> distance;
-  std::vector<int> exit;
-};
-[[nodiscard]] FloorValues floorValues(const DistanceFieldResult& field);
 
 }  // namespace voxnav::pipeline
