@@ -36,6 +36,15 @@ double srgbToLinear(std::uint8_t c) {
   return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
 }
 
+// srgbToLinear of every byte, as bytes (COLOR_0 is normalized unsigned bytes).
+std::array<std::uint8_t, 256> linearBytes() {
+  std::array<std::uint8_t, 256> lin{};
+  for (int c = 0; c < 256; ++c) {
+    lin[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255.0 * srgbToLinear(static_cast<std::uint8_t>(c))));
+  }
+  return lin;
+}
+
 nlohmann::json toJson(const SceneValue& v) {
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
   if (const auto* d = std::get_if<double>(&v)) return std::isfinite(*d) ? nlohmann::json(*d) : nlohmann::json(nullptr);
@@ -129,8 +138,7 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene) {
     if (!n.colours.empty()) {
       std::vector<std::uint8_t> rgba;
       rgba.reserve(n.colours.size() * 4);
-      std::array<std::uint8_t, 256> lin{};
-      for (int c = 0; c < 256; ++c) lin[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255.0 * srgbToLinear(static_cast<std::uint8_t>(c))));
+      static const std::array<std::uint8_t, 256> lin = linearBytes();
       for (const Rgb& c : n.colours) rgba.insert(rgba.end(), {lin[c.r], lin[c.g], lin[c.b], 255});
       attributes["COLOR_0"] = b.accessor({{"bufferView", b.view(rgba.data(), rgba.size(), kArrayBuffer)},
                                           {"componentType", kUnsignedByte},
