@@ -66,8 +66,7 @@ void checkSameGrid(const GridGeometry& a, const GridGeometry& b, const std::stri
   }
 }
 
-/// A navigation folder: the model (its manifest's or --model), the space and distances from the
-/// .nrrd files, the exits and descent routes from navigation.json.
+/// Whether `p` names a navigation manifest (navigation.json, or PREFIXnavigation.json).
 bool isManifest(const fs::path& p) {
   const std::string name = p.filename().string(), suffix = "navigation.json";
   return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -90,6 +89,8 @@ std::string manifestOf(const std::string& input) {
   throw InputError(input, "holds several navigations (" + list + "): give one of these files instead of the folder");
 }
 
+/// A navigation folder: the model (its manifest's or --model), the space and distances from the
+/// .nrrd files, the exits and descent routes from navigation.json.
 void addNavigationFolder(Context& ctx, const ExportArgs& a, SceneSource& src) {
   const std::string manifestPath = manifestOf(a.input);
   const fs::path dir = fs::path(manifestPath).parent_path();
