@@ -73,3 +73,8 @@ target_compile_definitions(bench_planning PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_S
 voxnav_add_bench(bench_scan_io NO_MAIN SOURCES bench_scan_io.cpp DEPS voxnav::io voxnav::sensor ${PCL_LIBRARIES})
 target_include_directories(bench_scan_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(bench_scan_io PRIVATE ${PCL_DEFINITIONS})
+# The first frame of a `voxnav view` page in headless Chromium (issue 16), with the browser tests'
+# DevTools client; skipped at run time without Chromium.
+voxnav_add_bench(bench_view NO_MAIN SOURCES bench_view.cpp ../tests/browser/cdp_client.cpp DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_view PRIVATE VOXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VOXNAV_EXE="$<TARGET_FILE:voxnav>")
+add_dependencies(bench_view voxnav)

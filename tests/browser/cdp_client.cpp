@@ -415,6 +415,38 @@ void Page::navigate(const std::string& url) {
   }
 }
 
+double Page::waitForWebGl() {
+  const nlohmann::json ms = evaluate(
+      "(() => { const t = performance.now(); const gl = document.createElement('canvas').getContext('webgl');"
+      " const ms = performance.now() - t; if (gl) { const e = gl.getExtension('WEBGL_lose_context'); if (e) e.loseContext(); }"
+      " return gl ? ms : -1; })()",
+      false, 60.0);
+  if (!ms.is_number() || ms.get<double>() < 0.0) throw CdpError("Chromium gives no WebGL context (" + ms.dump() + ")");
+  return ms.get<double>();
+}
+
+void Page::waitForViewer(double timeoutSeconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutSeconds);
+  std::string state;
+  for (;;) {
+    state = evaluate("(() => { const v = window.voxnav; return v ? String(v.state) : 'no window.voxnav'; })()");
+    if (state == "ready" || state == "error") break;
+    if (!browser_.consoleErrors().empty()) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw CdpError("the page is not ready after " + std::to_string(timeoutSeconds) + " s (window.voxnav.state: " + state + ")\n" +
+                     browser_.consoleErrorText());
+    }
+    browser_.drainEvents(0.1);
+  }
+  browser_.drainEvents(0.05);
+  if (state != "ready" || !browser_.consoleErrors().empty()) {
+    // window.voxnav.error: the page's own message, where it gives one.
+    const std::string error = evaluate("String((window.voxnav && window.voxnav.error) || '')");
+    throw CdpError("the page reported errors while loading (window.voxnav.state: " + state +
+                   (error.empty() ? "" : ", window.voxnav.error: " + error) + "):\n" + browser_.consoleErrorText());
+  }
+}
+
 nlohmann::json Page::evaluate(const std::string& expression, bool awaitPromise, double timeoutSeconds) {
   const nlohmann::json params = {{"expression", expression}, {"returnByValue", true}, {"awaitPromise", awaitPromise}};
   const nlohmann::json r = call("Runtime.evaluate", params, timeoutSeconds);

@@ -133,6 +133,17 @@ class Page {
   /// A left click at viewport pixel (x, y): mouseMoved, mousePressed, mouseReleased.
   void click(double x, double y);
 
+  /// Makes (and loses again) a WebGL context on this page and returns the milliseconds that took;
+  /// throws CdpError when the browser gives none. Chromium brings its GPU process up after its own
+  /// start, and a context waits for it: called on the blank page, this leaves the browser in the
+  /// state of one that is already running when a user opens a page.
+  double waitForWebGl();
+
+  /// Polls `window.voxnav.state` (a page of `voxnav view`) until it is 'ready', for at most
+  /// `timeoutSeconds`. Throws CdpError on 'error' (with the page's own message), on any console
+  /// error (ConsoleError) and on the timeout.
+  void waitForViewer(double timeoutSeconds = 60.0);
+
  private:
   Chromium& browser_;
   std::string session_;

@@ -355,27 +355,16 @@ class Browser : public ::testing::Test {
     chromium_ = std::make_unique<Chromium>(chromiumBinary_, dir_.string(), kViewWidth, kViewHeight);
     Page page(*chromium_, chromium_->openPage());
     page.setViewport(kViewWidth, kViewHeight);
+    // The page's own load is measured in a running browser, as a user opens it, not the browser's
+    // start: Chromium's GPU process comes up about 1.2-1.5 s after its launch here, and a page
+    // opened at once waits for it inside its first frame (bench/bench_view.cpp measures both).
+    page.waitForWebGl();
+    const double gpuUpSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     page.navigate("file://" + fs::absolute(indexHtml).string());
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    std::string state;
-    for (;;) {
-      state = page.evaluate("(() => { const v = window.voxnav; return v ? String(v.state) : 'no window.voxnav'; })()");
-      if (state == "ready" || state == "error") break;
-      if (!chromium_->consoleErrors().empty()) break;
-      if (std::chrono::steady_clock::now() > deadline) {
-        throw CdpError("the page is not ready after 60 s (window.voxnav.state: " + state + ")\n" + chromium_->consoleErrorText());
-      }
-      chromium_->drainEvents(0.1);
-    }
-    chromium_->drainEvents(0.05);
-    if (state != "ready" || !chromium_->consoleErrors().empty()) {
-      // window.voxnav.error: the page's own message, where it gives one.
-      const std::string error = page.evaluate("String((window.voxnav && window.voxnav.error) || '')");
-      throw CdpError("the page reported errors while loading (window.voxnav.state: " + state +
-                     (error.empty() ? "" : ", window.voxnav.error: " + error) + "):\n" + chromium_->consoleErrorText());
-    }
+    page.waitForViewer(60.0);
     std::cout << chromium_->version() << ": the page is ready "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s after Chromium's start\n";
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s after Chromium's start (its WebGL was up after " << gpuUpSeconds << " s)\n";
     return page;
   }
 

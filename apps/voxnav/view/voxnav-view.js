@@ -7,7 +7,8 @@
 // the neighbour (the field's own moves, in their order) with the smallest distance until 0.
 //
 // window.voxnav is the page's interface for tests and users: state ('loading', 'ready',
-// 'error'), firstFrameMs, frames, legend, setCut(h), routeFrom(x, y, z), lastPick.
+// 'error'), firstFrameMs (ms after navigation start; its steps in timings), frames, legend,
+// setCut(h), routeFrom(x, y, z), lastPick.
 (function () {
   'use strict';
   var api = { state: 'loading', error: '', firstFrameMs: null, frames: 0, legend: [], lastPick: null,
@@ -36,11 +37,14 @@
   document.getElementById('title').textContent = data.title || 'voxnav';
 
   var canvas = document.getElementById('view');
+  // The drawing buffer at the window's size from the start, not resized at the first frame.
+  canvas.width = Math.floor(canvas.clientWidth * (window.devicePixelRatio || 1));
+  canvas.height = Math.floor(canvas.clientHeight * (window.devicePixelRatio || 1));
   var renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.gammaOutput = true;  // r111: colours are linear in the scene, sRGB on the screen
   renderer.gammaFactor = 2.2;
-  api.timings.rendererMs = performance.now();  // a WebGL context: the browser's GPU process starts here
+  api.timings.rendererMs = performance.now();  // a WebGL context: waits for the browser's GPU process
   var scene3 = new THREE.Scene();
   scene3.background = new THREE.Color(0xf4f4f2);
   scene3.add(new THREE.HemisphereLight(0xffffff, 0x8a8a80, 0.85));
@@ -375,6 +379,11 @@
       cut.value = typeof defaultCut === 'number' && defaultCut < box.max.y ? String(defaultCut) : cut.max;
       applyCut();
       nextFrame().then(function () {
+        // The frame is drawn when the GPU process has run its commands, not when render() returned
+        // (drawCallMs): reading one pixel back waits for that.
+        api.timings.drawCallMs = performance.now();
+        var gl = renderer.getContext();
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
         api.firstFrameMs = performance.now();
         api.state = 'ready';
       });
