@@ -186,7 +186,7 @@ std::vector<ScanCloud> readPtx(const std::string& path) {
       }
     }
     // Lines of the organised cloud = PTX columns (rows points each).
-    scans.push_back(scanCloudFromOrganised(grid, rows, columns, pose, stem));
+    scans.push_back(scanCloudFromOrganised(std::move(grid), rows, columns, pose, stem));
   }
   if (scans.empty()) throw InputError(path, "no scan in the PTX file (empty file?)");
   if (scans.size() > 1) {

@@ -5,7 +5,7 @@
 // become misses by scanCloudFromOrganised), 3DTK, PTX and E57 through their own readers, which
 // return ScanClouds already.
 //
-// Cost: that of the reader; PCD/PLY copy the cloud once more into the ScanCloud.
+// Cost: that of the reader; a PCD's or PLY's points become the ScanCloud's returns in place.
 
 #include <voxnav/io/scan_file.h>
 
@@ -31,7 +31,7 @@ std::string lowerExtension(const std::string& path) {
 }
 
 ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options, bool ply) {
-  const OrganisedCloud cloud = readOrganisedCloud(path);
+  OrganisedCloud cloud = readOrganisedCloud(path);
   const std::string name = std::filesystem::path(path).stem().string();
   Pose pose = cloud.viewpoint;
   const bool identity = pose.position.isZero() && pose.orientation.isApprox(Eigen::Quaterniond::Identity());
@@ -40,9 +40,9 @@ ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options,
   // likely means "not stated", which the caller is told so it can warn.
   const bool stated = !identity || (ply && options.plyPose);
   if (cloud.organised()) {
-    // scanCloudFromOrganised holds per lattice point 32 bytes of angles, a flag and the returns as they grow (24).
-    requireMemory(checkedBytes(cloud.points.size(), 57, "scan"), "the scan of " + path + " (its beams)");
-    ScanCloud out = scanCloudFromOrganised(cloud.points, cloud.width, cloud.height, pose, name);
+    // scanCloudFromOrganised keeps the lattice as the returns and adds a direction per miss (12 bytes).
+    requireMemory(checkedBytes(cloud.points.size(), sizeof(Eigen::Vector3f), "scan"), "the scan of " + path + " (its beams)");
+    ScanCloud out = scanCloudFromOrganised(std::move(cloud.points), cloud.width, cloud.height, pose, name);
     out.poseStated = stated;
     return out;
   }
@@ -50,12 +50,17 @@ ScanCloud fromOrganised(const std::string& path, const ScanReadOptions& options,
   out.name = name;
   out.pose = pose;
   out.poseStated = stated;
-  requireMemory(checkedBytes(cloud.points.size(), sizeof(Eigen::Vector3f), "scan"), "the returns of " + path);
-  out.points.reserve(cloud.points.size());
-  for (const auto& p : cloud.points) {
-    if (p.allFinite()) out.points.push_back(p);
-  }
+  out.points = std::move(cloud.points);
+  out.points.erase(std::remove_if(out.points.begin(), out.points.end(), [](const Eigen::Vector3f& p) { return !p.allFinite(); }),
+                   out.points.end());
   return out;
+}
+
+/// A vector of one scan, moved in (a braced list would copy it: its elements are const).
+std::vector<ScanCloud> one(ScanCloud&& scan) {
+  std::vector<ScanCloud> v;
+  v.push_back(std::move(scan));
+  return v;
 }
 
 }  // namespace
@@ -84,9 +89,9 @@ const char* scanFormatName(ScanFormat format) {
 
 std::vector<ScanCloud> readScans(const std::string& path, const ScanReadOptions& options) {
   switch (scanFormatFromPath(path)) {
-    case ScanFormat::Pcd: return {fromOrganised(path, options, false)};
-    case ScanFormat::Ply: return {fromOrganised(path, options, true)};
-    case ScanFormat::ThreeDtk: return {readThreeDtkScan(path, options.threeDtk)};
+    case ScanFormat::Pcd: return one(fromOrganised(path, options, false));
+    case ScanFormat::Ply: return one(fromOrganised(path, options, true));
+    case ScanFormat::ThreeDtk: return one(readThreeDtkScan(path, options.threeDtk));
     case ScanFormat::Ptx: return readPtx(path);
     case ScanFormat::E57: return readE57(path);
   }

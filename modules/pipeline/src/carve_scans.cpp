@@ -14,7 +14,7 @@
 namespace voxnav::pipeline {
 namespace {
 constexpr std::size_t kEvidenceBytesPerVoxel = 8;    // EvidenceCompletion's work, measured (ScanCarving::finish)
-constexpr std::size_t kSamplingBytesPerReturn = 32;  // estimateSampling's directions and heights
+constexpr std::size_t kSamplingBytesPerReturn = 8;  // estimateSampling's heights (its directions are made when needed)
 }  // namespace
 
 void ScanBounds::add(const ScanCloud& scan, const std::string& file) {
@@ -73,7 +73,7 @@ void ScanCarving::add(const ScanCloud& scan) {
 
 void ScanCarving::add(ScanCloud& scan) {
   if (!scan.sampling.known()) {
-    // estimateSampling holds every return's direction (24 bytes) and height (8) without asking.
+    // estimateSampling holds every return's height (8 bytes) without asking.
     requireMemory(checkedBytes(scan.points.size(), kSamplingBytesPerReturn, "sampling"),
                   "measuring the angular steps of scan '" + scan.name + "'");
     scan.sampling = estimateSampling(scan);

@@ -15,8 +15,10 @@
 // at (r, c) then gets the direction of (azimuth of its azimuth line, elevation of its elevation
 // line); a hole on a line without any return gets none and is dropped.
 //
-// Cost: O(width * height) time, four fast arctangents per return (the layouts' scatter) and one
-// atan2 per line; 33 bytes per point of extra memory while it runs.
+// Cost: O(width * height) time in three passes (each return's sines and cosines are made again in
+// each rather than held), four fast arctangents per return (the layouts' scatter) and one atan2
+// per line; no memory per point beyond the misses: the lattice, moved in, is compacted in place
+// into the returns.
 
 #include <voxnav/sensor/scan_cloud.h>
 
@@ -127,8 +129,8 @@ ScanCloud scanCloudFromRangeImage(const RangeImage& image, const ScannerModel& s
   return out;
 }
 
-ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int height, const Pose& pose,
-                                 const std::string& name, std::size_t* dropped) {
+ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, const Pose& pose, const std::string& name,
+                                 std::size_t* dropped) {
   if (width < 0 || height < 0 ||
       organised.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     throw std::invalid_argument("scanCloudFromOrganised: '" + name + "' holds " + std::to_string(organised.size()) +
@@ -137,43 +139,45 @@ ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int heigh
   ScanCloud out;
   out.name = name;
   out.pose = pose;
-  std::size_t holes = 0;
-  for (const Eigen::Vector3f& p : organised) {
-    if (finite(p)) out.points.push_back(p); else ++holes;
-  }
+  // The returns are the lattice's finite points in their order: the lattice itself, compacted in
+  // place once the misses are known (no copy).
+  const auto keepReturns = [&out, &organised] {
+    organised.erase(std::remove_if(organised.begin(), organised.end(), [](const Eigen::Vector3f& p) { return !finite(p); }),
+                    organised.end());
+    out.points = std::move(organised);
+  };
+  const auto holes = static_cast<std::size_t>(std::count_if(organised.begin(), organised.end(),
+                                                            [](const Eigen::Vector3f& p) { return !finite(p); }));
   if (dropped != nullptr) *dropped = 0;
-  if (holes == 0) return out;
-  if (height <= 1 || width <= 1) {
-    if (dropped != nullptr) *dropped = holes;
+  if (holes == 0 || height <= 1 || width <= 1) {
+    if (dropped != nullptr && holes > 0) *dropped = holes;
+    keepReturns();
     return out;
   }
   const auto W = static_cast<std::size_t>(width), H = static_cast<std::size_t>(height);
   const Eigen::Matrix3d toScanner = pose.orientation.conjugate().toRotationMatrix();
   const Eigen::Vector3d t = pose.position;
-  // Each return's azimuth and elevation as sines and cosines in the scanner frame (no
-  // trigonometric call: sin az = y / r, cos el = r / |d|, ...); a return on the scanner's axis has
-  // no azimuth and is left out.
+  // A return's azimuth and elevation as sines and cosines in the scanner frame (no trigonometric
+  // call: sin az = y / r, cos el = r / |d|, ...), made again in each pass rather than held (32
+  // bytes a point); false for a miss and for a return on the scanner's axis (no azimuth).
   struct Angles {
     double sinAz, cosAz, sinEl, cosEl;
   };
-  std::vector<Angles> angles(organised.size());
-  std::vector<unsigned char> usable(organised.size(), 0);
-  for (std::size_t i = 0; i < organised.size(); ++i) {
+  const auto anglesOf = [&](std::size_t i, Angles& a) {
     const Eigen::Vector3f& p = organised[i];
-    if (!finite(p)) continue;
+    if (!finite(p)) return false;
     const Eigen::Vector3d d = toScanner * (p.cast<double>() - t);
     const double r = std::sqrt(d.x() * d.x() + d.y() * d.y()), len = d.norm();
-    if (!(r > 0.0) || !(len > 0.0)) continue;
-    angles[i] = {d.y() / r, d.x() / r, std::clamp(d.z() / len, -1.0, 1.0), r / len};
-    usable[i] = 1;
-  }
+    if (!(r > 0.0) || !(len > 0.0)) return false;
+    a = {d.y() / r, d.x() / r, std::clamp(d.z() / len, -1.0, 1.0), r / len};
+    return true;
+  };
   // Per row and per column: azimuth and elevation means (both layouts at once).
   LineAngles rowAz(H), rowEl(H), colAz(W), colEl(W);
+  Angles a{};
   for (std::size_t r = 0; r < H; ++r) {
     for (std::size_t c = 0; c < W; ++c) {
-      const std::size_t i = r * W + c;
-      if (!usable[i]) continue;
-      const Angles& a = angles[i];
+      if (!anglesOf(r * W + c, a)) continue;
       rowAz.add(r, a.sinAz, a.cosAz);
       rowEl.add(r, a.sinEl, a.cosEl);
       colAz.add(c, a.sinAz, a.cosAz);
@@ -185,9 +189,7 @@ ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int heigh
   double spreadA = 0.0, spreadB = 0.0;
   for (std::size_t r = 0; r < H; ++r) {
     for (std::size_t c = 0; c < W; ++c) {
-      const std::size_t i = r * W + c;
-      if (!usable[i]) continue;
-      const Angles& a = angles[i];
+      if (!anglesOf(r * W + c, a)) continue;
       spreadA += angularGap(a.sinEl, a.cosEl, rowElMean[r]) + angularGap(a.sinAz, a.cosAz, colAzMean[c]);
       spreadB += angularGap(a.sinAz, a.cosAz, rowAzMean[r]) + angularGap(a.sinEl, a.cosEl, colElMean[c]);
     }
@@ -212,6 +214,7 @@ ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int heigh
     }
   }
   if (dropped != nullptr) *dropped = lost;
+  keepReturns();
   return out;
 }
 

@@ -29,7 +29,8 @@ namespace {
 
 constexpr double kDeg = 180.0 / detail::kPi;
 
-double quantile(std::vector<double> v, double q) {
+/// The q-quantile of `v` (which it reorders; asking again for another q gives the exact one too).
+double quantile(std::vector<double>& v, double q) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
@@ -41,6 +42,40 @@ struct CellKey {
     return (static_cast<std::int64_t>(x) + (1 << 20)) | ((static_cast<std::int64_t>(y) + (1 << 20)) << 21) |
            ((static_cast<std::int64_t>(z) + (1 << 20)) << 42);
   }
+};
+
+/// The returns' unit directions in the scanner frame, made from the points when asked (the same
+/// arithmetic each time) rather than held: 24 bytes a return. Returns at the scanner or not finite
+/// have none and are left out (then an index of the others is kept).
+class Directions {
+ public:
+  explicit Directions(const ScanCloud& scan)
+      : points_(scan.points), toScanner_(scan.pose.orientation.normalized().conjugate()), position_(scan.pose.position) {
+    const auto valid = [this](std::size_t i) {
+      const double n = (toScanner_ * (points_[i].cast<double>() - position_)).norm();
+      return n > 0.0 && std::isfinite(n);
+    };
+    std::size_t i = 0;
+    while (i < points_.size() && valid(i)) ++i;
+    if (i == points_.size()) return;
+    index_.reserve(points_.size());
+    for (std::size_t k = 0; k < points_.size(); ++k) {
+      if (valid(k)) index_.push_back(k);
+    }
+    indexed_ = true;
+  }
+  [[nodiscard]] std::size_t size() const { return indexed_ ? index_.size() : points_.size(); }
+  [[nodiscard]] Eigen::Vector3d operator[](std::size_t k) const {
+    const Eigen::Vector3d d = toScanner_ * (points_[indexed_ ? index_[k] : k].cast<double>() - position_);
+    return d / d.norm();
+  }
+
+ private:
+  const PointSet& points_;
+  Eigen::Quaterniond toScanner_;
+  Eigen::Vector3d position_;
+  bool indexed_ = false;
+  std::vector<std::size_t> index_;
 };
 
 /// The cells of size `cell` on [-1, 1]^3 as bits: which cells hold a sampled direction or touch one.
@@ -77,8 +112,7 @@ class CellMask {
 /// The median nearest-neighbour angles (elevation-wise, azimuth-wise; radians) of `sample` among
 /// `dirs`, with cells of size `cell`; NaN where fewer than a quarter of the samples found one.
 /// Only the directions in the 27 cells around a sampled one are hashed (a bit mask finds them).
-std::pair<double, double> nearestSteps(const std::vector<Eigen::Vector3d>& dirs, const std::vector<std::size_t>& sample,
-                                       double cell) {
+std::pair<double, double> nearestSteps(const Directions& dirs, const std::vector<std::size_t>& sample, double cell) {
   CellMask mask(cell);
   int x, y, z;
   for (const std::size_t i : sample) {
@@ -96,7 +130,7 @@ std::pair<double, double> nearestSteps(const std::vector<Eigen::Vector3d>& dirs,
   }
   std::vector<double> el, az;
   for (const std::size_t i : sample) {
-    const Eigen::Vector3d& d = dirs[i];
+    const Eigen::Vector3d d = dirs[i];
     const double phi = std::asin(std::clamp(d.z(), -1.0, 1.0)), theta = std::atan2(d.y(), d.x());
     const double cphi = std::cos(phi);
     double bestEl = std::numeric_limits<double>::infinity(), bestAz = bestEl;
@@ -108,9 +142,9 @@ std::pair<double, double> nearestSteps(const std::vector<Eigen::Vector3d>& dirs,
           const auto it = cells.find(key(cx + dx, cy + dy, cz + dz));
           if (it == cells.end()) continue;
           for (const std::uint32_t j : it->second) {
-            const double angle = std::acos(std::clamp(d.dot(dirs[j]), -1.0, 1.0));
+            const Eigen::Vector3d e = dirs[j];
+            const double angle = std::acos(std::clamp(d.dot(e), -1.0, 1.0));
             if (!(angle > 1e-6) || (angle >= bestEl && angle >= bestAz)) continue;
-            const Eigen::Vector3d& e = dirs[j];
             const double dPhi = std::asin(std::clamp(e.z(), -1.0, 1.0)) - phi;
             double dTheta = std::atan2(e.y(), e.x()) - theta;
             if (dTheta > detail::kPi) dTheta -= 2 * detail::kPi;
@@ -143,14 +177,7 @@ ScanSampling samplingOf(const ScannerModel& scanner) {
 ScanSampling estimateSampling(const ScanCloud& scan) {
   ScanSampling s;
   s.estimated = true;
-  const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
-  std::vector<Eigen::Vector3d> dirs;
-  dirs.reserve(scan.points.size());
-  for (const Eigen::Vector3f& p : scan.points) {
-    const Eigen::Vector3d d = toScanner * (p.cast<double>() - scan.pose.position);
-    const double n = d.norm();
-    if (n > 0.0 && std::isfinite(n)) dirs.push_back(d / n);
-  }
+  const Directions dirs(scan);
   if (dirs.size() < 16) return s;
   // Quantiles of the elevations as quantiles of z (asin is increasing).
   std::vector<double> heights(dirs.size());

@@ -55,8 +55,9 @@ struct ScanCloud {
 /// column one azimuth (or, for column-major scanners such as PTX's, the other way round; whichever
 /// fits the returns better is used), taken as the median over the row's / column's returns. A miss
 /// whose row or column holds no return gets no direction and is dropped (counted in `*dropped`).
-/// An unorganised cloud (height 1) keeps no misses.
-[[nodiscard]] ScanCloud scanCloudFromOrganised(const PointSet& organised, int width, int height, const Pose& pose,
+/// An unorganised cloud (height 1) keeps no misses. The lattice is taken by value: moved in, its
+/// storage becomes the returns (compacted in place), so a scan is never held twice.
+[[nodiscard]] ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, const Pose& pose,
                                                const std::string& name, std::size_t* dropped = nullptr);
 
 }  // namespace voxnav
