@@ -8,7 +8,10 @@
 #include <voxnav/simulation/scan_simulator.h>
 #include <voxnav/simulation/voxel_scene.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -206,6 +209,43 @@ TEST(EvidenceCompletion, TheResultDoesNotDependOnStationOrderOrThreads) {
   // Completing a completed model gives the same model: inferred classes are dropped first.
   const CompletedModel c = complete(a.model, evidenceStations(scans), true, true, true, 2);
   EXPECT_EQ(c.model.values(), a.model.values());
+}
+
+TEST(EvidenceCompletion, TheBeamMapHoldsEachCellsShortestRangeOnAnyThreadCount) {
+  // One station at 1 degree in a room with a block: against a one-beam-at-a-time reference that
+  // bins each beam by the map's own rule (row from -90 degrees, column from -180, rounded) and
+  // keeps the shortest, the map made on 1, 2 and 3 threads is the same float for float.
+  auto truth = room(60, 50);
+  for (int z = 2; z < 17; ++z)
+    for (int y = 20; y < 30; ++y)
+      for (int x = 25; x < 40; ++x) truth->at(x, y, z) = kHard;
+  const std::vector<ScanCloud> scans = scan(truth, scanner(1.0), {{1.0, 1.0, 1.5}});
+  const ScanCloud& s = scans.front();
+  ASSERT_GT(s.points.size(), 10000u);
+  const BeamMap one = beamMapOf(s, samplingOf(scanner(1.0)), 1);
+  std::vector<float> reference(one.range.size(), std::numeric_limits<float>::quiet_NaN());
+  for (const Eigen::Vector3f& p : s.points) {
+    const Eigen::Vector3d d = s.pose.orientation.conjugate() * (p.cast<double>() - s.pose.position);
+    const double el = std::asin(std::clamp(d.z() / d.norm(), -1.0, 1.0)) * 180.0 / M_PI;
+    const double az = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
+    const int r = std::clamp(static_cast<int>(std::lround((el + 90.0) / one.elevationStepDeg)), 0, one.rows - 1);
+    const int c = static_cast<int>(std::lround((az + 180.0) / one.azimuthStepDeg)) % one.columns;
+    float& cell = reference[static_cast<std::size_t>(r) * static_cast<std::size_t>(one.columns) + static_cast<std::size_t>(c)];
+    const auto range = static_cast<float>(d.norm());
+    if (std::isnan(cell) || range < cell) cell = range;
+  }
+  std::size_t filled = 0, same = 0;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    filled += std::isnan(reference[i]) ? 0 : 1;
+    same += (std::isnan(reference[i]) && std::isnan(one.range[i])) || reference[i] == one.range[i] ? 1 : 0;
+  }
+  EXPECT_GT(filled, s.points.size() / 2);
+  EXPECT_EQ(same, reference.size());
+  for (int threads : {2, 3}) {
+    const BeamMap many = beamMapOf(s, samplingOf(scanner(1.0)), threads);
+    ASSERT_EQ(many.range.size(), one.range.size());
+    EXPECT_EQ(std::memcmp(many.range.data(), one.range.data(), one.range.size() * sizeof(float)), 0) << threads << " threads";
+  }
 }
 
 TEST(EvidenceCompletion, ParametersAreValidated) {

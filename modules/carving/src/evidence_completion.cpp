@@ -316,7 +316,7 @@ bool segmentThroughAir(const Grid& B, const Eigen::Vector3d& from, const Eigen::
 
 }  // namespace
 
-BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling) {
+BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threads) {
   BeamMap m;
   if (!sampling.known()) return m;
   m.elevationStepDeg = sampling.elevationStepDeg;
@@ -325,25 +325,39 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling) {
   m.columns = static_cast<int>(std::ceil(360.0 / m.azimuthStepDeg));
   m.range.assign(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns), std::numeric_limits<float>::quiet_NaN());
   const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
+  // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
+  // the float's bits (NaN: empty), so the map is the same for any thread count.
   auto put = [&](const Eigen::Vector3d& dir, float range) {
     const double el = std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi, az = std::atan2(dir.y(), dir.x()) * 180.0 / kPi;
     const int r = std::clamp(static_cast<int>(std::lround((el + 90.0) / m.elevationStepDeg)), 0, m.rows - 1);
     const int c = static_cast<int>(std::lround((az + 180.0) / m.azimuthStepDeg)) % m.columns;
-    float& cell = m.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
-    if (!(cell <= range)) cell = range;  // NaN or farther: keep the shortest
+    float* cell = &m.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
+    float seen = 0.0f;
+    __atomic_load(cell, &seen, __ATOMIC_RELAXED);
+    // NaN compares false: an empty cell takes the range. A failed exchange reloads `seen`.
+    while (!(seen <= range)) {
+      if (__atomic_compare_exchange(cell, &seen, &range, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return;
+    }
   };
-  for (const Eigen::Vector3f& p : scan.points) {
-    const Eigen::Vector3d d = toScanner * (p.cast<double>() - scan.pose.position);
-    const double n = d.norm();
-    if (n > 0.0) put(d / n, static_cast<float>(n));
-  }
-  for (const Eigen::Vector3f& w : scan.misses) put((toScanner * w.cast<double>()).normalized(), std::numeric_limits<float>::infinity());
+  constexpr std::size_t kChunk = 1 << 14;
+  detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d d = toScanner * (scan.points[i].cast<double>() - scan.pose.position);
+      const double n = d.norm();
+      if (n > 0.0) put(d / n, static_cast<float>(n));
+    }
+  });
+  detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      put((toScanner * scan.misses[i].cast<double>()).normalized(), std::numeric_limits<float>::infinity());
+    }
+  });
   return m;
 }
 
-EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams) {
+EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams, int threads) {
   EvidenceStation st{scan.name, scan.pose, samplingOrEstimate(scan), scan.maxRange, nullptr};
-  if (withBeams && st.sampling.known()) st.beams = std::make_shared<const BeamMap>(beamMapOf(scan, st.sampling));
+  if (withBeams && st.sampling.known()) st.beams = std::make_shared<const BeamMap>(beamMapOf(scan, st.sampling, threads));
   return st;
 }
 

@@ -68,7 +68,7 @@ ScanCarving::ScanCarving(const GridGeometry& geometry, const CarveSettings& sett
 void ScanCarving::add(const ScanCloud& scan) {
   carver_.setInputScan(scan);
   carver_.addScans(out_.carved);
-  if (settings_.completes()) stations_.push_back(evidenceStation(scan));
+  if (settings_.completes()) stations_.push_back(evidenceStation(scan, true, settings_.threads));
 }
 
 void ScanCarving::add(ScanCloud& scan) {

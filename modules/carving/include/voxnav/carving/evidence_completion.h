@@ -81,8 +81,9 @@ struct BeamMap {
   }
 };
 
-/// Bins `scan`'s returns and misses (BeamMap) at the steps of `sampling` (known()).
-[[nodiscard]] BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling);
+/// Bins `scan`'s returns and misses (BeamMap) at the steps of `sampling` (known()), on `threads`
+/// threads (0: every hardware thread; the map is the same for any count).
+[[nodiscard]] BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threads = 0);
 
 /// What evidence completion needs to know of one scan.
 struct EvidenceStation {
@@ -95,7 +96,7 @@ struct EvidenceStation {
 
 /// A scan's station: pose, range, sampling (the scan's own, else estimated from its returns) and
 /// its beam map (when `withBeams` and the sampling is known).
-[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams = true);
+[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams = true, int threads = 0);
 /// evidenceStation() of every scan.
 [[nodiscard]] std::vector<EvidenceStation> evidenceStations(const std::vector<ScanCloud>& scans);
 
