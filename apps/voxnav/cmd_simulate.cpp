@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -68,12 +69,13 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
                                 const SimulationOptions& o, const std::string& outDir) {
   scanner.validate();
   const std::size_t beams = scanner.beams();
-  // One scan at a time (range image, points, normals), or all of them with keepScans; the E57
+  // Two scans at a time (one cast while the one before is written: range image, points,
+  // normals), or all of them with keepScans; the E57
   // writer encodes a scan in about 55 bytes a record; the point views keep at most
   // kMaxPicturePoints labelled returns, whatever the number of stations.
   const std::size_t perBeam = sizeof(float) + sizeof(Eigen::Vector3f) + (o.normals ? sizeof(Eigen::Vector3f) + sizeof(float) : 0) +
                               (o.e57 ? 55 + sizeof(Eigen::Vector3f) : 0);
-  const std::size_t held = o.keepScans ? stations.size() : 1;
+  const std::size_t held = o.keepScans ? stations.size() : std::min<std::size_t>(2, stations.size());
   const std::size_t views = o.pointViews ? pipeline::kMaxPicturePoints * (sizeof(Eigen::Vector3f) + sizeof(std::uint32_t)) : 0;
   requireMemory(checkedBytes(beams, perBeam * held, "simulate") + views,
                 "the range images and clouds of " + std::to_string(held) + " scan(s) of " + withThousandsSeparators(beams) + " beams");
@@ -107,14 +109,10 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   std::size_t totalHits = 0;
   double simSeconds = 0.0, writeSeconds = 0.0, renderSeconds = 0.0;
   Progress progress("simulating " + std::to_string(stations.size()) + " scans", stations.size() * beams);
-  for (std::size_t k = 0; k < stations.size(); ++k) {
+  // Station k's files and pictures are written on a second thread while station k + 1 is cast
+  // (in the order of the stations: one writer at a time, waited for before the next).
+  auto emit = [&](std::size_t k, ScanResult r) {
     const Station& st = stations[k];
-    ScanResult r;
-    sim.simulate(st, r);
-    progress.advance(beams);
-    simSeconds += r.seconds;
-    totalHits += r.hits;
-
     Stopwatch ws;
     std::vector<std::string> files;
     auto add = [&](const std::string& name) {
@@ -167,7 +165,18 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
     js["rays_per_second"] = r.seconds > 0 ? static_cast<double>(r.beams) / r.seconds : 0.0;
     perStation.push_back(js);
     if (o.keepScans) out.scans.push_back(std::move(r));
+  };
+  std::future<void> writing;
+  for (std::size_t k = 0; k < stations.size(); ++k) {
+    ScanResult r;
+    sim.simulate(stations[k], r);
+    progress.advance(beams);
+    simSeconds += r.seconds;
+    totalHits += r.hits;
+    if (writing.valid()) writing.get();  // the previous station's files (rethrows what failed there)
+    writing = std::async(std::launch::async, emit, k, std::move(r));
   }
+  if (writing.valid()) writing.get();
 
   Stopwatch ws;
   if (mergedFile) {
