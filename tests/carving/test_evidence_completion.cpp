@@ -285,5 +285,26 @@ TEST(ScanSampling, EstimatedFromTheReturnsMatchesTheScannerModel) {
   }
 }
 
+TEST(ScanSampling, TheEstimateIsTheSameOnAnyThreadCount) {
+  // A lattice much coarser in azimuth than in elevation (a tilting 2D scanner: the cells grow over
+  // several rounds), some 90,000 returns: chunks of 65,536 go to different threads.
+  auto truth = room(80, 60);
+  std::vector<ScanCloud> scans = scan(truth, scanner(0.25, -60.0, 2.0), {{1.7, 1.3, 1.5}});
+  ScanCloud& s = scans[0];
+  ASSERT_GT(s.points.size(), 70000u);
+  s.sampling = ScanSampling{};
+  const ScanSampling one = estimateSampling(s, 1);
+  ASSERT_TRUE(one.known());
+  EXPECT_NEAR(one.azimuthStepDeg, 2.0, 0.1);
+  EXPECT_NEAR(one.elevationStepDeg, 0.25, 0.0125);
+  for (int threads : {2, 3}) {
+    const ScanSampling many = estimateSampling(s, threads);
+    EXPECT_EQ(many.elevationStepDeg, one.elevationStepDeg) << threads << " threads";
+    EXPECT_EQ(many.azimuthStepDeg, one.azimuthStepDeg) << threads << " threads";
+    EXPECT_EQ(many.lowestElevationDeg, one.lowestElevationDeg) << threads << " threads";
+    EXPECT_EQ(many.highestElevationDeg, one.highestElevationDeg) << threads << " threads";
+  }
+}
+
 }  // namespace
 }  // namespace voxnav

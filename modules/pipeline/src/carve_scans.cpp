@@ -76,7 +76,7 @@ void ScanCarving::add(ScanCloud& scan) {
     // estimateSampling holds every return's height (8 bytes) without asking.
     requireMemory(checkedBytes(scan.points.size(), kSamplingBytesPerReturn, "sampling"),
                   "measuring the angular steps of scan '" + scan.name + "'");
-    scan.sampling = estimateSampling(scan);
+    scan.sampling = estimateSampling(scan, settings_.threads);
   }
   add(static_cast<const ScanCloud&>(scan));
 }

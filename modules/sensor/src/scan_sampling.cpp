@@ -21,6 +21,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include <voxnav/core/parallel.h>
 #include <voxnav/sensor/scan_cloud.h>
 #include <voxnav/sensor/scanner_angles.h>
 
@@ -112,7 +113,8 @@ class CellMask {
 /// The median nearest-neighbour angles (elevation-wise, azimuth-wise; radians) of `sample` among
 /// `dirs`, with cells of size `cell`; NaN where fewer than a quarter of the samples found one.
 /// Only the directions in the 27 cells around a sampled one are hashed (a bit mask finds them).
-std::pair<double, double> nearestSteps(const Directions& dirs, const std::vector<std::size_t>& sample, double cell) {
+std::pair<double, double> nearestSteps(const Directions& dirs, const std::vector<std::size_t>& sample, double cell,
+                                       int threads) {
   CellMask mask(cell);
   int x, y, z;
   for (const std::size_t i : sample) {
@@ -121,12 +123,23 @@ std::pair<double, double> nearestSteps(const Directions& dirs, const std::vector
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) mask.set(x + dx, y + dy, z + dz);
   }
+  // The directions in masked cells, found chunk by chunk on `threads` threads and gathered in
+  // chunk order: every cell's list is in increasing index order, as one thread would make it.
+  const CellKey key;
+  constexpr std::size_t kChunk = 1 << 16;
+  std::vector<std::vector<std::pair<std::int64_t, std::uint32_t>>> found((dirs.size() + kChunk - 1) / kChunk);
+  detail::parallelChunks(dirs.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    auto& mine = found[begin / kChunk];
+    int cx, cy, cz;
+    for (std::size_t i = begin; i < end; ++i) {
+      mask.cellOf(dirs[i], cx, cy, cz);
+      if (mask.test(cx, cy, cz)) mine.emplace_back(key(cx, cy, cz), static_cast<std::uint32_t>(i));
+    }
+  });
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
   cells.reserve(sample.size() * 27);
-  const CellKey key;
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    mask.cellOf(dirs[i], x, y, z);
-    if (mask.test(x, y, z)) cells[key(x, y, z)].push_back(static_cast<std::uint32_t>(i));
+  for (const auto& chunk : found) {
+    for (const auto& [k, i] : chunk) cells[k].push_back(i);
   }
   std::vector<double> el, az;
   for (const std::size_t i : sample) {
@@ -174,7 +187,7 @@ ScanSampling samplingOf(const ScannerModel& scanner) {
   return s;
 }
 
-ScanSampling estimateSampling(const ScanCloud& scan) {
+ScanSampling estimateSampling(const ScanCloud& scan, int threads) {
   ScanSampling s;
   s.estimated = true;
   const Directions dirs(scan);
@@ -192,13 +205,13 @@ ScanSampling estimateSampling(const ScanCloud& scan) {
   const double band = 2.0 * detail::kPi * (std::sin(s.highestElevationDeg / kDeg) - std::sin(s.lowestElevationDeg / kDeg));
   // (At least 1/320 of the sphere's diameter, so that the cell mask stays within 33 MB.)
   double cell = std::max(3.0 * std::sqrt(std::max(band, 1e-6) / static_cast<double>(dirs.size())), 2.0 / 638.0);
-  std::pair<double, double> steps = nearestSteps(dirs, sample, cell);
+  std::pair<double, double> steps = nearestSteps(dirs, sample, cell, threads);
   // A lattice much coarser along one axis: grow the cells until both steps are found and stable.
   for (int round = 0; round < 6; ++round) {
     const bool found = std::isfinite(steps.first) && std::isfinite(steps.second);
     if (found && std::max(steps.first, steps.second) < 0.5 * cell) break;
     cell *= 2.0;
-    steps = nearestSteps(dirs, sample, cell);
+    steps = nearestSteps(dirs, sample, cell, threads);
   }
   if (std::isfinite(steps.first) && std::isfinite(steps.second)) {
     s.elevationStepDeg = steps.first * kDeg;

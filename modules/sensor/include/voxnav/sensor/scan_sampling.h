@@ -43,8 +43,9 @@ struct ScanSampling {
 /// few stray returns do not open the cone; the steps are medians over up to 4,000 evenly spread
 /// returns of the angle to the nearest other return whose offset is mostly in elevation (resp.
 /// azimuth). Returns nearer than 1e-6 rad (repeated beams) are not neighbours. With fewer than 16
-/// returns nothing is measured (known() false).
-[[nodiscard]] ScanSampling estimateSampling(const ScanCloud& scan);
+/// returns nothing is measured (known() false). `threads` as in parallelChunks (0: every hardware
+/// thread); the result is the same for any count.
+[[nodiscard]] ScanSampling estimateSampling(const ScanCloud& scan, int threads = 0);
 
 /// The scan's own sampling when it has one (ScanCloud::sampling), else estimateSampling(scan).
 [[nodiscard]] ScanSampling samplingOrEstimate(const ScanCloud& scan);
