@@ -70,9 +70,9 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   scanner.validate();
   const std::size_t beams = scanner.beams();
   // Two scans at a time (one cast while the one before is written: range image, points,
-  // normals), or all of them with keepScans; the E57
-  // writer encodes a scan in about 55 bytes a record; the point views keep at most
-  // kMaxPicturePoints labelled returns, whatever the number of stations.
+  // normals), or all of them with keepScans; the E57 writer encodes a scan in about 55 bytes a
+  // record; the point views keep at most kMaxPicturePoints labelled returns, whatever the number
+  // of stations.
   const std::size_t perBeam = sizeof(float) + sizeof(Eigen::Vector3f) + (o.normals ? sizeof(Eigen::Vector3f) + sizeof(float) : 0) +
                               (o.e57 ? 55 + sizeof(Eigen::Vector3f) : 0);
   const std::size_t held = o.keepScans ? stations.size() : std::min<std::size_t>(2, stations.size());
