@@ -345,27 +345,34 @@ void decodeAvailable(Field& f, std::uint64_t records) {
     }
     return;
   }
+  // As many whole values as the bytes hold (at most the records still to come), decoded into place.
   const auto bits = static_cast<std::uint64_t>(f.bits);
-  while (f.decoded < records && f.bitPos + bits <= available) {
-    const std::uint64_t raw = readBits(f.bytes, f.bitPos, f.bits);
-    f.bitPos += bits;
-    double value = 0.0;
-    if (f.type == FieldType::Float) {
-      if (f.bits == 32) {
+  if (f.decoded >= records || f.bitPos + bits > available) return;
+  const std::uint64_t n = std::min(records - f.decoded, (available - f.bitPos) / bits);
+  const std::size_t base = f.values.size();
+  f.values.resize(base + static_cast<std::size_t>(n));
+  double* out = f.values.data() + base;
+  if (f.type == FieldType::Float) {
+    // IEEE values are whole bytes (32 or 64 bits), so the stream stays byte-aligned.
+    const std::uint8_t* src = f.bytes.data() + (f.bitPos >> 3);
+    if (f.bits == 32) {
+      for (std::uint64_t i = 0; i < n; ++i) {
         float x;
-        const auto r32 = static_cast<std::uint32_t>(raw);
-        std::memcpy(&x, &r32, sizeof x);
-        value = x;
-      } else {
-        std::memcpy(&value, &raw, sizeof value);
+        std::memcpy(&x, src + 4 * i, sizeof x);
+        out[i] = x;
       }
     } else {
-      const std::int64_t v = static_cast<std::int64_t>(static_cast<std::uint64_t>(f.minimum) + raw);
-      value = f.type == FieldType::ScaledInteger ? static_cast<double>(v) * f.scale + f.offset : static_cast<double>(v);
+      std::memcpy(out, src, static_cast<std::size_t>(n) * sizeof(double));
     }
-    f.values.push_back(value);
-    ++f.decoded;
+  } else {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::uint64_t raw = readBits(f.bytes, f.bitPos + i * bits, f.bits);
+      const std::int64_t v = static_cast<std::int64_t>(static_cast<std::uint64_t>(f.minimum) + raw);
+      out[i] = f.type == FieldType::ScaledInteger ? static_cast<double>(v) * f.scale + f.offset : static_cast<double>(v);
+    }
   }
+  f.bitPos += n * bits;
+  f.decoded += n;
 }
 
 /// Drops the consumed bytes and values of a field.
@@ -396,6 +403,7 @@ class ScanDecoder {
     R_ = pose.orientation.normalized().toRotationMatrix();
     t_ = pose.position;
     value_.resize(fields_.size());
+    column_.resize(fields_.size(), Column{&kNoValue, 0});
   }
 
   void run(std::uint64_t sectionPhysical, const std::string& scanLabel) {
@@ -418,7 +426,7 @@ class ScanDecoder {
                                  " runs past the end of the file (truncated?)");
     }
     const std::uint64_t sectionEnd = sectionLogical + sectionLength;
-    reserve();
+    reserve(sectionLength);
     if (records_ == 0) return;
     std::uint64_t pos = 0;
     if (!physicalToLogical(dataPhysical, pos) || pos < sectionLogical + kSectionHeaderSize || pos >= sectionEnd) {
@@ -457,8 +465,15 @@ class ScanDecoder {
   }
 
  private:
-  void reserve() {
-    const std::size_t guess = static_cast<std::size_t>(std::min<std::uint64_t>(records_, 1u << 22));
+  /// Room for the returns: recordCount, but never more records than the section's bytes can hold
+  /// at the prototype's bits per record (a wrong or hostile count reserves no more than the file
+  /// could fill).
+  void reserve(std::uint64_t sectionLength) {
+    std::uint64_t bitsPerRecord = 0;
+    for (const Field& f : fields_) bitsPerRecord += f.type == FieldType::String ? 8u : static_cast<std::uint64_t>(f.bits);
+    const std::uint64_t fits = sectionLength / std::max<std::uint64_t>(1, bitsPerRecord) * 8;
+    const auto guess = static_cast<std::size_t>(std::min(records_, std::max<std::uint64_t>(fits, 1)));
+    requireMemory(checkedBytes(guess, sizeof(Eigen::Vector3f), "E57 points"), "the points of " + file_.path());
     out_.points.reserve(guess);
   }
 
@@ -492,32 +507,36 @@ class ScanDecoder {
       if (constant(f)) continue;  // always there
       ready = std::min<std::uint64_t>(ready, f.values.size() - f.head);
     }
-    for (std::uint64_t k = 0; k < ready; ++k) {
-      for (std::size_t j = 0; j < fields_.size(); ++j) {
-        Field& f = fields_[j];
-        value_[j] = constant(f) ? constantValue(f) : f.values[f.head++];
+    // Per field the run of values these records take, or its constant (stride 0); the fields with
+    // no role (intensity, row and column indices, ...) are only stepped over.
+    for (std::size_t j = 0; j < fields_.size(); ++j) {
+      Field& f = fields_[j];
+      if (constant(f)) {
+        value_[j] = constantValue(f);
+        column_[j] = {&value_[j], 0};
+      } else {
+        column_[j] = {f.values.data() + f.head, 1};
+        f.head += static_cast<std::size_t>(ready);
       }
-      record();
+    }
+    const auto role = [this](int field) { return field >= 0 ? column_[static_cast<std::size_t>(field)] : Column{&kNoValue, 0}; };
+    if (roles_.cartesian()) {
+      const Column x = role(roles_.cx), y = role(roles_.cy), z = role(roles_.cz), state = role(roles_.cState);
+      for (std::uint64_t k = 0; k < ready; ++k) record(Eigen::Vector3d(x.at(k), y.at(k), z.at(k)), state.at(k));
+    } else {
+      const Column r = role(roles_.sr), az = role(roles_.sa), el = role(roles_.se), state = role(roles_.sState);
+      for (std::uint64_t k = 0; k < ready; ++k) {
+        const double e = el.at(k), a = az.at(k), st = state.at(k);
+        const Eigen::Vector3d d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+        record(st == 1.0 ? d : r.at(k) * d, st);
+      }
     }
     assembled_ += ready;
     for (Field& f : fields_) compact(f);
   }
 
-  void record() {
-    const bool cart = roles_.cartesian();
-    const int stateField = cart ? roles_.cState : roles_.sState;
-    const double state = stateField >= 0 ? value_[static_cast<std::size_t>(stateField)] : 0.0;
-    Eigen::Vector3d p;
-    if (cart) {
-      p = Eigen::Vector3d(value_[static_cast<std::size_t>(roles_.cx)], value_[static_cast<std::size_t>(roles_.cy)],
-                          value_[static_cast<std::size_t>(roles_.cz)]);
-    } else {
-      const double r = value_[static_cast<std::size_t>(roles_.sr)];
-      const double az = value_[static_cast<std::size_t>(roles_.sa)];
-      const double el = value_[static_cast<std::size_t>(roles_.se)];
-      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-      p = state == 1.0 ? d : r * d;
-    }
+  /// One record: a point in the scanner frame (or, for a miss, its direction) and its invalid state.
+  void record(const Eigen::Vector3d& p, double state) {
     if (state == 0.0 && p.allFinite()) {
       out_.points.push_back((R_ * p + t_).cast<float>());
       ++info_.returns;
@@ -538,7 +557,15 @@ class ScanDecoder {
   E57ScanInfo& info_;
   Eigen::Matrix3d R_;
   Eigen::Vector3d t_;
-  std::vector<double> value_;
+  /// Where assemble() takes a field's values: p[k * stride] for the k-th record.
+  struct Column {
+    const double* p;
+    std::size_t stride;
+    [[nodiscard]] double at(std::uint64_t k) const { return p[static_cast<std::size_t>(k) * stride]; }
+  };
+  static constexpr double kNoValue = 0.0;  // an absent invalid-state field: every record valid
+  std::vector<double> value_;  // per field, its constant when it is one
+  std::vector<Column> column_;
 };
 
 }  // namespace
