@@ -54,26 +54,35 @@ std::string num(double v) {
   return buf;
 }
 
-/// A little-endian bit stream.
+/// A little-endian bit stream (LSB first). Bits gather in a 64-bit accumulator and go out a whole
+/// byte at a time; finish() writes the last, partial byte.
 struct BitWriter {
   std::vector<std::uint8_t> bytes;
-  std::uint64_t bits = 0;
+  std::uint64_t bits = 0;  // bits put in all
   void put(std::uint64_t value, int n) {
-    if (bits % 8 == 0 && n % 8 == 0) {  // whole bytes (Floats): little-endian, no bit shuffling
-      for (int i = 0; i < n; i += 8) bytes.push_back(static_cast<std::uint8_t>(value >> i));
-      bits += static_cast<std::uint64_t>(n);
+    if (n > 56) {  // more than the accumulator can take beside a partial byte
+      put(value & 0xffffffffu, 32);
+      put(value >> 32, n - 32);
       return;
     }
-    for (int i = 0; i < n;) {
-      if (bits % 8 == 0) bytes.push_back(0);
-      const int off = static_cast<int>(bits % 8);
-      const int take = std::min(8 - off, n - i);
-      const auto chunk = static_cast<std::uint8_t>((value >> i) & ((1u << take) - 1u));
-      bytes.back() = static_cast<std::uint8_t>(bytes.back() | (chunk << off));
-      i += take;
-      bits += static_cast<std::uint64_t>(take);
+    bits += static_cast<std::uint64_t>(n);
+    if (pending_ == 0 && n % 8 == 0) {  // whole bytes (Floats): little-endian, straight out
+      for (int i = 0; i < n; i += 8) bytes.push_back(static_cast<std::uint8_t>(value >> i));
+      return;
     }
+    acc_ |= (value & ((std::uint64_t{1} << n) - 1u)) << pending_;
+    pending_ += n;
+    for (; pending_ >= 8; pending_ -= 8, acc_ >>= 8) bytes.push_back(static_cast<std::uint8_t>(acc_));
   }
+  void finish() {
+    if (pending_ > 0) bytes.push_back(static_cast<std::uint8_t>(acc_));
+    acc_ = 0;
+    pending_ = 0;
+  }
+
+ private:
+  std::uint64_t acc_ = 0;  // bits not yet in `bytes` (fewer than 8 between calls)
+  int pending_ = 0;
 };
 
 struct OutField {
@@ -142,6 +151,7 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
       }
     } else {
       f.bits = o.doublePrecision ? 64 : 32;
+      f.stream.bytes.reserve(r.values.size() * static_cast<std::size_t>(f.bits) / 8);
       // No minimum / maximum: optional for Floats (they default to the type's range).
       f.xml = "<" + name + " type=\"Float\"" + (o.doublePrecision ? "" : " precision=\"single\"") + "/>";
       for (const auto& v : r.values) {
@@ -163,7 +173,9 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
   s.bits = bitsNeeded(0, 2);
   s.xml = std::string("<") + (spherical ? "sphericalInvalidState" : "cartesianInvalidState") +
           " type=\"Integer\" minimum=\"0\" maximum=\"2\"/>";
+  s.stream.bytes.reserve(r.states.size() * static_cast<std::size_t>(s.bits) / 8 + 1);
   for (int st : r.states) s.stream.put(static_cast<std::uint64_t>(st), s.bits);
+  for (OutField& f : fields) f.stream.finish();
   return fields;
 }
 
@@ -187,6 +199,9 @@ std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::uint64_t base, st
     if (r >= records) return f.stream.bytes.size();
     return static_cast<std::size_t>((static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(f.bits)) / 8u);
   };
+  std::size_t streamBytes = 0;
+  for (const OutField& f : fields) streamBytes += f.stream.bytes.size();
+  L.reserve(L.size() + streamBytes + (records / perPacket + 1) * (8 + 2 * fields.size()));
   const std::size_t firstPacket = L.size();
   std::size_t r0 = 0;
   do {
