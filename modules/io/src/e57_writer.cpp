@@ -91,42 +91,47 @@ struct OutField {
   BitWriter stream;
 };
 
-/// The records of one scan: local coordinates (or spherical values) and states.
-struct Records {
-  std::vector<Eigen::Vector3d> values;
-  std::vector<int> states;
-};
-
-Records localRecords(const ScanCloud& scan, const E57WriteOptions& o) {
-  Records r;
-  const Eigen::Matrix3d Rt = scan.pose.orientation.normalized().toRotationMatrix().transpose();
-  const Eigen::Vector3d t = scan.pose.position;
-  const bool spherical = o.coordinates == E57Coordinates::Spherical;
-  r.values.reserve(scan.points.size() + (o.writeMisses ? scan.misses.size() : 0));
-  for (const Eigen::Vector3f& p : scan.points) {
-    const Eigen::Vector3d q = Rt * (p.cast<double>() - t);
-    if (spherical) {
-      const double range = q.norm();
-      const double el = range > 0.0 ? std::asin(std::clamp(q.z() / range, -1.0, 1.0)) : 0.0;
-      r.values.emplace_back(range, std::atan2(q.y(), q.x()), el);
-    } else {
-      r.values.push_back(q);
-    }
-    r.states.push_back(0);
-  }
-  if (o.writeMisses) {
-    for (const Eigen::Vector3f& m : scan.misses) {
-      const Eigen::Vector3d d = (Rt * m.cast<double>()).normalized();
-      if (spherical) {
-        r.values.emplace_back(0.0, std::atan2(d.y(), d.x()), std::asin(std::clamp(d.z(), -1.0, 1.0)));
+/// The records of one scan, returns first, then (with writeMisses) misses: local coordinates, made
+/// from the scan when asked rather than held (24 bytes a record), or spherical values, held because
+/// they take three trigonometric calls; and the invalid states (0 a return, 1 a miss).
+class Records {
+ public:
+  Records(const ScanCloud& scan, const E57WriteOptions& o)
+      : scan_(scan),
+        Rt_(scan.pose.orientation.normalized().toRotationMatrix().transpose()),
+        t_(scan.pose.position),
+        size_(scan.points.size() + (o.writeMisses ? scan.misses.size() : 0)) {
+    if (o.coordinates != E57Coordinates::Spherical) return;
+    spherical_.reserve(size_);
+    for (std::size_t i = 0; i < size_; ++i) {
+      const Eigen::Vector3d q = local(i);
+      if (i < scan_.points.size()) {
+        const double range = q.norm();
+        const double el = range > 0.0 ? std::asin(std::clamp(q.z() / range, -1.0, 1.0)) : 0.0;
+        spherical_.emplace_back(range, std::atan2(q.y(), q.x()), el);
       } else {
-        r.values.push_back(d);
+        spherical_.emplace_back(0.0, std::atan2(q.y(), q.x()), std::asin(std::clamp(q.z(), -1.0, 1.0)));
       }
-      r.states.push_back(1);
     }
   }
-  return r;
-}
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  [[nodiscard]] Eigen::Vector3d value(std::size_t i) const { return spherical_.empty() ? local(i) : spherical_[i]; }
+  [[nodiscard]] int state(std::size_t i) const { return i < scan_.points.size() ? 0 : 1; }
+
+ private:
+  /// A return in the scanner frame, or a miss's unit direction there.
+  [[nodiscard]] Eigen::Vector3d local(std::size_t i) const {
+    const std::size_t n = scan_.points.size();
+    if (i < n) return Rt_ * (scan_.points[i].cast<double>() - t_);
+    return (Rt_ * scan_.misses[i - n].cast<double>()).normalized();
+  }
+  const ScanCloud& scan_;
+  Eigen::Matrix3d Rt_;
+  Eigen::Vector3d t_;
+  std::size_t size_;
+  std::vector<Eigen::Vector3d> spherical_;
+};
 
 std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
   static const char* const kCartesian[] = {"cartesianX", "cartesianY", "cartesianZ"};
@@ -138,23 +143,27 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
     const std::string name = spherical ? kSpherical[a] : kCartesian[a];
     if (o.coordinates == E57Coordinates::CartesianScaled) {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const auto& v : r.values) lo = std::min(lo, v[a]), hi = std::max(hi, v[a]);
-      if (r.values.empty()) lo = hi = 0.0;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double v = r.value(i)[a];
+        lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+      if (r.empty()) lo = hi = 0.0;
       const auto rawLo = static_cast<std::int64_t>(std::floor(lo / o.scale)) - 1;
       const auto rawHi = static_cast<std::int64_t>(std::ceil(hi / o.scale)) + 1;
       f.bits = bitsNeeded(rawLo, rawHi);
       f.xml = "<" + name + " type=\"ScaledInteger\" minimum=\"" + std::to_string(rawLo) + "\" maximum=\"" +
               std::to_string(rawHi) + "\" scale=\"" + num(o.scale) + "\" offset=\"0\"/>";
-      for (const auto& v : r.values) {
-        const auto raw = static_cast<std::int64_t>(std::llround(v[a] / o.scale));
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const auto raw = static_cast<std::int64_t>(std::llround(r.value(i)[a] / o.scale));
         f.stream.put(static_cast<std::uint64_t>(raw - rawLo), f.bits);
       }
     } else {
       f.bits = o.doublePrecision ? 64 : 32;
-      f.stream.bytes.reserve(r.values.size() * static_cast<std::size_t>(f.bits) / 8);
+      f.stream.bytes.reserve(r.size() * static_cast<std::size_t>(f.bits) / 8);
       // No minimum / maximum: optional for Floats (they default to the type's range).
       f.xml = "<" + name + " type=\"Float\"" + (o.doublePrecision ? "" : " precision=\"single\"") + "/>";
-      for (const auto& v : r.values) {
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const Eigen::Vector3d v = r.value(i);
         if (o.doublePrecision) {
           std::uint64_t raw;
           const double x = v[a];
@@ -173,8 +182,8 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
   s.bits = bitsNeeded(0, 2);
   s.xml = std::string("<") + (spherical ? "sphericalInvalidState" : "cartesianInvalidState") +
           " type=\"Integer\" minimum=\"0\" maximum=\"2\"/>";
-  s.stream.bytes.reserve(r.states.size() * static_cast<std::size_t>(s.bits) / 8 + 1);
-  for (int st : r.states) s.stream.put(static_cast<std::uint64_t>(st), s.bits);
+  s.stream.bytes.reserve(r.size() * static_cast<std::size_t>(s.bits) / 8 + 1);
+  for (std::size_t i = 0; i < r.size(); ++i) s.stream.put(static_cast<std::uint64_t>(r.state(i)), s.bits);
   for (OutField& f : fields) f.stream.finish();
   return fields;
 }
@@ -290,8 +299,8 @@ void E57Writer::add(const ScanCloud& scan) {
   std::vector<OutField> fields;
   std::size_t records = 0;
   {
-    const Records r = localRecords(scan, w.options);
-    records = r.values.size();
+    const Records r(scan, w.options);
+    records = r.size();
     fields = encode(r, w.options);
   }
   const std::uint64_t offset = appendSection(w.pending, w.flushed, fields, records);
