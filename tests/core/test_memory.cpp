@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,6 +18,7 @@ struct LimitGuard {
   explicit LimitGuard(std::size_t bytes) { setMemoryLimit(bytes); }
   ~LimitGuard() { setMemoryLimit(0); }
 };
+
 }  // namespace
 
 TEST(MemoryLimit, GridAboveTheLimitIsRefusedBeforeAllocating) {
@@ -93,4 +97,35 @@ TEST(InputError, NamesFileLineAndColumn) {
   const InputError e("a.boxes", "expected a number", 3, 14);
   EXPECT_STREQ(e.what(), "a.boxes:3:14: expected a number");
   EXPECT_STREQ(InputError("m.nrrd", "truncated").what(), "m.nrrd: truncated");
+}
+
+TEST(HugePages, TheSpanIsTheWhole2MiBPagesInsideTheRange) {
+  constexpr std::uintptr_t M2 = std::uintptr_t{2} << 20;
+  // A buffer from 21 MiB to 27 MiB: the whole pages [22, 24) and [24, 26) MiB.
+  AddressSpan s = hugePageSpan(10 * M2 + M2 / 2, 3 * M2);
+  EXPECT_EQ(s.first, 11 * M2);
+  EXPECT_EQ(s.last, 13 * M2);
+  // Aligned at both ends: exactly the range.
+  s = hugePageSpan(4 * M2, 2 * M2);
+  EXPECT_EQ(s.first, 4 * M2);
+  EXPECT_EQ(s.last, 6 * M2);
+  // Less than a whole page inside: none (never a page outside the buffer).
+  s = hugePageSpan(4 * M2 + 1, 2 * M2 - 2);
+  EXPECT_EQ(s.first, s.last);
+  s = hugePageSpan(4 * M2, M2 - 1);
+  EXPECT_EQ(s.first, s.last);
+  // One byte more at the end of each: the page [10, 12) MiB, and [8, 10) MiB.
+  s = hugePageSpan(4 * M2 + 1, 2 * M2);
+  EXPECT_EQ(s.first, 5 * M2);
+  EXPECT_EQ(s.last, 6 * M2);
+  s = hugePageSpan(4 * M2, M2);
+  EXPECT_EQ(s.first, 4 * M2);
+  EXPECT_EQ(s.last, 5 * M2);
+  // Near the top of the address space: none rather than a wrapped span.
+  s = hugePageSpan(std::numeric_limits<std::uintptr_t>::max() - M2, 4 * M2);
+  EXPECT_EQ(s.first, s.last);
+  // The hint on a real buffer leaves its contents as they are.
+  std::vector<float> v(3 * (M2 / sizeof(float)), 1.5f);
+  adviseHugePages(v.data(), v.size() * sizeof(float));
+  EXPECT_EQ(std::count(v.begin(), v.end(), 1.5f), static_cast<std::ptrdiff_t>(v.size()));
 }

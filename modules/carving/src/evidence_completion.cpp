@@ -50,6 +50,7 @@
 
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/core/fast_math.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/core/parallel.h>
 
 namespace voxnav {
@@ -323,7 +324,10 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   m.azimuthStepDeg = sampling.azimuthStepDeg;
   m.rows = static_cast<int>(std::ceil(180.0 / m.elevationStepDeg)) + 1;
   m.columns = static_cast<int>(std::ceil(360.0 / m.azimuthStepDeg));
-  m.range.assign(static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns), std::numeric_limits<float>::quiet_NaN());
+  const std::size_t cells = static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns);
+  m.range.reserve(cells);
+  adviseHugePages(m.range.data(), cells * sizeof(float));
+  m.range.assign(cells, std::numeric_limits<float>::quiet_NaN());
   const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
   // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
   // the float's bits (NaN: empty), so the map is the same for any thread count.

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <unistd.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -131,6 +133,24 @@ std::size_t residentBytes() {
   if (std::sscanf(buf, "%llu %llu", &size, &resident) != 2) return 0;
   const long page = sysconf(_SC_PAGESIZE);
   return page > 0 ? static_cast<std::size_t>(resident) * static_cast<std::size_t>(page) : 0;
+}
+
+AddressSpan hugePageSpan(std::uintptr_t begin, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (bytes > std::numeric_limits<std::uintptr_t>::max() - begin - kHuge) return {};  // no wrap-around
+  const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1), last = (begin + bytes) & ~(kHuge - 1);
+  return last > first ? AddressSpan{first, last} : AddressSpan{};
+}
+
+void adviseHugePages(void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (data == nullptr) return;
+  const AddressSpan span = hugePageSpan(reinterpret_cast<std::uintptr_t>(data), bytes);
+  if (span.last > span.first) ::madvise(reinterpret_cast<void*>(span.first), span.last - span.first, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
 }
 
 }  // namespace voxnav

@@ -475,6 +475,7 @@ class ScanDecoder {
     const auto guess = static_cast<std::size_t>(std::min(records_, std::max<std::uint64_t>(fits, 1)));
     requireMemory(checkedBytes(guess, sizeof(Eigen::Vector3f), "E57 points"), "the points of " + file_.path());
     out_.points.reserve(guess);
+    adviseHugePages(out_.points.data(), guess * sizeof(Eigen::Vector3f));
   }
 
   [[nodiscard]] bool done() const { return assembled_ >= records_; }

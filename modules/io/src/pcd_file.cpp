@@ -428,6 +428,8 @@ OrganisedCloud readPcd(const std::string& path) {
   out.height = static_cast<int>(h.height);
   out.viewpoint = h.viewpoint;
   requireMemory(checkedBytes(n, sizeof(Eigen::Vector3f), "points"), "the points of " + path);
+  out.points.reserve(n);
+  adviseHugePages(out.points.data(), n * sizeof(Eigen::Vector3f));  // before the first write faults its pages
   out.points.resize(n);
   if (h.encoding == PcdEncoding::Binary) copyInterleaved(h, data, out.points);
   else if (h.encoding == PcdEncoding::BinaryCompressed) copyColumns(h, inflated.get(), out.points);

@@ -31,6 +31,7 @@
 /// each run either exits 4 or has a peak resident set within N. docs/memory.md tells the same to users.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace voxnav {
@@ -67,5 +68,18 @@ void requireMemory(std::size_t bytes, const std::string& what);
 [[nodiscard]] std::size_t peakResidentBytes();
 /// Current resident set size of this process in bytes (Linux: /proc/self/statm), 0 when unknown.
 [[nodiscard]] std::size_t residentBytes();
+
+/// The whole 2 MiB pages inside [begin, begin + bytes), as [first, last) addresses (first == last:
+/// none), which adviseHugePages() hands to the kernel.
+struct AddressSpan {
+  std::uintptr_t first = 0, last = 0;
+};
+[[nodiscard]] AddressSpan hugePageSpan(std::uintptr_t begin, std::size_t bytes);
+
+/// Asks the kernel to back [data, data + bytes) with transparent huge pages where it is 2 MiB
+/// aligned (Linux madvise MADV_HUGEPAGE; nothing elsewhere, and nothing for small ranges). For a
+/// large buffer that is written next (a scan's points, a beam map): one fault per 2 MiB instead of
+/// one per 4 KiB page. Only a hint: the contents and the result are the same either way.
+void adviseHugePages(void* data, std::size_t bytes);
 
 }  // namespace voxnav
