@@ -37,6 +37,7 @@
 
 #include <Eigen/Geometry>
 
+#include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
 
 #include "e57_format.h"
@@ -160,6 +161,7 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
     } else {
       f.bits = o.doublePrecision ? 64 : 32;
       f.stream.bytes.reserve(r.size() * static_cast<std::size_t>(f.bits) / 8);
+      adviseHugePages(f.stream.bytes.data(), f.stream.bytes.capacity());
       // No minimum / maximum: optional for Floats (they default to the type's range).
       f.xml = "<" + name + " type=\"Float\"" + (o.doublePrecision ? "" : " precision=\"single\"") + "/>";
       for (std::size_t i = 0; i < r.size(); ++i) {
@@ -211,6 +213,7 @@ std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::uint64_t base, st
   std::size_t streamBytes = 0;
   for (const OutField& f : fields) streamBytes += f.stream.bytes.size();
   L.reserve(L.size() + streamBytes + (records / perPacket + 1) * (8 + 2 * fields.size()));
+  adviseHugePages(L.data(), L.capacity());
   const std::size_t firstPacket = L.size();
   std::size_t r0 = 0;
   do {
@@ -276,8 +279,13 @@ struct E57Writer::Impl {
     if (pages == 0) return;
     const std::size_t bytes = std::min<std::size_t>(pages * kLogicalPage, pending.size());
     if (flushed == 0) firstPage.assign(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(kLogicalPage, bytes)));
-    const std::vector<std::uint8_t> physical = toPages(pending.data(), bytes);
-    sink.write(physical.data(), physical.size());
+    // A thousand pages at a time: the checked copy stays a megabyte, not the size of a scan.
+    constexpr std::size_t kPagesAtATime = 1024;
+    for (std::size_t done = 0; done < bytes; done += kPagesAtATime * kLogicalPage) {
+      const std::vector<std::uint8_t> physical =
+          toPages(pending.data() + done, std::min<std::size_t>(kPagesAtATime * kLogicalPage, bytes - done));
+      sink.write(physical.data(), physical.size());
+    }
     pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(bytes));
     flushed += pages * kLogicalPage;
   }
