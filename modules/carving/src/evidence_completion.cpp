@@ -324,10 +324,8 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   m.azimuthStepDeg = sampling.azimuthStepDeg;
   m.rows = static_cast<int>(std::ceil(180.0 / m.elevationStepDeg)) + 1;
   m.columns = static_cast<int>(std::ceil(360.0 / m.azimuthStepDeg));
-  const std::size_t cells = static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns);
-  m.range.reserve(cells);
-  adviseHugePages(m.range.data(), cells * sizeof(float));
-  m.range.assign(cells, std::numeric_limits<float>::quiet_NaN());
+  resizeOnHugePages(m.range, static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns),
+                    std::numeric_limits<float>::quiet_NaN());
   const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
   // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
   // the float's bits (NaN: empty), so the map is the same for any thread count.

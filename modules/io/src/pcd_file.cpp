@@ -428,9 +428,7 @@ OrganisedCloud readPcd(const std::string& path) {
   out.height = static_cast<int>(h.height);
   out.viewpoint = h.viewpoint;
   requireMemory(checkedBytes(n, sizeof(Eigen::Vector3f), "points"), "the points of " + path);
-  out.points.reserve(n);
-  adviseHugePages(out.points.data(), n * sizeof(Eigen::Vector3f));  // before the first write faults its pages
-  out.points.resize(n);
+  resizeOnHugePages(out.points, n);
   if (h.encoding == PcdEncoding::Binary) copyInterleaved(h, data, out.points);
   else if (h.encoding == PcdEncoding::BinaryCompressed) copyColumns(h, inflated.get(), out.points);
   else parseAscii(path, h, data, data + avail, out.points);

@@ -255,9 +255,7 @@ void findCoordinates(const std::string& path, const PlyElement& el, int ix[3]) {
 void allocateVertices(const std::string& path, std::uint64_t count, OrganisedCloud& out) {
   if (count > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) throw InputError(path, "too many vertices");
   requireMemory(checkedBytes(count, sizeof(Eigen::Vector3f), "vertices"), "the vertices of " + path);
-  out.points.reserve(count);
-  adviseHugePages(out.points.data(), count * sizeof(Eigen::Vector3f));  // before the first write faults its pages
-  out.points.resize(count);
+  resizeOnHugePages(out.points, count);
   out.width = static_cast<int>(count);
   out.height = 1;
 }

@@ -195,9 +195,7 @@ ScanSampling estimateSampling(const ScanCloud& scan, int threads) {
   if (dirs.size() < 16) return s;
   // Quantiles of the elevations as quantiles of z (asin is increasing).
   std::vector<double> heights;
-  heights.reserve(dirs.size());
-  adviseHugePages(heights.data(), dirs.size() * sizeof(double));
-  heights.resize(dirs.size());
+  resizeOnHugePages(heights, dirs.size());
   for (std::size_t i = 0; i < dirs.size(); ++i) heights[i] = dirs[i].z();
   s.lowestElevationDeg = std::asin(std::clamp(quantile(heights, 0.001), -1.0, 1.0)) * kDeg;
   s.highestElevationDeg = std::asin(std::clamp(quantile(heights, 0.999), -1.0, 1.0)) * kDeg;

@@ -28,6 +28,7 @@
 // "Parallel random numbers: as easy as 1, 2, 3", SC 2011 (counter-based generators). G. Steele,
 // D. Lea, C. Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014 (SplitMix64).
 
+#include <voxnav/core/memory.h>
 #include <voxnav/simulation/scan_simulator.h>
 
 #include <atomic>
@@ -99,11 +100,11 @@ void simulateBeams(const RayScene& scene, const ScannerModel& scanner, const Sta
   result.image.columns = columns;
   // Sized here, written by the blocks below (every beam, NaN where no return): a serial fill of
   // 100 MB would cost as much as the noise.
-  result.image.range.resize(beams);
-  result.points.resize(beams);
+  resizeOnHugePages(result.image.range, beams);
+  resizeOnHugePages(result.points, beams);
   if (wantNormals) {
-    result.normals.resize(beams);
-    result.incidenceDeg.resize(beams);
+    resizeOnHugePages(result.normals, beams);
+    resizeOnHugePages(result.incidenceDeg, beams);
   } else {
     result.normals.clear();
     result.incidenceDeg.clear();

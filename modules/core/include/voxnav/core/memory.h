@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace voxnav {
 
@@ -81,5 +82,14 @@ struct AddressSpan {
 /// large buffer that is written next (a scan's points, a beam map): one fault per 2 MiB instead of
 /// one per 4 KiB page. Only a hint: the contents and the result are the same either way.
 void adviseHugePages(void* data, std::size_t bytes);
+
+/// v.resize(n, fill...) with its new storage advised for huge pages before anything is written to
+/// it (reserve, adviseHugePages, resize). For the buffers of a scan: tens of megabytes each.
+template <class T, class Alloc, class... Fill>
+void resizeOnHugePages(std::vector<T, Alloc>& v, std::size_t n, const Fill&... fill) {
+  v.reserve(n);
+  adviseHugePages(v.data(), v.capacity() * sizeof(T));
+  v.resize(n, fill...);
+}
 
 }  // namespace voxnav
