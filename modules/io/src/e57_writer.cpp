@@ -160,24 +160,27 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
       }
     } else {
       f.bits = o.doublePrecision ? 64 : 32;
-      f.stream.bytes.reserve(r.size() * static_cast<std::size_t>(f.bits) / 8);
-      adviseHugePages(f.stream.bytes.data(), f.stream.bytes.capacity());
       // No minimum / maximum: optional for Floats (they default to the type's range).
       f.xml = "<" + name + " type=\"Float\"" + (o.doublePrecision ? "" : " precision=\"single\"") + "/>";
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        const Eigen::Vector3d v = r.value(i);
+      // Whole bytes, little-endian, written straight into the stream (the stream starts empty, so
+      // byte-aligned: what BitWriter::put would write, value by value).
+      const std::size_t width = o.doublePrecision ? 8 : 4;
+      resizeOnHugePages(f.stream.bytes, r.size() * width);
+      std::uint8_t* out = f.stream.bytes.data();
+      for (std::size_t i = 0; i < r.size(); ++i, out += width) {
+        const double x = r.value(i)[a];
+        std::uint64_t raw = 0;
         if (o.doublePrecision) {
-          std::uint64_t raw;
-          const double x = v[a];
-          std::memcpy(&raw, &x, sizeof raw);
-          f.stream.put(raw, 64);
+          std::memcpy(&raw, &x, sizeof x);
         } else {
-          std::uint32_t raw;
-          const auto x = static_cast<float>(v[a]);
-          std::memcpy(&raw, &x, sizeof raw);
-          f.stream.put(raw, 32);
+          const auto single = static_cast<float>(x);
+          std::uint32_t raw32;
+          std::memcpy(&raw32, &single, sizeof raw32);
+          raw = raw32;
         }
+        for (std::size_t b = 0; b < width; ++b) out[b] = static_cast<std::uint8_t>(raw >> (8 * b));
       }
+      f.stream.bits = static_cast<std::uint64_t>(r.size()) * static_cast<std::uint64_t>(f.bits);
     }
   }
   OutField& s = fields[3];
