@@ -67,7 +67,7 @@ struct BitWriter {
       return;
     }
     bits += static_cast<std::uint64_t>(n);
-    if (pending_ == 0 && n % 8 == 0) {  // whole bytes (Floats): little-endian, straight out
+    if (pending_ == 0 && n % 8 == 0) {  // whole bytes (a byte-wide integer field): little-endian, straight out
       for (int i = 0; i < n; i += 8) bytes.push_back(static_cast<std::uint8_t>(value >> i));
       return;
     }
