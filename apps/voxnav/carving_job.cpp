@@ -31,6 +31,7 @@ nlohmann::json carvingJson(const CarvedModel& c) {
           {"returns_outside_grid", s.returnsOutside},
           {"misses", s.misses},
           {"misses_carved", s.missesCarved},
+          {"beams_stopped", s.beamsStopped},
           {"voxel_visits", s.voxelSteps},
           {"voxels_asked", s.voxelsAsked},
           {"voxel_tests", s.voxelTests},

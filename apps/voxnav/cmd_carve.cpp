@@ -36,7 +36,7 @@ struct CarveArgs {
   int padding = -1, threads = 0;
   double margin = 1.0;
   bool noPictures = false, noStationPrior = false, noFloorInference = false, noAirInference = false;
-  std::string method = "walk";
+  std::string method = "walk", beams = "through";
 };
 
 void runCarve(Context& ctx, const CarveArgs& a) {
@@ -55,6 +55,10 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   settings.method = a.method == "projection" ? CarvingMethod::Projection : CarvingMethod::Walk;
   settings.misses = a.misses == "carve" ? MissPolicy::CarveToMaxRange : MissPolicy::Ignore;
   settings.maxRange = a.maxRange;
+  settings.beams = a.beams == "first-surface" ? BeamExtent::ToFirstSurface : BeamExtent::ThroughSurfaces;
+  if (settings.beams == BeamExtent::ToFirstSurface && settings.method != CarvingMethod::Walk) {
+    throw std::invalid_argument("--beams first-surface needs --carving walk (the projection does not stop beams)");
+  }
   settings.stationPrior = !a.noStationPrior;
   settings.floorInference = !a.noFloorInference;
   settings.airInference = !a.noAirInference;
@@ -125,6 +129,9 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   }
 
   pipeline::ScanCarving carving(geometry, settings);
+  if (settings.beams == BeamExtent::ToFirstSurface) {  // every scan's surfaces before any beam is walked
+    forEachScan("finding the surfaces of", [&](const std::string&, const ScanCloud& s) { carving.addSurfaces(s); });
+  }
   nlohmann::json perScan = nlohmann::json::array();
   forEachScan("carving", [&](const std::string& path, ScanCloud& s) {
     perScan.push_back({{"file", path}, {"name", s.name}, {"returns", s.points.size()}, {"misses", s.misses.size()},
@@ -160,6 +167,7 @@ void runCarve(Context& ctx, const CarveArgs& a) {
   }
   ctx.summary["scans"] = perScan;
   ctx.summary["miss_policy"] = a.misses;
+  ctx.summary["beam_extent"] = a.beams;
   const ClassCounts n = countClasses(model);
   ctx.say("carved " + std::to_string(carved.stats.scans) + " scans (" + std::to_string(carved.stats.beams()) +
           " beams) into " + carved.model.geometry().describe() + ": " + std::to_string(n.hard) + " hard, " +
@@ -259,6 +267,13 @@ Command addCarveCommand(CLI::App& app) {
                 "scanner's 0.1 degrees, slower at coarse steps; differs from the walk only beside voxel edges a beam "
                 "passes exactly; docs/carving.md)")
       ->check(CLI::IsMember({"walk", "projection"}))
+      ->capture_default_str();
+  c->add_option("--beams", a->beams,
+                "How far a beam carves: through (every voxel it crosses, even one another beam ended in: the paper's "
+                "rule) or first-surface (up to the first voxel any scan's return ended in: a beam cannot pass through a "
+                "surface, so one that seems to, a return mirrored by a shiny floor or scans registered centimetres "
+                "apart, observes nothing beyond it; the files are read twice; docs/carving.md)")
+      ->check(CLI::IsMember({"through", "first-surface"}))
       ->capture_default_str();
   c->add_option("--threads", a->threads, "Threads (0: all cores); the result does not depend on it")->capture_default_str();
   c->add_option("--cut-z", a->cutZ, "Pictures: cut the oblique views at this height (m; default: 1.2 m above the floor seen most)");

@@ -177,6 +177,67 @@ TEST(EvidenceCompletion, FloorInferenceClosesTheSieveOfFarFloorAndOnlyThat) {
   EXPECT_GT(e.hardInferredHard, 0u);
 }
 
+/// A 10 x 2 m corridor whose floor (top at z = 0) steps down by `drop` voxels 4 m along it, a
+/// ceiling 2.4 m up; the grid's origin is 10 voxels below z = 0.
+std::shared_ptr<VoxelModel> steppedCorridor(int drop) {
+  constexpr int nx = 200, ny = 40;
+  const GridGeometry g(Eigen::Vector3i(nx + 2, ny + 2, 60), Eigen::Vector3d(-kS, -kS, -10 * kS), kS);
+  auto m = std::make_shared<VoxelModel>(g, kHard);
+  for (int z = 0; z < 58; ++z)
+    for (int y = 1; y <= ny; ++y)
+      for (int x = 1; x <= nx; ++x) {
+        const bool lower = g.center({x, y, z}).x() >= 4.0;
+        if (z >= (lower ? 10 - drop : 10)) m->at(x, y, z) = kAir;
+      }
+  return m;
+}
+
+TEST(EvidenceCompletion, FloorInferenceClosesTheShadowBehindAStepDownNoHigherThanTheActorsStep) {
+  // A robot's scanner 0.35 m above the floor at x = 1 m looks down a corridor whose floor steps
+  // down 4 m along it. The step's edge, 3 m away, hides the lower floor behind it for
+  // drop * 3 / 0.35 m: 1.29 m for a 15 cm step, 3.4 m for a 40 cm drop. Floor inference closes the
+  // shadow of the step (0.15 m, lower than the pedestrian's 0.25 m: setMaxStepDown) and leaves that
+  // of the drop unknown, and of a 15 cm step when the highest step is set to 10 cm.
+  for (const int drop : {3, 8}) {
+    SCOPED_TRACE(testing::Message() << "a drop of " << drop << " voxels");
+    auto truth = steppedCorridor(drop);
+    const std::vector<ScanCloud> scans = scan(truth, scanner(0.2, -60.0, 1.0), {{1.0, 1.0, 0.35}});
+    const CarvedModel carved = carveAll(truth->geometry(), scans);
+    const double shadow = drop * kS * 3.0 / 0.35;
+    auto band = [&](const VoxelModel& m, std::uint8_t value) {  // lower floor voxels in the shadow, near y = 1 m
+      std::size_t n = 0, all = 0;
+      for (int y = 1; y <= 40; ++y)
+        for (int x = 1; x <= 200; ++x) {
+          const Eigen::Vector3d c = m.geometry().center({x, y, 9 - drop});
+          if (std::abs(c.y() - 1.0) > 0.3 || c.x() < 4.05 || c.x() > 4.0 + 0.8 * shadow) continue;
+          ++all;
+          n += m.at(x, y, 9 - drop) == value ? 1 : 0;
+        }
+      return std::pair<std::size_t, std::size_t>{n, all};
+    };
+    const auto [unknown, all] = band(carved.model, kUnknown);
+    ASSERT_GT(all, 100u);
+    EXPECT_GT(unknown, all * 9 / 10) << "the edge should hide the lower floor behind it";
+    for (const double maxStep : {0.25, 0.10}) {
+      EvidenceCompletion e;
+      e.setInputGrid(carved.model, ClassScheme::Carved);
+      e.setStations(evidenceStations(scans));
+      e.setMaxStepDown(maxStep);
+      CompletedModel done;
+      e.compute(done);
+      const auto [inferred, same] = band(done.model, kInferredHard);
+      if (drop * kS <= maxStep) {
+        EXPECT_GT(inferred, all * 8 / 10) << "the step's shadow should be floor (highest step " << maxStep << " m)";
+      } else {
+        EXPECT_EQ(inferred, 0u) << "the shadow of a drop higher than " << maxStep << " m was made floor";
+      }
+      const CarvingEvaluation ev = evaluateCarving(done.model, *truth);
+      EXPECT_EQ(ev.airInferredHard, 0u);
+      EXPECT_EQ(ev.hardInferredTransparent, 0u);
+    }
+  }
+}
+
 TEST(EvidenceCompletion, AirInferenceFillsTheGapsBetweenBeamsAndKeepsSolidsSolid) {
   // The same corridor at 2 degrees: far air is a sieve of unknown voxels between the beams. Air
   // inference makes air of those inside the beam fan; none of them is solid in the truth.

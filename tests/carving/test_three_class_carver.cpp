@@ -377,6 +377,142 @@ TEST(ThreeClassCarver, ResultIsTheSameForAnyScanOrderAndThreadCount) {
   }
 }
 
+// ---- beams that stop at surfaces (BeamExtent::ToFirstSurface) ------------------------------
+
+CarvedModel carveToSurface(const GridGeometry& g, const std::vector<ScanCloudConstPtr>& scans, int threads = 1) {
+  ThreeClassCarver carver;
+  carver.setGeometry(g);
+  carver.setThreads(threads);
+  carver.setBeamExtent(BeamExtent::ToFirstSurface);
+  carver.setInputScans(scans);
+  CarvedModel out;
+  carver.compute(out);
+  return out;
+}
+
+TEST(ThreeClassCarver, ToFirstSurfaceABeamStopsAtASurfaceAnyScanSaw) {
+  // A row of 20 one-metre voxels. Scan A at x = 0.5 ends at x = 10.5 (a wall at voxel 10); scan B
+  // at x = 19.5 ends at x = 5.5, through A's wall (a ghost, or a misregistered scan). Through
+  // surfaces (the paper): 0..4 transparent, 5 hard, 6..9 transparent, 10 hard, 11..19 transparent.
+  // To the first surface: A stops at B's end voxel 5 and B at A's wall, so 6..9 stay unknown.
+  const GridGeometry g(Eigen::Vector3i(20, 1, 1), Eigen::Vector3d::Zero(), 1.0);
+  const auto a = scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(10.5f, 0.5f, 0.5f)});
+  const auto b = scanFrom({19.5, 0.5, 0.5}, {Eigen::Vector3f(5.5f, 0.5f, 0.5f)});
+  auto row = [](const VoxelModel& m) {
+    std::string out;
+    for (int x = 0; x < 20; ++x) out += static_cast<char>('0' + m.at(x, 0, 0));
+    return out;
+  };
+  EXPECT_EQ(row(carve(g, {a, b}).model), "11111211112111111111");
+  for (const auto& order : {std::vector<ScanCloudConstPtr>{a, b}, std::vector<ScanCloudConstPtr>{b, a}}) {
+    const CarvedModel c = carveToSurface(g, order);
+    EXPECT_EQ(row(c.model), "11111200002111111111");
+    EXPECT_EQ(c.stats.beamsStopped, 2u);
+    EXPECT_EQ(c.stats.returnsOutside, 0u);
+  }
+  // A scanner standing in a hard voxel (a mount, an operator) still carves: the first voxel never stops a beam.
+  const auto c = scanFrom({5.5, 0.5, 0.5}, {Eigen::Vector3f(8.5f, 0.5f, 0.5f)});
+  EXPECT_EQ(row(carveToSurface(g, {b, c}).model), "00000211211111111111");
+}
+
+/// The reference for ToFirstSurface: every end voxel hard first; then each beam's cells, found by
+/// testing every voxel against it and ordered by where the beam enters them, are transparent up to
+/// the first hard one after the first cell.
+VoxelModel referenceCarveToSurface(const GridGeometry& g, const std::vector<ScanCloudConstPtr>& scans) {
+  VoxelModel m(g, kUnknown);
+  auto endVoxel = [&](const Eigen::Vector3d& a, const Eigen::Vector3f& p) {
+    const Eigen::Vector3d b = nudged(a, (p.cast<double>() - g.origin) / g.voxelSize);
+    return Eigen::Vector3i(static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y())),
+                           static_cast<int>(std::floor(b.z())));
+  };
+  for (const auto& s : scans) {
+    const Eigen::Vector3d a = (s->pose.position - g.origin) / g.voxelSize;
+    for (const Eigen::Vector3f& p : s->points)
+      if (g.contains(endVoxel(a, p))) m.at(endVoxel(a, p)) = kCarvedHard;
+  }
+  const VoxelModel hard = m.clone();
+  for (const auto& s : scans) {
+    const Eigen::Vector3d a = (s->pose.position - g.origin) / g.voxelSize;
+    for (const Eigen::Vector3f& p : s->points) {
+      const Eigen::Vector3d b = nudged(a, (p.cast<double>() - g.origin) / g.voxelSize);
+      std::vector<std::pair<double, Eigen::Vector3i>> cells;  // (entry t, cell)
+      for (int z = 0; z < g.dims.z(); ++z)
+        for (int y = 0; y < g.dims.y(); ++y)
+          for (int x = 0; x < g.dims.x(); ++x) {
+            if (!segmentMeetsCell(a, b, {x, y, z})) continue;
+            double t0 = 0.0;
+            for (int k = 0; k < 3; ++k) {
+              const double d = b[k] - a[k];
+              if (d == 0.0) continue;
+              const double lo = (Eigen::Vector3d(x, y, z)[k] - a[k]) / d, hi = (Eigen::Vector3d(x, y, z)[k] + 1.0 - a[k]) / d;
+              t0 = std::max(t0, std::min(lo, hi));
+            }
+            cells.emplace_back(t0, Eigen::Vector3i(x, y, z));
+          }
+      std::sort(cells.begin(), cells.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        const Eigen::Vector3i& c = cells[k].second;
+        if (k > 0 && hard.at(c) == kCarvedHard) break;
+        if (m.at(c) == kUnknown) m.at(c) = kTransparent;
+      }
+    }
+  }
+  return m;
+}
+
+TEST(ThreeClassCarver, ToFirstSurfaceAgreesWithABruteForceReferenceAndCarvesLessThanTheWalk) {
+  std::mt19937_64 rng(20261218);
+  const GridGeometry g = randomWorldGrid();
+  std::size_t stoppedInAll = 0;
+  for (int world = 0; world < 12; ++world) {
+    const auto scans = randomScans(rng, 3, 40);
+    const CarvedModel fast = carveToSurface(g, scans);
+    const VoxelModel ref = referenceCarveToSurface(g, scans);
+    const CarvedModel walk = carve(g, scans);
+    std::size_t differ = 0, more = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      differ += fast.model[i] != ref[i] ? 1 : 0;
+      // Never more than the walk: the same hard voxels, transparent only where the walk's are.
+      more += (fast.model[i] == kCarvedHard) != (walk.model[i] == kCarvedHard) ||
+                      (fast.model[i] == kTransparent && walk.model[i] != kTransparent)
+                  ? 1
+                  : 0;
+    }
+    EXPECT_EQ(differ, 0u) << "world " << world;
+    EXPECT_EQ(more, 0u) << "world " << world;
+    stoppedInAll += fast.stats.beamsStopped;
+    // Any order of scans, any thread count, and scan by scan (addSurfaces of all, then addScans).
+    const std::vector<ScanCloudConstPtr> reversed(scans.rbegin(), scans.rend());
+    for (int threads : {2, 3}) {
+      const CarvedModel other = carveToSurface(g, reversed, threads);
+      EXPECT_TRUE(std::equal(fast.model.data(), fast.model.data() + fast.model.size(), other.model.data())) << threads;
+    }
+    ThreeClassCarver carver;
+    carver.setGeometry(g);
+    carver.setBeamExtent(BeamExtent::ToFirstSurface);
+    CarvedModel byScan;
+    for (const auto& s : scans) {
+      carver.setInputScan(s);
+      carver.addSurfaces(byScan);
+    }
+    for (const auto& s : reversed) {
+      carver.setInputScan(s);
+      carver.addScans(byScan);
+    }
+    EXPECT_TRUE(std::equal(fast.model.data(), fast.model.data() + fast.model.size(), byScan.model.data()));
+  }
+  EXPECT_GT(stoppedInAll, 0u) << "the worlds should make some beams meet a surface";
+}
+
+TEST(ThreeClassCarver, ToFirstSurfaceNeedsTheWalk) {
+  ThreeClassCarver carver;
+  carver.setGeometry(smallGrid());
+  carver.setInputScan(scanFrom({0.5, 0.5, 0.5}, {Eigen::Vector3f(5.5f, 0.5f, 0.5f)}));
+  carver.setBeamExtent(BeamExtent::ToFirstSurface);
+  carver.setMethod(CarvingMethod::Projection);
+  EXPECT_NE(invalidArgument([&] { carver.validate(); }).find("parameter 'beamExtent'"), std::string::npos);
+}
+
 // ---- a scanned room ------------------------------------------------------------------------
 
 /// A 2 x 2 x 2 m room of 10 cm voxels inside one-voxel walls (22^3 grid, origin -0.1).

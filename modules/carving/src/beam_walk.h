@@ -142,6 +142,31 @@ std::size_t walkSegment(const WalkGrid& g, const double a[3], const double b[3],
   return visited;
 }
 
+/// walkSegment for beams that may stop early (BeamExtent::ToFirstSurface): cross(index) returns
+/// false to end the walk there, and then neither that cell nor the last is passed to anyone.
+/// Returns the number of cells visited; `stopped` tells whether cross ended it, `endInside` whether
+/// b lies in the grid (as last() would have been told).
+template <class Cross, class Last>
+std::size_t walkSegmentUntil(const WalkGrid& g, const double a[3], const double b[3], Cross&& cross, Last&& last,
+                             bool& stopped, bool& endInside) {
+  stopped = false;
+  endInside = false;
+  Walk w;
+  if (!startWalk(g, a, b, w)) return 0;
+  endInside = w.endInside;
+  std::size_t visited = 0;
+  while (w.steps > 0) {
+    ++visited;
+    if (!cross(static_cast<std::size_t>(w.idx), visited == 1)) {
+      stopped = true;
+      return visited;
+    }
+    stepWalk(w);
+  }
+  last(static_cast<std::size_t>(w.idx), w.endInside);
+  return visited + 1;
+}
+
 inline void toVoxelUnits(const GridGeometry& g, const Eigen::Vector3d& p, double out[3]) {
   const double inv = 1.0 / g.voxelSize;
   for (int k = 0; k < 3; ++k) out[k] = (p[k] - g.origin[k]) * inv;

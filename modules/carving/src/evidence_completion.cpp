@@ -374,6 +374,9 @@ void EvidenceCompletion::validate() const {
   validateInput();
   if (classScheme() != ClassScheme::Carved) badParameter("input", "must be a carved model (unknown/transparent/hard)");
   if (!(margin_ >= 0.0) || !std::isfinite(margin_)) badParameter("margin", "must be >= 0 voxels and finite, got " + number(margin_));
+  if (!(maxStepDown_ >= 0.0) || !std::isfinite(maxStepDown_)) {
+    badParameter("maxStepDown", "must be >= 0 m and finite, got " + number(maxStepDown_));
+  }
   if (threads_ < 0) badParameter("threads", "must be >= 0 (0: all cores), got " + std::to_string(threads_));
   for (const EvidenceStation& st : stations_) {
     if (!st.pose.position.allFinite()) badParameter("stations", "station '" + st.name + "' has no finite position");
@@ -531,26 +534,27 @@ void EvidenceCompletion::compute(CompletedModel& out) {
     // or is noisy by a voxel or two over a gap): its height, or kNoFloor. Above the candidate's
     // height the column must be unseen solid up to it, below it air down to it.
     constexpr int kNoFloor = std::numeric_limits<int>::min();
-    auto floorHeight = [&](int x, int y, int z) {
+    // `up` (>= 2) voxel layers are looked up: toward the station the gap may end on the edge of a
+    // step down, up to the highest step (setMaxStepDown) above the candidate.
+    auto floorHeight = [&](int x, int y, int z, int up) {
       if (!B.g.contains(x, y, z)) return kNoFloor;
       if (B.floorAt(x, y, z)) return z;
-      for (int dz = 1; dz <= 2; ++dz) {
-        bool air = true, solid = true;
-        for (int k = 0; k < dz; ++k) {
-          air = air && isAir(B.at(x, y, z - k));
-          solid = solid && B.at(x, y, z + k) == kUnknown;
-        }
+      bool air = true, solid = true;
+      for (int dz = 1; dz <= up && (air || solid); ++dz) {
+        air = air && dz <= 2 && isAir(B.at(x, y, z - dz + 1));
+        solid = solid && B.at(x, y, z + dz - 1) == kUnknown;
         if (air && B.floorAt(x, y, z - dz)) return z - dz;
         if (solid && B.floorAt(x, y, z + dz)) return z + dz;
       }
       return kNoFloor;
     };
+    const int stepLayers = std::max(2, static_cast<int>(std::floor(maxStepDown_ / g.voxelSize + 1e-9)));
     // Distance (voxels) along `dir` from the candidate to the next row of floor returns: the first
     // step whose column, or a column within `band` voxels of it across the walk, is floor. The
     // returns of one scan line lie `band` apart along it, so the row is found between them. A
     // column on the walk that is neither a candidate nor floor (transparent at floor height: a
     // beam went through the floor plane) ends the walk without floor: infinity. So does `limit`.
-    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band, int& level) {
+    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band, int up, int& level) {
       const double x0 = c.x + 0.5, y0 = c.y + 0.5;
       level = kNoFloor;
       int lastX = c.x, lastY = c.y;
@@ -560,13 +564,13 @@ void EvidenceCompletion::compute(CompletedModel& out) {
         if (x == lastX && y == lastY) continue;
         lastX = x, lastY = y;
         if (!isCandidate(x, y, c.z)) {
-          level = floorHeight(x, y, c.z);
+          level = floorHeight(x, y, c.z, up);
           return level != kNoFloor ? t : std::numeric_limits<double>::infinity();
         }
         for (int k = 1; k <= band; ++k) {
           for (const int side : {-1, 1}) {
             const int bx = static_cast<int>(std::floor(px - side * k * dy)), by = static_cast<int>(std::floor(py + side * k * dx));
-            level = floorHeight(bx, by, c.z);
+            level = floorHeight(bx, by, c.z, up);
             if (level != kNoFloor) return t;
           }
         }
@@ -591,6 +595,7 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           const double ux = vx / d, uy = vy / d;
           bool accepted = false;
           double gapLen = 0.0;
+          int floorLayer = 0;  // the lower of the two rows' floors
           {
             // Along the radial direction: the rows of returns (one per elevation step) are
             // (h^2 + d^2) / h * step apart; along each row the returns are d * azimuth step
@@ -598,9 +603,14 @@ void EvidenceCompletion::compute(CompletedModel& out) {
             // than the widest gap that could be accepted (the spacing grows with the distance).
             auto spacing = [&](double dd) { return (h * h + dd * dd) / h * el; };
             const int band = std::min(16, static_cast<int>(std::ceil(0.5 * (d + spacing(d)) * az)));
-            const double limit = spacing(d + spacing(d) + margin_ + 1.0) + margin_ + 1.0;
+            // The shadow of a step down toward the station is at most stepLayers * d / (h - stepLayers)
+            // (its edge no higher than stepLayers above the candidate, no farther than the candidate).
+            const double shadowMax = h - stepLayers > 0.5 ? stepLayers * d / (h - stepLayers) : 0.0;
+            const double limit = spacing(d + spacing(d) + margin_ + 1.0) + shadowMax + margin_ + 1.0;
             int la = 0, lb = 0;
-            const double a = reach(c, ux, uy, limit, band, la), b = reach(c, -ux, -uy, limit, band, lb);
+            // Away from the station the far floor is within two layers (a slope, noise); toward it
+            // the near one may be the edge of a step down (whose shadow the gap is).
+            const double a = reach(c, ux, uy, limit, band, 2, la), b = reach(c, -ux, -uy, limit, band, stepLayers, lb);
             // The candidate's height lies between the two ends' floors (or one voxel below both:
             // grazing beams carve the layer a floor surface lies in, between its returns).
             const bool ends = std::isfinite(a) && std::isfinite(b);  // la and lb are heights only then
@@ -613,8 +623,12 @@ void EvidenceCompletion::compute(CompletedModel& out) {
               const double hEdge = p.z() - (lb + 1);
               if (lb > la && hEdge > 0.5) shadow = static_cast<double>(lb - la) * (d - b) / hEdge;
               if (gap <= spacing(d + a) + shadow + margin_) {
-                accepted = true;
+                // Below the edge of a step higher than the floor's noise, the unknown column may not
+                // reach the near floor's layer: that column is the step's riser (solid under an
+                // edge voxel no beam hit), not its shadow.
+                accepted = lb - la <= 2 || c.z + c.above < lb;
                 gapLen = gap;
+                floorLayer = std::min(la, lb);
               }
             }
           }
@@ -631,7 +645,12 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + lift + 0.5);
           if (!segmentThroughAir(B, p, target)) continue;
           mine.emplace_back(B.index(c.x, c.y, c.z), kInferredHard);
-          for (int k = 1; k <= c.above; ++k) mine.emplace_back(B.index(c.x, c.y, c.z + k), kInferredTransparent);
+          // A candidate one voxel below both rows' floors lies under the layer the floor surface is
+          // in (grazing beams carve its upper part between the returns): where that layer is
+          // unknown above it (a step's shadow), it is floor too, not air.
+          for (int k = 1; k <= c.above; ++k) {
+            mine.emplace_back(B.index(c.x, c.y, c.z + k), c.z + k <= floorLayer ? kInferredHard : kInferredTransparent);
+          }
           break;
         }
       }

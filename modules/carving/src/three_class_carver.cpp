@@ -77,8 +77,26 @@ ClassCounts countClasses(const VoxelModel& carved) {
   return c;
 }
 
+void markReturns(const ScanCloud& scan, VoxelModel& carved, int threads) {
+  if (carved.empty()) throw std::invalid_argument("markReturns: the carved model is empty");
+  const GridGeometry& geom = carved.geometry();
+  const WalkGrid g(geom);
+  std::uint8_t* data = carved.data();
+  double origin[3];
+  toVoxelUnits(geom, scan.pose.position, origin);
+  detail::parallelChunks(scan.points.size(), 4096, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      double b[3];
+      toVoxelUnits(geom, scan.points[i].cast<double>(), b);
+      nudgeIntoSurface(origin, b);
+      Walk w;  // the walk's own end cell, so that the two can never disagree
+      if (startWalk(g, origin, b, w) && w.endInside) markHard(data + w.endIdx);
+    }
+  });
+}
+
 void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
-               CarvingStats& stats) {
+               CarvingStats& stats, BeamExtent extent) {
   if (carved.empty()) throw std::invalid_argument("carveScan: the carved model is empty");
   if (policy == MissPolicy::CarveToMaxRange && !scan.misses.empty() && !(maxRange > 0.0)) {
     throw std::invalid_argument("carveScan: scan '" + scan.name +
@@ -90,45 +108,69 @@ void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, dou
   std::uint8_t* data = carved.data();
   double origin[3];
   toVoxelUnits(geom, scan.pose.position, origin);
-  std::atomic<std::size_t> outside{0}, visited{0};
+  std::atomic<std::size_t> outside{0}, visited{0}, stopped{0};
   constexpr std::size_t kChunk = 4096;
+  const bool toSurface = extent == BeamExtent::ToFirstSurface;
+  // ToFirstSurface: a crossed voxel that is hard (every scan's returns were marked before) ends the
+  // beam, except the walk's first one (the scanner's own voxel, which a mount or an operator may fill).
+  auto crossUntilHard = [data](std::size_t idx, bool first) {
+    if (!first && __atomic_load_n(data + idx, __ATOMIC_RELAXED) == kCarvedHard) return false;
+    markTransparent(data + idx);
+    return true;
+  };
 
   detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
-    std::size_t localOutside = 0, localVisited = 0;
+    std::size_t localOutside = 0, localVisited = 0, localStopped = 0;
     for (std::size_t i = begin; i < end; ++i) {
       double b[3];
       toVoxelUnits(geom, scan.points[i].cast<double>(), b);
       nudgeIntoSurface(origin, b);
       bool hit = false;
-      localVisited += walkSegment(
-          g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); },
-          [&](std::size_t idx, bool endInside) {
-            if (endInside) {
-              markHard(data + idx);
-              hit = true;
-            } else {
-              markTransparent(data + idx);
-            }
-          });
+      auto last = [&](std::size_t idx, bool endInside) {
+        if (endInside) {
+          markHard(data + idx);
+          hit = true;
+        } else {
+          markTransparent(data + idx);
+        }
+      };
+      if (toSurface) {
+        bool wasStopped = false, endInside = false;
+        localVisited += walkSegmentUntil(g, origin, b, crossUntilHard, last, wasStopped, endInside);
+        localStopped += wasStopped ? 1 : 0;
+        hit = endInside;  // a stopped return's end voxel is hard already (markReturns)
+      } else {
+        localVisited += walkSegment(g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); }, last);
+      }
       localOutside += hit ? 0 : 1;
     }
     outside.fetch_add(localOutside, std::memory_order_relaxed);
     visited.fetch_add(localVisited, std::memory_order_relaxed);
+    stopped.fetch_add(localStopped, std::memory_order_relaxed);
   });
 
   std::size_t carvedMisses = 0;
   if (policy == MissPolicy::CarveToMaxRange) {
     const double reach = maxRange / geom.voxelSize;
     detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
-      std::size_t localVisited = 0;
+      std::size_t localVisited = 0, localStopped = 0;
       for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3f& dir = scan.misses[i];
         const double b[3] = {origin[0] + reach * dir.x(), origin[1] + reach * dir.y(), origin[2] + reach * dir.z()};
-        localVisited += walkSegment(
-            g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); },
-            [&](std::size_t idx, bool) { markTransparent(data + idx); });
+        auto last = [&](std::size_t idx, bool) { markTransparent(data + idx); };
+        if (toSurface) {
+          // A miss's last cell too may be a surface another scan saw: it is not carved then.
+          bool wasStopped = false, endInside = false;
+          localVisited += walkSegmentUntil(
+              g, origin, b, crossUntilHard, [&](std::size_t idx, bool) { crossUntilHard(idx, false); }, wasStopped,
+              endInside);
+          localStopped += wasStopped ? 1 : 0;
+        } else {
+          localVisited += walkSegment(g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); }, last);
+        }
       }
       visited.fetch_add(localVisited, std::memory_order_relaxed);
+      stopped.fetch_add(localStopped, std::memory_order_relaxed);
     });
     carvedMisses = scan.misses.size();
   }
@@ -139,6 +181,7 @@ void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, dou
   stats.misses += scan.misses.size();
   stats.missesCarved += carvedMisses;
   stats.voxelSteps += visited.load();
+  stats.beamsStopped += stopped.load();
   stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -191,6 +234,12 @@ void ThreeClassCarver::validate() const {
     if (padding_ < 0) badParameter("padding", "must be >= 0 voxels, got " + std::to_string(padding_));
   }
   if (method_ != CarvingMethod::Walk && method_ != CarvingMethod::Projection) badParameter("method", "is not Walk or Projection");
+  if (extent_ != BeamExtent::ThroughSurfaces && extent_ != BeamExtent::ToFirstSurface) {
+    badParameter("beamExtent", "is not ThroughSurfaces or ToFirstSurface");
+  }
+  if (extent_ == BeamExtent::ToFirstSurface && method_ != CarvingMethod::Walk) {
+    badParameter("beamExtent", "ToFirstSurface needs CarvingMethod::Walk (the projection does not stop beams)");
+  }
   if (missPolicy_ != MissPolicy::Ignore && missPolicy_ != MissPolicy::CarveToMaxRange) {
     badParameter("missPolicy", "is not Ignore or CarveToMaxRange");
   }
@@ -227,7 +276,7 @@ void ThreeClassCarver::carveInputs(CarvedModel& out) const {
     if (method_ == CarvingMethod::Projection) {
       carveScanByProjection(*s, out.model, missPolicy_, range, threads_, out.stats);
     } else {
-      carveScan(*s, out.model, missPolicy_, range, threads_, out.stats);
+      carveScan(*s, out.model, missPolicy_, range, threads_, out.stats, extent_);
     }
   }
 }
@@ -237,18 +286,31 @@ void ThreeClassCarver::compute(CarvedModel& out) const {
   const GridGeometry geometry = resolveGeometry();
   out = CarvedModel{};  // the old model's memory goes before the new one is made
   out.model = VoxelModel(geometry, kUnknown);
+  if (extent_ == BeamExtent::ToFirstSurface) {
+    for (const auto& s : scans_) markReturns(*s, out.model, threads_);
+  }
   carveInputs(out);
+}
+
+void ThreeClassCarver::addSurfaces(CarvedModel& out) const {
+  validate();
+  prepare(out);
+  for (const auto& s : scans_) markReturns(*s, out.model, threads_);
 }
 
 void ThreeClassCarver::addScans(CarvedModel& out) const {
   validate();
+  prepare(out);
+  carveInputs(out);
+}
+
+void ThreeClassCarver::prepare(CarvedModel& out) const {
   if (out.model.empty()) {
     out.model = VoxelModel(resolveGeometry(), kUnknown);
   } else if (haveGeometry_ && !(out.model.geometry() == geometry_)) {
     badParameter("geometry", "is " + geometry_.describe() + ", but the model to add to has the grid " +
                                  out.model.geometry().describe());
   }
-  carveInputs(out);
 }
 
 }  // namespace voxnav

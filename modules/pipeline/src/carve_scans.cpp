@@ -62,10 +62,18 @@ ScanCarving::ScanCarving(const GridGeometry& geometry, const CarveSettings& sett
   carver_.setMissPolicy(settings.misses, settings.maxRange);
   carver_.setThreads(settings.threads);
   carver_.setMethod(settings.method);
+  carver_.setBeamExtent(settings.beams);
   out_.carved.model = VoxelModel(geometry, kUnknown);
 }
 
+void ScanCarving::addSurfaces(const ScanCloud& scan) {
+  if (carving_) throw std::logic_error("ScanCarving::addSurfaces: every scan's surfaces go before the first add()");
+  carver_.setInputScan(scan);
+  carver_.addSurfaces(out_.carved);
+}
+
 void ScanCarving::add(const ScanCloud& scan) {
+  carving_ = true;
   carver_.setInputScan(scan);
   carver_.addScans(out_.carved);
   if (settings_.completes()) stations_.push_back(evidenceStation(scan, true, settings_.threads));
@@ -105,6 +113,9 @@ CarvedScans ScanCarving::finish() && {
 
 CarvedScans carveScans(const std::vector<ScanCloud>& scans, const GridGeometry& geometry, const CarveSettings& settings) {
   ScanCarving carving(geometry, settings);
+  if (settings.beams == BeamExtent::ToFirstSurface) {
+    for (const ScanCloud& s : scans) carving.addSurfaces(s);
+  }
   for (const ScanCloud& s : scans) carving.add(s);
   return std::move(carving).finish();
 }

@@ -146,11 +146,18 @@ class EvidenceCompletion : public GridOperator {
   /// Voxels added to the predicted spacing before a gap is too wide (default 1: a gap is measured
   /// in whole voxels, the spacing between points anywhere in them).
   void setMargin(double voxels) { margin_ = voxels; }
+  /// Floor inference behind a step down away from a station (its edge hides the floor behind it
+  /// from that station): steps up to this height (m, default 0.25: the pedestrian's highest step,
+  /// Actor::maxStep), and at least two voxel layers, which a sloping or noisy floor needs anyway. A
+  /// higher drop (a table's edge, a landing above a stairwell) leaves its shadow unknown: what lies
+  /// behind it is no floor the actor would reach from there.
+  void setMaxStepDown(double metres) { maxStepDown_ = metres; }
   /// 0 (default): all cores. The result does not depend on it.
   void setThreads(int threads) { threads_ = threads; }
 
   /// std::logic_error without an input; std::invalid_argument naming the parameter: the input
-  /// must be a carved model ('input'), 'margin' finite and >= 0, 'threads' >= 0, every station's
+  /// must be a carved model ('input'), 'margin' finite and >= 0, 'maxStepDown' finite and >= 0,
+  /// 'threads' >= 0, every station's
   /// position finite ('stations').
   void validate() const;
   /// Validates, then completes; `out` is overwritten.
@@ -161,6 +168,7 @@ class EvidenceCompletion : public GridOperator {
   std::vector<EvidenceStation> stations_;
   bool prior_ = true, inference_ = true, air_ = true;
   double margin_ = 1.0;
+  double maxStepDown_ = 0.25;
   int threads_ = 0;
 };
 

@@ -60,6 +60,21 @@ enum class CarvingMethod {
                ///< (carveScanByProjection): cost grows with the voxels a station sees, not with beams
 };
 
+/// How far a beam carves (docs/carving.md, "Beams that stop at surfaces").
+enum class BeamExtent {
+  /// The paper's rule (default): every voxel a beam crosses becomes transparent, even one that
+  /// another beam ended in (that voxel stays hard; the voxels behind it along the beam are carved).
+  ThroughSurfaces,
+  /// A beam carves up to the first voxel, after the scanner's own, that a return of any scan ended in,
+  /// and no further: a beam cannot pass through a surface, so one that seems to (a return mirrored
+  /// by a shiny floor at a grazing angle, scans registered a few centimetres apart, a grazing beam
+  /// through the voxels a floor or a wall cuts) observes nothing beyond it. Every scan's end voxels
+  /// are marked first (ThreeClassCarver::compute; addSurfaces() when scans are added one at a
+  /// time), so the result is the same for any order of scans and beams and any thread count. It
+  /// carves less than ThroughSurfaces, never more; Walk only.
+  ToFirstSurface,
+};
+
 /// What carving did, summed over the scans carved so far.
 struct CarvingStats {
   std::size_t scans = 0;
@@ -67,6 +82,8 @@ struct CarvingStats {
   std::size_t returnsOutside = 0;   ///< returns whose end point lies outside the grid (carve, no hard)
   std::size_t misses = 0;           ///< beams without a return (in the scans)
   std::size_t missesCarved = 0;     ///< of them carved to the maximum range
+  std::size_t beamsStopped = 0;     ///< BeamExtent::ToFirstSurface: beams (returns and carved misses) that
+                                    ///< met a surface before their end
   std::size_t voxelSteps = 0;       ///< Walk: voxels visited by all walks (a voxel counts once per beam)
   std::size_t voxelsAsked = 0;      ///< Projection: unknown voxels within reach asked whether a beam meets them
   std::size_t voxelTests = 0;       ///< Projection: beam-voxel intersection tests
@@ -126,10 +143,14 @@ class ThreeClassCarver : public Operator {
   /// CarvingMethod::Walk (default) or Projection.
   void setMethod(CarvingMethod method) { method_ = method; }
   [[nodiscard]] CarvingMethod method() const { return method_; }
+  /// BeamExtent::ThroughSurfaces (default, the paper's) or ToFirstSurface (Walk only).
+  void setBeamExtent(BeamExtent extent) { extent_ = extent; }
+  [[nodiscard]] BeamExtent beamExtent() const { return extent_; }
 
   /// Checks the inputs and the parameters: std::logic_error naming the class without inputs or
   /// without geometry and voxel size; std::invalid_argument naming the class and the parameter
-  /// ('geometry', 'voxelSize', 'padding', 'maxRange', 'missPolicy', 'threads'), also for
+  /// ('geometry', 'voxelSize', 'padding', 'maxRange', 'missPolicy', 'threads', 'beamExtent': also
+  /// ToFirstSurface with the projection), also for
   /// CarveToMaxRange on a scan with misses and no range, and for a null scan. compute() and
   /// addScans() call it.
   void validate() const;
@@ -141,6 +162,12 @@ class ThreeClassCarver : public Operator {
   /// out.model is empty it is made first as compute() makes it; otherwise its geometry must match
   /// the one set, if any (std::invalid_argument naming the parameter 'geometry').
   void addScans(CarvedModel& out) const;
+
+  /// Marks the end voxel of every return of the input scans hard in `out` (made as addScans makes
+  /// it when empty), nothing else. With BeamExtent::ToFirstSurface and scans added one call at a
+  /// time, call it for every scan before the first addScans(), so that each beam stops at the
+  /// surfaces of all scans whatever their order (compute() does both itself). Throws as validate().
+  void addSurfaces(CarvedModel& out) const;
 
   /// The geometry compute() would make for the current inputs (setGeometry or their bounds).
   [[nodiscard]] GridGeometry resolveGeometry() const;
@@ -156,8 +183,10 @@ class ThreeClassCarver : public Operator {
   double maxRange_ = 0.0;
   int threads_ = 0;
   CarvingMethod method_ = CarvingMethod::Walk;
+  BeamExtent extent_ = BeamExtent::ThroughSurfaces;
 
   void carveInputs(CarvedModel& out) const;
+  void prepare(CarvedModel& out) const;
 };
 
 /// Carves one scan into `carved` (values CarvedClass; the algorithm behind ThreeClassCarver).
@@ -167,8 +196,14 @@ class ThreeClassCarver : public Operator {
 /// \param[in]     maxRange the range (m) misses are carved to under CarveToMaxRange.
 /// \param[in]     threads  0: all cores.
 /// \param[in,out] stats    counts are added to it.
+/// \param[in]     extent   ToFirstSurface: each beam stops at the first hard voxel of `carved` after
+///                         the scanner's (markReturns() of every scan first).
 void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
-               CarvingStats& stats);
+               CarvingStats& stats, BeamExtent extent = BeamExtent::ThroughSurfaces);
+
+/// Marks hard the voxel each return of `scan` ends in (the end voxel carveScan would mark), nothing
+/// else; `threads` 0: all cores.
+void markReturns(const ScanCloud& scan, VoxelModel& carved, int threads);
 
 /// carveScan's classes found voxel by voxel (CarvingMethod::Projection; projection_carving.cpp):
 /// the returns' end voxels hard, then every unknown voxel within reach of the scanner tested

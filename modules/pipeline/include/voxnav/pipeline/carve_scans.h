@@ -18,6 +18,9 @@ namespace voxnav::pipeline {
 
 struct CarveSettings {
   CarvingMethod method = CarvingMethod::Walk;  ///< ThreeClassCarver::setMethod
+  /// ThreeClassCarver::setBeamExtent. ToFirstSurface: ScanCarving::addSurfaces() of every scan
+  /// before the first add().
+  BeamExtent beams = BeamExtent::ThroughSurfaces;
   MissPolicy misses = MissPolicy::Ignore;
   double maxRange = 0.0;        ///< m; 0: each scan's own (CarveToMaxRange)
   bool stationPrior = true;     ///< EvidenceCompletion::setStationPrior
@@ -78,6 +81,10 @@ class ScanCarving {
  public:
   /// Throws MemoryLimitError when the grid would exceed the memory budget.
   ScanCarving(const GridGeometry& geometry, const CarveSettings& settings);
+  /// With BeamExtent::ToFirstSurface, a first pass: marks the voxels `scan`'s returns end in hard,
+  /// so that the beams of every scan added later stop there. Call it for every scan before the
+  /// first add(); std::logic_error after it (the result would depend on the order).
+  void addSurfaces(const ScanCloud& scan);
   /// Carves `scan` (throws what ThreeClassCarver throws) and keeps its station for the evidence.
   void add(const ScanCloud& scan);
   /// The same; a scan whose file states no sampling gets the measured one (estimateSampling), so
@@ -93,6 +100,7 @@ class ScanCarving {
   ThreeClassCarver carver_;
   CarvedScans out_;
   std::vector<EvidenceStation> stations_;
+  bool carving_ = false;  ///< add() has been called
 };
 
 /// Carves `scans` into `geometry` and completes the evidence (settings): ScanCarving over them.
