@@ -47,11 +47,14 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include <voxnav/carving/three_class_carver.h>
 #include <voxnav/core/fast_math.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/core/parallel.h>
+
+#include "beam_walk.h"
 
 namespace voxnav {
 namespace {
@@ -317,7 +320,7 @@ bool segmentThroughAir(const Grid& B, const Eigen::Vector3d& from, const Eigen::
 
 }  // namespace
 
-BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threads) {
+BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threads, const VoxelModel* surfaces) {
   BeamMap m;
   if (!sampling.known()) return m;
   m.elevationStepDeg = sampling.elevationStepDeg;
@@ -341,12 +344,43 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
       if (__atomic_compare_exchange(cell, &seen, &range, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return;
     }
   };
+  // With `surfaces`: the centre of the first hard voxel after the scanner's that the beam meets
+  // before its end (the walk carveScan makes with BeamExtent::ToFirstSurface), else NaN.
+  std::optional<detail::WalkGrid> walkGrid;
+  double origin[3] = {0.0, 0.0, 0.0};
+  if (surfaces) {
+    walkGrid.emplace(surfaces->geometry());
+    detail::toVoxelUnits(surfaces->geometry(), scan.pose.position, origin);
+  }
+  auto stoppedAt = [&](const Eigen::Vector3f& p) {
+    double b[3];
+    detail::toVoxelUnits(surfaces->geometry(), p.cast<double>(), b);
+    detail::nudgeIntoSurface(origin, b);
+    const std::uint8_t* data = surfaces->data();
+    std::size_t stop = 0;
+    bool stopped = false, endInside = false;
+    detail::walkSegmentUntil(
+        *walkGrid, origin, b,
+        [&](std::size_t idx, bool first) {
+          if (first || data[idx] != kCarvedHard) return true;
+          stop = idx;
+          return false;
+        },
+        [](std::size_t, bool) {}, stopped, endInside);
+    if (!stopped) return std::numeric_limits<double>::quiet_NaN();
+    return (surfaces->geometry().center(surfaces->geometry().coords(stop)) - scan.pose.position).norm();
+  };
   constexpr std::size_t kChunk = 1 << 14;
   detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d d = toScanner * (scan.points[i].cast<double>() - scan.pose.position);
-      const double n = d.norm();
-      if (n > 0.0) put(d / n, static_cast<float>(n));
+      double n = d.norm();
+      if (!(n > 0.0)) continue;
+      if (surfaces) {
+        const double stop = stoppedAt(scan.points[i]);
+        if (stop < n) n = stop;  // NaN compares false: not stopped
+      }
+      put(d / d.norm(), static_cast<float>(n));
     }
   });
   detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
@@ -357,9 +391,11 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   return m;
 }
 
-EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams, int threads) {
+EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams, int threads, const VoxelModel* surfaces) {
   EvidenceStation st{scan.name, scan.pose, samplingOrEstimate(scan), scan.maxRange, nullptr};
-  if (withBeams && st.sampling.known()) st.beams = std::make_shared<const BeamMap>(beamMapOf(scan, st.sampling, threads));
+  if (withBeams && st.sampling.known()) {
+    st.beams = std::make_shared<const BeamMap>(beamMapOf(scan, st.sampling, threads, surfaces));
+  }
   return st;
 }
 

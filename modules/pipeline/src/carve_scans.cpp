@@ -76,7 +76,12 @@ void ScanCarving::add(const ScanCloud& scan) {
   carving_ = true;
   carver_.setInputScan(scan);
   carver_.addScans(out_.carved);
-  if (settings_.completes()) stations_.push_back(evidenceStation(scan, true, settings_.threads));
+  if (settings_.completes()) {
+    // With beams that stop at surfaces, a beam map of the lengths they carved (the surfaces are all
+    // marked before the first add: the same for any order).
+    const VoxelModel* surfaces = settings_.beams == BeamExtent::ToFirstSurface ? &out_.carved.model : nullptr;
+    stations_.push_back(evidenceStation(scan, true, settings_.threads, surfaces));
+  }
 }
 
 void ScanCarving::add(ScanCloud& scan) {

@@ -82,8 +82,12 @@ struct BeamMap {
 };
 
 /// Bins `scan`'s returns and misses (BeamMap) at the steps of `sampling` (known()), on `threads`
-/// threads (0: every hardware thread; the map is the same for any count).
-[[nodiscard]] BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threads = 0);
+/// threads (0: every hardware thread; the map is the same for any count). With `surfaces` (a
+/// model carved with BeamExtent::ToFirstSurface, every scan's returns marked), a return whose beam
+/// meets a hard voxel of it before its end counts only as far as that voxel's centre: the beam
+/// observed nothing beyond it, so air inference may not take its length as evidence.
+[[nodiscard]] BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threads = 0,
+                                const VoxelModel* surfaces = nullptr);
 
 /// What evidence completion needs to know of one scan.
 struct EvidenceStation {
@@ -96,7 +100,9 @@ struct EvidenceStation {
 
 /// A scan's station: pose, range, sampling (the scan's own, else estimated from its returns) and
 /// its beam map (when `withBeams` and the sampling is known).
-[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams = true, int threads = 0);
+/// `surfaces`: as for beamMapOf.
+[[nodiscard]] EvidenceStation evidenceStation(const ScanCloud& scan, bool withBeams = true, int threads = 0,
+                                              const VoxelModel* surfaces = nullptr);
 /// evidenceStation() of every scan.
 [[nodiscard]] std::vector<EvidenceStation> evidenceStations(const std::vector<ScanCloud>& scans);
 
