@@ -60,6 +60,22 @@ TEST(CliCarve, TheProjectionCarvesTheWalksModelAndBadMethodsAreRefused) {
   const auto bad = runCli("carve " + scans + " --voxel-size 0.1 --carving octree -o " + dir.file("x.nrrd"));
   EXPECT_EQ(bad.exitCode, 2) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.nrrd")));
+  // Beams that stop at surfaces: the walk only, and never more transparent than the walk through them.
+  const auto stops = runCli("--json carve " + scans + " --voxel-size 0.1 --no-pictures --beams first-surface -o " +
+                                dir.file("first.nrrd"),
+                            true);
+  ASSERT_EQ(stops.exitCode, 0) << stops.output;
+  EXPECT_EQ(nlohmann::json::parse(stops.output)["beam_extent"], "first-surface");
+  const auto first = voxnav::io::readModel(dir.file("first.nrrd"));
+  std::size_t more = 0;
+  for (std::size_t i = 0; i < walk.grid.size(); ++i) more += first.grid[i] == 1 && walk.grid[i] != 1 ? 1 : 0;
+  EXPECT_EQ(more, 0u);
+  for (const char* args : {" --beams first-surface --carving projection", " --beams sideways"}) {
+    const auto refused = runCli("carve " + scans + " --voxel-size 0.1" + args + " -o " + dir.file("y.nrrd"));
+    EXPECT_NE(refused.exitCode, 0) << args;
+    EXPECT_NE(refused.output.find("--beams"), std::string::npos) << refused.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("y.nrrd")));
+  }
 }
 
 TEST(CliCarve, TwoScansOfAClosedRoomRecoverItsAirAndWalls) {
@@ -140,7 +156,7 @@ TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
   EXPECT_NEAR(r["levelling"]["all_scans_tilt_deg"].get<double>(), 3.0, 1.0) << r["levelling"].dump();
   // The original files at the registered poses, with their no-return beams carved (docs/carving.md).
   const auto carve = runCli("--json carve " + data + "/scan000.3d " + data + "/scan001.3d " + data + "/scan002.3d --poses " +
-                                dir.file("reg/poses.csv") + " --misses carve --voxel-size 0.05 --no-pictures -o " +
+                                dir.file("reg/poses.csv") + " --misses carve --beams first-surface --voxel-size 0.05 --no-pictures -o " +
                                 dir.file("corridor.nrrd"),
                             true);
   ASSERT_EQ(carve.exitCode, 0) << carve.output;
@@ -148,6 +164,8 @@ TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
   EXPECT_EQ(c["scan_count"], 3);
   EXPECT_EQ(c["scans"].size(), 3u);
   EXPECT_GT(c["voxels"]["hard"].get<std::size_t>(), 10000u);
+  EXPECT_EQ(c["beam_extent"], "first-surface");
+  EXPECT_GT(c["beams_stopped"].get<std::size_t>(), 1000u) << "the scans' beams should meet each other's surfaces";
   // The sampling is measured from the returns: a tilting 2D scanner at 0.5 degrees, nothing below
   // about -48 degrees.
   for (const auto& st : c["evidence"]["station_prior"]) {
@@ -155,14 +173,17 @@ TEST(CliCarve, TheRealCorridorIsRegisteredCarvedAndNavigable) {
     EXPECT_NEAR(st["sampling"]["lowest_elevation_deg"].get<double>(), -48.0, 2.0) << st.dump();
   }
   // The corridor floor lies about 0.33 m below the first scanner (at the origin). The scans are
-  // sparse (81,359 points each), and from 6 m on only the third scan sees the floor (docs/carving.md):
-  // about 5 m^2 of the corridor are navigable at the exit.
+  // sparse (81,359 points each), a 15 cm step down 5.6 m along hides a metre of floor from the
+  // third scanner, and the first two put the far floor 15-25 cm lower than the third does
+  // (docs/carving.md). With beams that stop at surfaces and the step's shadow inferred, the
+  // corridor is navigable from the exit to about 10 m along it (11.9 m^2 measured).
   const auto nav = runCli("--json navigate " + dir.file("corridor.nrrd") +
                               " --exit 0.5,0.3,-0.3 --no-pictures -o " + dir.file("nav"),
                           true);
   ASSERT_EQ(nav.exitCode, 0) << nav.output;
   const auto n = nlohmann::json::parse(nav.output);
-  EXPECT_GT(n["navigable_floor_voxels"].get<std::size_t>(), 1600u);  // 4 m^2
+  EXPECT_GT(n["navigable_floor_voxels"].get<std::size_t>(), 4000u);  // 10 m^2
+  EXPECT_GT(n["max_distance_m"].get<double>(), 8.5) << "the navigable floor should reach far down the corridor";
   for (const auto& s : n["storeys"]) {
     if (s["floor_z_m"].is_number()) {
       EXPECT_NEAR(s["floor_z_m"].get<double>(), -0.35, 0.25) << s.dump();
