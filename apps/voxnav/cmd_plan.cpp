@@ -234,13 +234,47 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
                               "floor spacing limits): nothing to plan");
   }
   if (plan.stations.empty()) throw InputError(modelName, "the plan has no station: no admissible candidate sees anything");
-  o.planSeconds = total.seconds();
 
-  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
-    Station st = candidates[plan.stations[k].candidate];
+  auto addStation = [&](std::size_t candidate) {
+    Station st = candidates[candidate];
+    const std::size_t k = o.chosen.size();
     st.name = (k + 1 < 10 ? "p0" : "p") + std::to_string(k + 1);
     o.chosen.push_back(st);
+  };
+  for (const PlannedStation& ps : plan.stations) addStation(ps.candidate);
+
+  // 5. The completion by carving: what the cover counts (floor cells seen) is not all carving needs
+  // (the air of the actor's kernel observed, every tread of a flight): while the cover's stations,
+  // simulated and carved, recover less navigable floor than the floor target, the candidates that
+  // most raise it are added (pipeline::completeByCarving, docs/planning.md).
+  if (!a.noCarvedCompletion) {
+    ScanSimulator sim;
+    sim.setScene(scene);
+    sim.setScanner(scanner);
+    sim.setThreads(a.threads);
+    auto simulated = [&](const Station& st) {
+      ScanResult r;
+      sim.simulate(st, r);
+      return scanCloudFrom(r);
+    };
+    pipeline::StationEvaluationSettings es;
+    es.threads = a.threads;
+    if (a.strict) es.stationPrior = es.floorInference = es.airInference = false;
+    if (a.keep == "seed") es.keepAt = parseVec3(a.seedPoint, "--seed-point");
+    pipeline::CarvedCompletionSettings cs;
+    cs.targetIoU = a.floorTarget;
+    cs.trials = a.completionTrials;
+    cs.maxAdded = a.maxStations > 0 ? std::min(a.completionMax, a.maxStations - std::min(a.maxStations, o.chosen.size()))
+                                    : a.completionMax;
+    std::vector<Eigen::Vector3d> positions;
+    for (const Station& st : candidates) positions.push_back(st.pose.position);
+    const std::vector<Station> cover = o.chosen;
+    o.completion = pipeline::completeByCarving(
+        *model, cover.size(), [&](std::size_t k) { return simulated(cover[k]); }, positions,
+        [&](std::size_t c) { return simulated(candidates[c]); }, es, cs);
+    for (const std::size_t c : o.completion.added) addStation(c);
   }
+  o.planSeconds = total.seconds();
   return o;
 }
 
@@ -365,6 +399,22 @@ void runPlan(Context& ctx, const PlanArgs& a) {
   }
   ctx.say(plan.met ? "every zone and the surfaces reach their targets"
                    : "targets missed: " + std::to_string(plan.unmet.size()) + " (" + plan.unmet.front() + (plan.unmet.size() > 1 ? ", ..." : "") + ")");
+  const pipeline::CarvedCompletion& cc = po.completion;
+  if (!a.noCarvedCompletion) {
+    nlohmann::json added = nlohmann::json::array();
+    for (std::size_t k = 0; k < cc.added.size(); ++k) {
+      const Station& stn = chosen[plan.stations.size() + k];
+      added.push_back({{"name", stn.name}, {"candidate", candidates[cc.added[k]].name},
+                       {"position_m", pointJson(stn.pose.position)}, {"floor_iou", cc.iou[k]}});
+      ctx.say("  " + stn.name + " (" + formatted("%.2f", stn.pose.position.x()) + ", " + formatted("%.2f", stn.pose.position.y()) +
+              ", " + formatted("%.2f", stn.pose.position.z()) + "): added by carving, floor IoU " + formatted("%.3f", cc.iou[k]));
+    }
+    s["carved_completion"] = {{"floor_iou_before", cc.iouBefore}, {"floor_iou_after", cc.iouAfter}, {"added", added},
+                              {"trials", cc.trials}, {"seconds", cc.seconds}};
+    ctx.say("completion by carving: floor IoU " + formatted("%.3f", cc.iouBefore) + " -> " + formatted("%.3f", cc.iouAfter) +
+            " with " + std::to_string(cc.added.size()) + " more stations (" + std::to_string(cc.trials) + " candidates tried, " +
+            formatted("%.1f", cc.seconds) + " s)");
+  }
 
   // 5. Verification: the planned stations simulated, carved, compared (pipeline::evaluateStations).
   LineChart chart;
@@ -483,6 +533,14 @@ Command addPlanCommand(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--no-improve", a->noImprove, "Keep the greedy choice (no reverse-delete, no swaps)");
   c->add_flag("--no-verify", a->noVerify, "Skip simulating, carving and comparing the planned stations");
+  c->add_flag("--no-carved-completion", a->noCarvedCompletion,
+              "Keep the cover's stations only: do not add, while their carved navigable floor falls short of "
+              "--floor-target, the candidates whose simulated scans raise it most (docs/planning.md)");
+  c->add_option("--completion-trials", a->completionTrials,
+                "Completion by carving: candidates carved and compared per added station (the best ranked)")
+      ->capture_default_str();
+  c->add_option("--completion-max", a->completionMax, "Completion by carving: stations added at most")
+      ->capture_default_str();
   c->add_flag("--strict", a->strict,
               "Verify with the paper's strict rule (observed floor only, unknown blocks) instead of the evidence the "
               "stations leave (station prior, floor and air inference; docs/carving.md)");

@@ -13,6 +13,7 @@
 
 #include "actor_options.h"
 #include <voxnav/navigation/navigable_space.h>
+#include <voxnav/pipeline/station_evaluation.h>
 #include <voxnav/planning/candidates.h>
 #include <voxnav/planning/station_planner.h>
 #include <voxnav/planning/visibility.h>
@@ -40,6 +41,9 @@ struct PlanArgs {
   std::string keep = "largest", seedPoint;
   double minArea = 1.0;
   bool noVerify = false, noImprove = false, strict = false;
+  // The completion by carving (pipeline::completeByCarving): off with --no-carved-completion.
+  bool noCarvedCompletion = false;
+  std::size_t completionTrials = 8, completionMax = 8;
   int threads = 0;
 };
 
@@ -55,7 +59,9 @@ struct PlanOutcome {
   std::shared_ptr<VoxelScene> scene;  ///< the model as a ray scene
   Visibility vis;
   StationPlan plan;
-  std::vector<Station> chosen;  ///< the planned stations in order, named p01, p02, ...
+  std::vector<Station> chosen;  ///< the planned stations in order, named p01, p02, ... (the cover's, then
+                                ///< those the completion by carving added)
+  pipeline::CarvedCompletion completion;  ///< what the completion by carving did (nothing when off)
   std::string summary;          ///< one line: candidates and targets
   double navSeconds = 0.0, candSeconds = 0.0, planSeconds = 0.0;
 };

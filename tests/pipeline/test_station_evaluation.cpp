@@ -98,3 +98,69 @@ TEST(EvaluateStations, TheEvidenceRecoversMoreFloorAndNothingFalse) {
   EXPECT_DOUBLE_EQ(b.rows.back().floors.precision(), 1.0);
   EXPECT_GT(b.completed.stats.priorFloor, 0u);
 }
+
+TEST(CompleteByCarving, AddsTheCandidateThatRecoversTheRoomTheStationsMissed) {
+  // Two 4 x 2 m rooms of 10 cm voxels joined by a 0.9 m door, walled, no ceiling; one station in
+  // the first room sees little of the second through the door. Of three candidates, one in the
+  // first room and two in the second, the completion carves those that rank and adds one in the
+  // second room: the carved floor IoU rises by far more than minGain, to what evaluating the two
+  // stations gives. With the target already met, or a gain no station can give, nothing is added.
+  VoxelModel m(GridGeometry({80, 20, 27}, {0, 0, 0}, test::kVoxel), kAir);
+  test::box(m, {0, 0, 0}, {80, 20, 1});
+  test::box(m, {0, 0, 1}, {80, 1, 27});
+  test::box(m, {0, 19, 1}, {80, 20, 27});
+  test::box(m, {0, 0, 1}, {1, 20, 27});
+  test::box(m, {79, 0, 1}, {80, 20, 27});
+  test::box(m, {40, 1, 1}, {41, 19, 27});
+  test::box(m, {40, 5, 1}, {41, 14, 22}, kAir);  // the door: 0.9 m wide, 2.1 m high
+  auto truth = std::make_shared<const VoxelModel>(std::move(m));
+  ScannerModel sc = ScannerModel::demo();
+  sc.azimuthStepDeg = sc.elevationStepDeg = 2.0;
+  sc.columns = 180;
+  sc.rows = 76;  // 90 .. -60
+  VoxelScene scene(truth, ClassScheme::Model);
+  ScanSimulator sim;
+  sim.setScene(scene);
+  sim.setScanner(sc);
+  auto simulate = [&](const Eigen::Vector3d& p) {
+    Station st;
+    st.pose.position = p;
+    ScanResult r;
+    sim.simulate(st, r);
+    return scanCloudFrom(r);
+  };
+  const Eigen::Vector3d planned(1.05, 1.05, 1.6);
+  const std::vector<Eigen::Vector3d> candidates = {{2.55, 0.95, 1.6}, {6.05, 0.95, 1.6}, {7.45, 1.05, 1.6}};
+  std::size_t simulated = 0;
+  auto plan = [&](std::size_t) { return simulate(planned); };
+  auto candidate = [&](std::size_t c) {
+    ++simulated;
+    return simulate(candidates[c]);
+  };
+  pipeline::StationEvaluationSettings es;
+  es.keepAt = Eigen::Vector3d(1.05, 1.05, 0.1);
+  pipeline::CarvedCompletionSettings cs;
+  cs.targetIoU = 0.95;
+  cs.maxAdded = 1;
+  const pipeline::CarvedCompletion done = pipeline::completeByCarving(*truth, 1, plan, candidates, candidate, es, cs);
+  ASSERT_EQ(done.added.size(), 1u);
+  EXPECT_NE(done.added[0], 0u) << "a candidate in the second room";
+  EXPECT_GE(done.trials, 2u);
+  EXPECT_EQ(simulated, done.trials) << "each candidate tried is simulated once";
+  EXPECT_LT(done.iouBefore, 0.7);
+  EXPECT_GT(done.iouAfter, done.iouBefore + 0.25);
+  ASSERT_EQ(done.iou.size(), 1u);
+  EXPECT_DOUBLE_EQ(done.iou[0], done.iouAfter);
+  // The same with the first station and the added one evaluated: the same IoU.
+  const pipeline::StationEvaluation ev = pipeline::evaluateStations(
+      *truth, 2, [&](std::size_t k) { return k == 0 ? simulate(planned) : simulate(candidates[done.added[0]]); }, es);
+  EXPECT_DOUBLE_EQ(ev.rows.back().floors.iou(), done.iouAfter);
+
+  cs.targetIoU = done.iouBefore;  // met already
+  EXPECT_TRUE(pipeline::completeByCarving(*truth, 1, plan, candidates, candidate, es, cs).added.empty());
+  cs.targetIoU = 0.95;
+  cs.minGain = 0.9;  // no station adds that much
+  const pipeline::CarvedCompletion none = pipeline::completeByCarving(*truth, 1, plan, candidates, candidate, es, cs);
+  EXPECT_TRUE(none.added.empty());
+  EXPECT_DOUBLE_EQ(none.iouAfter, none.iouBefore);
+}

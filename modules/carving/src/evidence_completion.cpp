@@ -17,7 +17,7 @@
 //     show only floor and which lies more than a voxel from every hull: the voxel just above the
 //     cone's part of the column must be transparent (else something stands in it, seen above the
 //     cone: left alone); the column is walked down from there to the floor, unknown -> inferred
-//     transparent, until a hard voxel (then no floor) or the floor voxel, which becomes inferred
+//     transparent, until a hard voxel (then nothing in the column: how far the solid under it reaches is not known) or the floor voxel, which becomes inferred
 //     hard when unknown.
 // The stations' changes are merged by maximum (inferred hard over inferred transparent), on
 // unknown voxels only.
@@ -283,6 +283,13 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
           blocked = true;
           break;
         }
+      }
+      // A hard voxel above the floor: the premise (air down to the floor) fails in this column, and
+      // how far the solid under that surface reaches up into the unknown is not known (a stair's
+      // tread whose top no beam hit, walked down to its observed underside): nothing is inferred.
+      if (blocked) {
+        column.clear();
+        air = 0;
       }
       const std::uint8_t f = B.at(x, y, floorZ);
       if (!blocked && f == kUnknown) {

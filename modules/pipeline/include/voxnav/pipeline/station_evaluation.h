@@ -75,4 +75,42 @@ using ScanSource = std::function<ScanCloud(std::size_t k)>;
 [[nodiscard]] StationEvaluation evaluateStations(const VoxelModel& truth, std::size_t stations, const ScanSource& scan,
                                                  const StationEvaluationSettings& settings = {});
 
+/// Parameters of completeByCarving().
+struct CarvedCompletionSettings {
+  double targetIoU = 0.95;    ///< stop once the carved floor at keepAt reaches this IoU with the truth's
+  std::size_t trials = 8;     ///< candidates carved per round (the best ranked)
+  std::size_t maxAdded = 8;   ///< rounds: stations added at most
+  double minGain = 0.005;     ///< IoU a station must add to be kept
+  double reach = 3.0;         ///< m: a candidate ranks by the missing floor whose edge lies this near
+};
+
+/// What completeByCarving() did.
+struct CarvedCompletion {
+  double iouBefore = 0.0;            ///< the stations' carved floor IoU at keepAt
+  double iouAfter = 0.0;             ///< with the added ones
+  std::vector<std::size_t> added;    ///< candidate indices, in the order added
+  std::vector<double> iou;           ///< the IoU after each added station
+  std::size_t trials = 0;            ///< candidate scans carved and compared
+  double seconds = 0.0;
+};
+
+/// Completes a plan by what carving recovers (issue 11: "until a target coverage ... of the
+/// navigable floor recovered after carving is reached"). The `stations` scans are carved once;
+/// then, while the carved navigable floor at keepAt (or the largest) is short of targetIoU, the
+/// truth's navigable floor the carved one misses is grouped into pieces (neighbours within a step
+/// height), each candidate is ranked by the size of the pieces whose edge (missing voxels next to
+/// the carved floor) lies within `reach` of it, each weighted by 1 - (distance to that edge) /
+/// reach, the `trials` best are each carved into a copy of
+/// the model and compared, and the best is added when it raises the IoU by at least minGain
+/// (ties: the lower index). A station on a flight of stairs whose upper treads were not observed
+/// joins the storeys this way, which a cover of floor cells seen does not guarantee
+/// (docs/planning.md). Deterministic: no randomness, and every step's result is independent of
+/// threads.
+/// \param[in] candidates    positions (m) of the stations candidateScan can deliver.
+/// \param[in] candidateScan the scan of candidate i.
+[[nodiscard]] CarvedCompletion completeByCarving(const VoxelModel& truth, std::size_t stations, const ScanSource& scan,
+                                                 const std::vector<Eigen::Vector3d>& candidates,
+                                                 const ScanSource& candidateScan, const StationEvaluationSettings& settings,
+                                                 const CarvedCompletionSettings& completion = {});
+
 }  // namespace voxnav::pipeline
