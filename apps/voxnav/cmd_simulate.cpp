@@ -111,7 +111,10 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
   Progress progress("simulating " + std::to_string(stations.size()) + " scans", stations.size() * beams);
   // Station k's files and pictures are written on a second thread while station k + 1 is cast
   // (in the order of the stations: one writer at a time, waited for before the next).
-  auto emit = [&](std::size_t k, ScanResult r) {
+  // It hands the scan back when it is not kept, so that its buffers (tens of megabytes, already
+  // faulted in) take the station after next: fresh ones would cost a page fault and the kernel's
+  // zeroing per page (a tenth of `simulate`'s time at the terrestrial preset, measured with perf).
+  auto emit = [&](std::size_t k, ScanResult r) -> ScanResult {
     const Station& st = stations[k];
     Stopwatch ws;
     std::vector<std::string> files;
@@ -164,16 +167,20 @@ SimulationOutcome runSimulation(const RayScene::ConstPtr& scene, const Eigen::Al
     js["simulate_s"] = r.seconds;
     js["rays_per_second"] = r.seconds > 0 ? static_cast<double>(r.beams) / r.seconds : 0.0;
     perStation.push_back(js);
-    if (o.keepScans) out.scans.push_back(std::move(r));
+    if (!o.keepScans) return r;
+    out.scans.push_back(std::move(r));
+    return ScanResult{};
   };
-  std::future<void> writing;
+  std::future<ScanResult> writing;
+  ScanResult spare;  // a written station's buffers, for the next one
   for (std::size_t k = 0; k < stations.size(); ++k) {
-    ScanResult r;
-    sim.simulate(stations[k], r);
+    ScanResult r = std::move(spare);
+    spare = ScanResult{};
+    sim.simulate(stations[k], r);  // every beam is written: what the buffers held is overwritten
     progress.advance(beams);
     simSeconds += r.seconds;
     totalHits += r.hits;
-    if (writing.valid()) writing.get();  // the previous station's files (rethrows what failed there)
+    if (writing.valid()) spare = writing.get();  // the previous station's files (rethrows what failed there)
     writing = std::async(std::launch::async, emit, k, std::move(r));
   }
   if (writing.valid()) writing.get();
