@@ -64,6 +64,12 @@ void LabelledReturns::add(const ScanResult& scan, std::uint32_t label, const std
   names[label] = name;
   // Return number `total` is kept when total % stride == 0: counted down, without a division per point.
   std::size_t skip = (stride - total % stride) % stride;
+  // Room for this station's share at once (growing at least twofold, as push_back would).
+  const std::size_t needed = points.size() + scan.hits / stride + 1;
+  if (points.capacity() < needed) {
+    points.reserve(std::max(needed, 2 * points.capacity()));
+    station.reserve(points.capacity());
+  }
   for (const auto& p : scan.points) {
     if (!p.allFinite()) continue;
     ++total;
