@@ -242,6 +242,7 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
     o.chosen.push_back(st);
   };
   for (const PlannedStation& ps : plan.stations) addStation(ps.candidate);
+  o.planSeconds = total.seconds();  // the cover; the completion reports its own seconds
 
   // 5. The completion by carving: what the cover counts (floor cells seen) is not all carving needs
   // (the air of the actor's kernel observed, every tread of a flight): while the cover's stations,
@@ -274,7 +275,6 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
         [&](std::size_t c) { return simulated(candidates[c]); }, es, cs);
     for (const std::size_t c : o.completion.added) addStation(c);
   }
-  o.planSeconds = total.seconds();
   return o;
 }
 
