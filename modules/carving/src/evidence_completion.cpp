@@ -638,7 +638,6 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           const double ux = vx / d, uy = vy / d;
           bool accepted = false;
           double gapLen = 0.0;
-          int floorLayer = 0;  // the lower of the two rows' floors
           {
             // Along the radial direction: the rows of returns (one per elevation step) are
             // (h^2 + d^2) / h * step apart; along each row the returns are d * azimuth step
@@ -671,7 +670,6 @@ void EvidenceCompletion::compute(CompletedModel& out) {
                 // edge voxel no beam hit), not its shadow.
                 accepted = lb - la <= 2 || c.z + c.above < lb;
                 gapLen = gap;
-                floorLayer = std::min(la, lb);
               }
             }
           }
@@ -688,12 +686,7 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + lift + 0.5);
           if (!segmentThroughAir(B, p, target)) continue;
           mine.emplace_back(B.index(c.x, c.y, c.z), kInferredHard);
-          // A candidate one voxel below both rows' floors lies under the layer the floor surface is
-          // in (grazing beams carve its upper part between the returns): where that layer is
-          // unknown above it (a step's shadow), it is floor too, not air.
-          for (int k = 1; k <= c.above; ++k) {
-            mine.emplace_back(B.index(c.x, c.y, c.z + k), c.z + k <= floorLayer ? kInferredHard : kInferredTransparent);
-          }
+          for (int k = 1; k <= c.above; ++k) mine.emplace_back(B.index(c.x, c.y, c.z + k), kInferredTransparent);
           break;
         }
       }
