@@ -378,6 +378,10 @@ nlohmann::json runPlannedDemo(Context& ctx, MarkdownReport& report, const Carvin
   const Eigen::Vector3d exit = in.navigation.exits.front().position;
   auto model = std::make_shared<const VoxelModel>(in.truth->clone());
   PlanArgs pa;
+  // The cover alone: on the apartment it reaches the floor target already (IoU 0.962 with this
+  // scanner), so the completion by carving would add nothing and cost the demo a carving of the
+  // whole plan (docs/planning.md).
+  pa.noCarvedCompletion = true;
   pa.keep = "seed";
   pa.seedPoint = formatted("%.6f", exit.x()) + "," + formatted("%.6f", exit.y()) + "," + formatted("%.6f", exit.z());
   const PlanOutcome po = makePlan(model, pa, in.scanner, "the apartment");
