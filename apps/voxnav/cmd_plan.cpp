@@ -123,6 +123,29 @@ Image storeyPicture(const VoxelModel& model, const PlanTargets& targets, const V
   return renderHeightMap(model, ClassScheme::Model, view, colours, overlay);
 }
 
+/// How the plan's scans are carved and compared with the model: the completion by carving and the
+/// verification judge a plan alike.
+pipeline::StationEvaluationSettings evaluationSettings(const PlanArgs& a) {
+  pipeline::StationEvaluationSettings es;
+  es.threads = a.threads;
+  if (a.strict) es.stationPrior = es.floorInference = es.airInference = false;
+  if (a.keep == "seed") es.keepAt = parseVec3(a.seedPoint, "--seed-point");
+  return es;
+}
+
+/// The simulator of the plan's scans: `scanner` in `scene`.
+void setUpSimulator(ScanSimulator& sim, const std::shared_ptr<VoxelScene>& scene, const ScannerModel& scanner, int threads) {
+  sim.setScene(scene);
+  sim.setScanner(scanner);
+  sim.setThreads(threads);
+}
+
+ScanCloud simulatedScan(const ScanSimulator& sim, const Station& station) {
+  ScanResult r;
+  sim.simulate(station, r);
+  return scanCloudFrom(r);
+}
+
 }  // namespace
 
 Actor actorFrom(const PlanArgs& a) { return actorFrom(a.actor); }
@@ -250,18 +273,7 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
   // most raise it are added (pipeline::completeByCarving, docs/planning.md).
   if (!a.noCarvedCompletion) {
     ScanSimulator sim;
-    sim.setScene(scene);
-    sim.setScanner(scanner);
-    sim.setThreads(a.threads);
-    auto simulated = [&](const Station& st) {
-      ScanResult r;
-      sim.simulate(st, r);
-      return scanCloudFrom(r);
-    };
-    pipeline::StationEvaluationSettings es;
-    es.threads = a.threads;
-    if (a.strict) es.stationPrior = es.floorInference = es.airInference = false;
-    if (a.keep == "seed") es.keepAt = parseVec3(a.seedPoint, "--seed-point");
+    setUpSimulator(sim, scene, scanner, a.threads);
     pipeline::CarvedCompletionSettings cs;
     cs.targetIoU = a.floorTarget;
     cs.trials = a.completionTrials;
@@ -271,8 +283,8 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
     for (const Station& st : candidates) positions.push_back(st.pose.position);
     const std::vector<Station> cover = o.chosen;
     o.completion = pipeline::completeByCarving(
-        *model, cover.size(), [&](std::size_t k) { return simulated(cover[k]); }, positions,
-        [&](std::size_t c) { return simulated(candidates[c]); }, es, cs);
+        *model, cover.size(), [&](std::size_t k) { return simulatedScan(sim, cover[k]); }, positions,
+        [&](std::size_t c) { return simulatedScan(sim, candidates[c]); }, evaluationSettings(a), cs);
     for (const std::size_t c : o.completion.added) addStation(c);
   }
   return o;
@@ -434,18 +446,10 @@ void runPlan(Context& ctx, const PlanArgs& a) {
     const StepProgress verifying(ctx, "verifying the plan: simulating, carving and comparing its stations");
     Stopwatch sw;
     ScanSimulator sim;
-    sim.setScene(scene);
-    sim.setScanner(scanner);
-    sim.setThreads(a.threads);
-    pipeline::StationEvaluationSettings es;
-    es.threads = a.threads;
-    if (a.strict) es.stationPrior = es.floorInference = es.airInference = false;
-    if (a.keep == "seed") es.keepAt = parseVec3(a.seedPoint, "--seed-point");
-    const pipeline::StationEvaluation ev = pipeline::evaluateStations(*model, chosen.size(), [&](std::size_t k) {
-      ScanResult r;
-      sim.simulate(chosen[k], r);
-      return scanCloudFrom(r);
-    }, es);
+    setUpSimulator(sim, scene, scanner, a.threads);
+    const pipeline::StationEvaluationSettings es = evaluationSettings(a);
+    const pipeline::StationEvaluation ev = pipeline::evaluateStations(
+        *model, chosen.size(), [&](std::size_t k) { return simulatedScan(sim, chosen[k]); }, es);
     nlohmann::json rows = nlohmann::json::array();
     ChartSeries iou{"floor IoU after carving", {}, {}, Rgb{214, 39, 40}, false};
     ChartSeries prec{"floor precision", {}, {}, Rgb{44, 160, 44}, false};

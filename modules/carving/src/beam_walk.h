@@ -142,8 +142,16 @@ std::size_t walkSegment(const WalkGrid& g, const double a[3], const double b[3],
   return visited;
 }
 
-/// walkSegment for beams that may stop early (BeamExtent::ToFirstSurface): cross(index) returns
-/// false to end the walk there, and then neither that cell nor the last is passed to anyone.
+/// BeamExtent::ToFirstSurface: does the walk's cell `idx` end the beam? A hard voxel (every scan's
+/// returns are marked before any beam is walked) does, except the walk's first cell (the scanner's
+/// own voxel, which a mount or an operator may fill). The one rule of carveScan and of the beam
+/// maps built from a model so carved.
+inline bool endsBeam(const std::uint8_t* cells, std::size_t idx, bool first) {
+  return !first && __atomic_load_n(cells + idx, __ATOMIC_RELAXED) == kCarvedHard;
+}
+
+/// walkSegment for beams that may stop early (BeamExtent::ToFirstSurface): cross(index, first)
+/// returns false to end the walk there (first: the walk's first cell), and then last() is not called.
 /// Returns the number of cells visited; `stopped` tells whether cross ended it, `endInside` whether
 /// b lies in the grid (as last() would have been told).
 template <class Cross, class Last>

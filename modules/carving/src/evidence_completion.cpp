@@ -17,8 +17,8 @@
 //     show only floor and which lies more than a voxel from every hull: the voxel just above the
 //     cone's part of the column must be transparent (else something stands in it, seen above the
 //     cone: left alone); the column is walked down from there to the floor, unknown -> inferred
-//     transparent, until a hard voxel (then nothing in the column: how far the solid under it reaches is not known) or the floor voxel, which becomes inferred
-//     hard when unknown.
+//     transparent, until a hard voxel (then nothing in the column: how far the solid under it
+//     reaches up is not known) or the floor voxel, which becomes inferred hard when unknown.
 // The stations' changes are merged by maximum (inferred hard over inferred transparent), on
 // unknown voxels only.
 //
@@ -369,7 +369,7 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
     detail::walkSegmentUntil(
         *walkGrid, origin, b,
         [&](std::size_t idx, bool first) {
-          if (first || data[idx] != kCarvedHard) return true;
+          if (!detail::endsBeam(data, idx, first)) return true;
           stop = idx;
           return false;
         },
@@ -381,13 +381,14 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d d = toScanner * (scan.points[i].cast<double>() - scan.pose.position);
-      double n = d.norm();
+      const double n = d.norm();
       if (!(n > 0.0)) continue;
+      double range = n;
       if (surfaces) {
         const double stop = stoppedAt(scan.points[i]);
-        if (stop < n) n = stop;  // NaN compares false: not stopped
+        if (stop < n) range = stop;  // NaN compares false: not stopped
       }
-      put(d / d.norm(), static_cast<float>(n));
+      put(d / n, static_cast<float>(range));
     }
   });
   detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {

@@ -111,10 +111,8 @@ void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, dou
   std::atomic<std::size_t> outside{0}, visited{0}, stopped{0};
   constexpr std::size_t kChunk = 4096;
   const bool toSurface = extent == BeamExtent::ToFirstSurface;
-  // ToFirstSurface: a crossed voxel that is hard (every scan's returns were marked before) ends the
-  // beam, except the walk's first one (the scanner's own voxel, which a mount or an operator may fill).
-  auto crossUntilHard = [data](std::size_t idx, bool first) {
-    if (!first && __atomic_load_n(data + idx, __ATOMIC_RELAXED) == kCarvedHard) return false;
+  auto crossUntilHard = [data](std::size_t idx, bool first) {  // ToFirstSurface (endsBeam)
+    if (endsBeam(data, idx, first)) return false;
     markTransparent(data + idx);
     return true;
   };
@@ -157,7 +155,6 @@ void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, dou
       for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3f& dir = scan.misses[i];
         const double b[3] = {origin[0] + reach * dir.x(), origin[1] + reach * dir.y(), origin[2] + reach * dir.z()};
-        auto last = [&](std::size_t idx, bool) { markTransparent(data + idx); };
         if (toSurface) {
           // A miss's last cell too may be a surface another scan saw: it is not carved then.
           bool wasStopped = false, endInside = false;
@@ -166,7 +163,9 @@ void carveScan(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, dou
               endInside);
           localStopped += wasStopped ? 1 : 0;
         } else {
-          localVisited += walkSegment(g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); }, last);
+          localVisited += walkSegment(
+              g, origin, b, [&](std::size_t idx) { markTransparent(data + idx); },
+              [&](std::size_t idx, bool) { markTransparent(data + idx); });
         }
       }
       visited.fetch_add(localVisited, std::memory_order_relaxed);
