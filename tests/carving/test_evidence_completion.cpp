@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -236,6 +237,110 @@ TEST(EvidenceCompletion, FloorInferenceClosesTheShadowBehindAStepDownNoHigherTha
       EXPECT_EQ(ev.hardInferredTransparent, 0u);
     }
   }
+}
+
+/// A flight of 7 closed-riser steps up along x from x = 2 m (rise 4 voxels = 0.2 m, going 0.3 m) to
+/// an upper floor 1.4 m up at x >= 4.1 m, 1.2 m wide, under a ceiling 4 m up. Floor tops: voxel
+/// layer 10 at the bottom (z = 0 m), 10 + 4 (k + 1) on step k.
+std::shared_ptr<VoxelModel> flightOfSteps() {
+  constexpr int nx = 160, ny = 24;
+  const GridGeometry g(Eigen::Vector3i(nx + 2, ny + 2, 92), Eigen::Vector3d(-kS, -kS, -10 * kS), kS);
+  auto m = std::make_shared<VoxelModel>(g, kHard);
+  for (int y = 1; y <= ny; ++y)
+    for (int x = 1; x <= nx; ++x) {
+      const double wx = g.center({x, y, 0}).x();
+      const int k = wx < 2.0 ? -1 : std::min(6, static_cast<int>(std::floor((wx - 2.0) / 0.3)));
+      for (int z = 10 + 4 * (k + 1); z < 90; ++z) m->at(x, y, z) = kAir;
+    }
+  return m;
+}
+
+TEST(EvidenceCompletion, FloorInferenceClosesTheBackOfEachTreadInTheShadowOfTheNextStepsEdge) {
+  // Scanned from the upper floor, 0.5 m past the top step, with a full-dome scanner: the edge of
+  // step k + 1 hides the back of tread k (0.2 m * e / h behind it: 10-18 cm). A robot's scanner at
+  // the foot of the flight, 0.3 m up, sees the risers, not the treads. Floor inference makes the
+  // hidden backs floor (behind the edge of a step up toward the station no higher than the actor's
+  // step, with the riser seen by the other station) and puts no floor where the truth has air.
+  auto truth = flightOfSteps();
+  const std::vector<ScanCloud> scans =
+      scan(truth, scanner(0.2, -89.0), {{4.625, 0.625, 1.4 + 1.525}, {0.825, 0.625, 0.325}});
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  auto backs = [&](const VoxelModel& m, std::uint8_t value) {  // the top voxels of steps 0-5, 15 cm in front of the next riser
+    std::size_t n = 0, all = 0;
+    for (int k = 0; k <= 5; ++k)
+      for (int y = 4; y <= 21; ++y)
+        for (int x = 1; x <= 160; ++x) {
+          const double wx = m.geometry().center({x, y, 0}).x(), riser = 2.0 + 0.3 * (k + 1);
+          if (wx < riser - 0.15 || wx > riser) continue;
+          ++all;
+          n += m.at(x, y, 10 + 4 * (k + 1) - 1) == value ? 1 : 0;
+        }
+    return std::pair<std::size_t, std::size_t>{n, all};
+  };
+  const auto [unknown, all] = backs(carved.model, kUnknown);
+  ASSERT_EQ(all, 6u * 18u * 3u);
+  EXPECT_GT(unknown, all / 3) << "the steps' edges should hide the backs of the treads";
+  const CompletedModel done = complete(carved.model, evidenceStations(scans));
+  const auto [inferred, same] = backs(done.model, kInferredHard);
+  EXPECT_GT(inferred, unknown * 8 / 10) << "of " << unknown << " hidden tread voxels";
+  const CarvingEvaluation ev = evaluateCarving(done.model, *truth);
+  EXPECT_EQ(ev.airInferredHard, 0u);
+  EXPECT_EQ(ev.hardInferredTransparent, 0u);
+}
+
+TEST(EvidenceCompletion, TheStationPriorStandsOnTheGalleryNotOnTheFloorSeenBeyondItsEdge) {
+  // A hall 8 x 3 m with a gallery 1 m deep along one wall: a slab 10 cm thick, its top 1.5 m up.
+  // Two scanners on the gallery, 0.5 m from its edge: around their blind cones the hall floor,
+  // seen beyond the edge on a ring twice as wide, holds more columns than the gallery's own. The
+  // prior takes the gallery as the floor the tripods stand on and infers no air in its slab.
+  const GridGeometry g(Eigen::Vector3i(162, 62, 80), Eigen::Vector3d(-kS, -kS, -2 * kS), kS);
+  auto truth = std::make_shared<VoxelModel>(g, kHard);
+  for (int z = 2; z < 78; ++z)
+    for (int y = 1; y <= 60; ++y)
+      for (int x = 1; x <= 160; ++x) {
+        const bool slab = y <= 20 && z >= 30 && z < 32;
+        if (!slab) truth->at(x, y, z) = kAir;
+      }
+  const std::vector<ScanCloud> scans = scan(truth, scanner(0.2), {{0.525, 0.525, 1.5 + 1.525}, {7.525, 0.375, 1.5 + 1.525}});
+  const CarvedModel carved = carveAll(truth->geometry(), scans);
+  const CompletedModel done = complete(carved.model, evidenceStations(scans));
+  ASSERT_EQ(done.stats.stations.size(), 2u);
+  for (const StationPrior& p : done.stats.stations) {
+    ASSERT_TRUE(p.applied) << p.name << ": " << p.why;
+    EXPECT_NEAR(p.floorZ, 1.5, 1e-9) << p.name;
+  }
+  EXPECT_GT(done.stats.priorFloor + done.stats.inferredFloor, 100u);
+  const CarvingEvaluation ev = evaluateCarving(done.model, *truth);
+  EXPECT_EQ(ev.airInferredHard, 0u);
+  EXPECT_EQ(ev.hardInferredTransparent, 0u);
+}
+
+TEST(EvidenceCompletion, FloorInferencePutsNoFloorBesideAFloorsEdge) {
+  // A carved model made by hand (voxel units): floor voxels in layer 4 for y < 20, carved air above
+  // them and beyond the edge, except one row of unknown voxels beyond it one layer down (y = 20,
+  // z = 3): an edge's shadow, unknown under carved air. The station stands far off along the edge,
+  // so that a walk from the row toward it, or away, runs along the edge and finds the floor only
+  // beside itself. One floor voxel of the gallery is unknown too: a gap in its sampling. A patch of
+  // lower floor in the shadow's layer, far off, makes that layer one where floor is sought.
+  const GridGeometry g(Eigen::Vector3i(60, 40, 40), Eigen::Vector3d::Zero(), kS);
+  VoxelModel carved(g, kTransparent);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 60; ++x)
+      for (int z = 0; z <= 4; ++z) {
+        if (y < 20) carved.at(x, y, z) = z == 4 ? kCarvedHard : kUnknown;
+        if (y == 20 && z == 3) carved.at(x, y, z) = kUnknown;
+      }
+  carved.at(30, 10, 4) = kUnknown;
+  for (int y = 36; y < 40; ++y)  // floor observed elsewhere at the shadow's height: a lower floor
+    for (int x = 50; x < 60; ++x) carved.at(x, y, 3) = kCarvedHard;
+  EvidenceStation st;
+  st.name = "s";
+  st.pose.position = g.origin + kS * Eigen::Vector3d(-40.5, 17.5, 34.5);
+  st.sampling.elevationStepDeg = st.sampling.azimuthStepDeg = 0.2;
+  st.sampling.lowestElevationDeg = -60.0;
+  const CompletedModel done = complete(carved, {st}, false, true, false);
+  EXPECT_EQ(done.model.at(30, 10, 4), kInferredHard) << "the gap in the gallery's floor";
+  for (int x = 0; x < 60; ++x) EXPECT_EQ(done.model.at(x, 20, 3), kUnknown) << "x = " << x;
 }
 
 TEST(EvidenceCompletion, AirInferenceFillsTheGapsBetweenBeamsAndKeepsSolidsSolid) {

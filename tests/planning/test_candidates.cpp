@@ -20,13 +20,14 @@ const char* kRoom =
 TEST(CandidateGenerator, LatticePointsOnTheNavigableFloor) {
   // A 1 m lattice centred on the 5 x 4 m footprint: x 0.5 .. 4.5, y 0.5 .. 3.5 (20 points). Those
   // on the walls' faces (x 0.5 or 4.5, y 0.5 or 3.5) stand 5 cm from a wall, off the pedestrian's
-  // floor; the 3 x 2 inside remain, 1.6 m above the slab's top (0.1 + 1.5).
+  // floor; the 3 x 2 inside remain, their scanners 1.5 m above the slab's top (0.1 m) at the centre
+  // of the voxel layer 1.6 .. 1.7 m: 1.65 m.
   PlanWorld w(kRoom);
   const CandidateSet c = w.candidates(1.0);
   EXPECT_EQ(c.latticePoints, 20u);
   ASSERT_EQ(c.stations.size(), 6u);
   for (const Station& s : c.stations) {
-    EXPECT_NEAR(s.pose.position.z(), 1.6, 1e-9);
+    EXPECT_NEAR(s.pose.position.z(), 1.65, 1e-9);
     EXPECT_NEAR(std::fmod(s.pose.position.x() - 0.05, 1.0), 0.5, 1e-9);
   }
 }

@@ -172,9 +172,18 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
       if (rho >= edge - 1.0 && rho <= edge + w) ++votes[surface];
     }
   }
+  // The tripod stands on the highest height whose ring holds enough floor (a quarter of its
+  // circumference, below): a lower floor seen around the cone is seen beyond an edge, a gallery's or
+  // a stairwell's, and its ring, twice as far out, can hold more columns than the one the tripod
+  // stands on. Without such a height, the most voted one (refused below).
+  auto neededAt = [&](int z) {
+    const double edge = (p.z() - (z + 1)) * tanCone;
+    return std::max(4.0, 0.25 * 2.0 * kPi * std::max(edge, 1.0));
+  };
   int floorZ = -1, best = 0;
   for (const auto& [z, n] : votes) {
-    if (n > best || (n == best && z > floorZ)) best = n, floorZ = z;
+    const bool enough = n >= neededAt(z), bestEnough = floorZ >= 0 && best >= neededAt(floorZ);
+    if (bestEnough ? (enough && z > floorZ) : (enough || n > best || (n == best && z > floorZ))) best = n, floorZ = z;
   }
   if (floorZ < 0) {
     r.why = "no floor observed around the blind cone";
@@ -182,8 +191,7 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
   }
   const double h = p.z() - (floorZ + 1);
   const double coneR = h * tanCone;
-  const double needed = std::max(4.0, 0.25 * 2.0 * kPi * std::max(coneR, 1.0));
-  if (best < needed) {
+  if (best < neededAt(floorZ)) {
     r.why = "too little floor observed around the blind cone (" + std::to_string(best) + " columns)";
     return r;
   }
@@ -576,7 +584,8 @@ void EvidenceCompletion::compute(CompletedModel& out) {
     result.stats.candidates = cands.size();
     // The floor a gap ends on, within two voxel layers of the candidate's height (a floor slopes
     // or is noisy by a voxel or two over a gap): its height, or kNoFloor. Above the candidate's
-    // height the column must be unseen solid up to it, below it air down to it.
+    // height the column must be solid up to it (unseen, or a riser another station saw), below it
+    // air down to it.
     constexpr int kNoFloor = std::numeric_limits<int>::min();
     // `up` (>= 2) voxel layers are looked up: toward the station the gap may end on the edge of a
     // step down, up to the highest step (setMaxStepDown) above the candidate.
@@ -586,7 +595,8 @@ void EvidenceCompletion::compute(CompletedModel& out) {
       bool air = true, solid = true;
       for (int dz = 1; dz <= up && (air || solid); ++dz) {
         air = air && dz <= 2 && isAir(B.at(x, y, z - dz + 1));
-        solid = solid && B.at(x, y, z + dz - 1) == kUnknown;
+        const std::uint8_t above = B.at(x, y, z + dz - 1);
+        solid = solid && (above == kUnknown || isSolid(above));
         if (air && B.floorAt(x, y, z - dz)) return z - dz;
         if (solid && B.floorAt(x, y, z + dz)) return z + dz;
       }
@@ -598,9 +608,10 @@ void EvidenceCompletion::compute(CompletedModel& out) {
     // returns of one scan line lie `band` apart along it, so the row is found between them. A
     // column on the walk that is neither a candidate nor floor (transparent at floor height: a
     // beam went through the floor plane) ends the walk without floor: infinity. So does `limit`.
-    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band, int up, int& level) {
+    auto reach = [&](const Candidate& c, double dx, double dy, double limit, int band, int up, int& level, bool& onLine) {
       const double x0 = c.x + 0.5, y0 = c.y + 0.5;
       level = kNoFloor;
+      onLine = true;
       int lastX = c.x, lastY = c.y;
       for (double t = 0.5; t <= limit + 1.0; t += 0.5) {
         const double px = x0 + t * dx, py = y0 + t * dy;
@@ -615,7 +626,10 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           for (const int side : {-1, 1}) {
             const int bx = static_cast<int>(std::floor(px - side * k * dy)), by = static_cast<int>(std::floor(py + side * k * dx));
             level = floorHeight(bx, by, c.z, up);
-            if (level != kNoFloor) return t;
+            if (level != kNoFloor) {
+              onLine = false;
+              return t;
+            }
           }
         }
       }
@@ -639,6 +653,7 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           const double ux = vx / d, uy = vy / d;
           bool accepted = false;
           double gapLen = 0.0;
+          int nearFloor = kNoFloor;  // the floor the gap ends on toward the station
           {
             // Along the radial direction: the rows of returns (one per elevation step) are
             // (h^2 + d^2) / h * step apart; along each row the returns are d * azimuth step
@@ -653,11 +668,21 @@ void EvidenceCompletion::compute(CompletedModel& out) {
             int la = 0, lb = 0;
             // Away from the station the far floor is within two layers (a slope, noise); toward it
             // the near one may be the edge of a step down (whose shadow the gap is).
-            const double a = reach(c, ux, uy, limit, band, 2, la), b = reach(c, -ux, -uy, limit, band, stepLayers, lb);
+            bool aOnLine = true, bOnLine = true;
+            const double a = reach(c, ux, uy, limit, band, 2, la, aOnLine);
+            const double b = reach(c, -ux, -uy, limit, band, stepLayers, lb, bOnLine);
             // The candidate's height lies between the two ends' floors (or one voxel below both:
-            // grazing beams carve the layer a floor surface lies in, between its returns).
+            // grazing beams carve the layer a floor surface lies in, between its returns). One layer
+            // below, an end found beside the walk must lie beyond the candidate's own neighbours:
+            // floor right beside it is a floor's edge, the candidate in the edge's shadow (a walk
+            // along the edge finds that floor beside it at both ends).
             const bool ends = std::isfinite(a) && std::isfinite(b);  // la and lb are heights only then
-            if (ends && c.z >= std::min(la, lb) - 1 && c.z <= std::max(la, lb)) {
+            const bool below = ends && c.z < std::min(la, lb);
+            const bool besideEdge = below && ((!aOnLine && a <= 1.0) || (!bOnLine && b <= 1.0));
+            // Between the heights of a slope or of noise (two layers), but behind a step up toward
+            // the station the shadowed floor is the lower floor going on: no higher than it.
+            const int highest = ends && lb - la > 2 ? la : std::max(la, lb);
+            if (ends && c.z >= std::min(la, lb) - 1 && c.z <= highest && !besideEdge) {
               const double gap = a + b - 1.0;  // unknown voxels between the two rows
               // A step down away from the station (the near floor higher than the far one) hides
               // the floor behind its edge: the shadow of a step of dz voxels seen from h above the
@@ -671,6 +696,7 @@ void EvidenceCompletion::compute(CompletedModel& out) {
                 // edge voxel no beam hit), not its shadow.
                 accepted = lb - la <= 2 || c.z + c.above < lb;
                 gapLen = gap;
+                nearFloor = lb;
               }
             }
           }
@@ -683,8 +709,11 @@ void EvidenceCompletion::compute(CompletedModel& out) {
           // candidate crosses air. The point is lifted above the layer the grazing beams leave
           // unknown between their returns (d * step high: the beam to the next row of returns
           // passes that high over this one), so the test asks about walls, not about the sieve.
+          // Behind the edge of a step up toward the station the place lies in the step's shadow:
+          // the question is then whether the station sees over that edge.
           const double lift = std::min(std::ceil(d * el) + 1.0, std::max(0.0, h - 1.0));
-          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, c.z + 1 + c.above + lift + 0.5);
+          const int top = std::max(c.z + 1 + c.above, nearFloor > c.z ? nearFloor + 1 : 0);
+          const Eigen::Vector3d target(c.x + 0.5, c.y + 0.5, top + lift + 0.5);
           if (!segmentThroughAir(B, p, target)) continue;
           mine.emplace_back(B.index(c.x, c.y, c.z), kInferredHard);
           for (int k = 1; k <= c.above; ++k) mine.emplace_back(B.index(c.x, c.y, c.z + k), kInferredTransparent);

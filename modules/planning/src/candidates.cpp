@@ -43,9 +43,13 @@ void generateAt(const VoxelModel& model, const NavigableSpaceResult& space, cons
           const std::uint32_t idx = runs[r].first + static_cast<std::uint32_t>(z - runs[r].z0);
           if (space.kind[idx] != static_cast<std::uint8_t>(NavLabel::Floor)) continue;
           ++out.floorSpots;
+          // The scanner stands at the centre of the voxel layer holding floor top + height, never
+          // on a lattice plane: there the horizontal beams would run along voxel faces, and which
+          // side of a face a beam carves (a floor's top layer or the air above) would be decided by
+          // the rounding of its coordinates, not by the geometry.
           const double floorTop = g.origin.z() + (z + 1) * s;
-          const Eigen::Vector3d p(g.center({x, y, z}).x(), g.center({x, y, z}).y(), floorTop + o.scannerHeight);
-          const int zs = static_cast<int>(std::floor((p.z() - g.origin.z()) / s));
+          const int zs = static_cast<int>(std::floor((floorTop + o.scannerHeight - g.origin.z()) / s + 1e-9));
+          const Eigen::Vector3d p(g.center({x, y, z}).x(), g.center({x, y, z}).y(), g.origin.z() + (zs + 0.5) * s);
           bool headroom = true;
           for (int zz = z + 1; zz <= zs && headroom; ++zz) {
             if (zz >= nz) break;  // outside the grid is air

@@ -7,7 +7,9 @@
 /// lattice of spacing S metres over the grid's footprint (lattice point (i, j) at
 /// origin + ((i + 0.5) S, (j + 0.5) S)), and in the voxel column under each lattice point one
 /// candidate per navigable floor voxel (so both storeys and every stair tread the lattice meets get
-/// one), the scanner at `scannerHeight` metres above the floor voxel's top. A candidate is dropped
+/// one), the scanner at `scannerHeight` metres above the floor voxel's top, at the centre of the
+/// voxel layer that height falls in (within half a voxel of it; on a lattice plane the horizontal
+/// beams would run along voxel faces, where rounding decides what they carve). A candidate is dropped
 ///  - when its scanner voxel, or any voxel of the column between the floor and the scanner, is not
 ///    air (the scanner would stand in or above a ceiling);
 ///  - when anything blocking lies within `clearance` metres horizontally of the vertical line from
