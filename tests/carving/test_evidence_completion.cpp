@@ -288,33 +288,6 @@ TEST(EvidenceCompletion, FloorInferenceClosesTheBackOfEachTreadInTheShadowOfTheN
   EXPECT_EQ(ev.hardInferredTransparent, 0u);
 }
 
-TEST(EvidenceCompletion, TheStationPriorStandsOnTheGalleryNotOnTheFloorSeenBeyondItsEdge) {
-  // A hall 8 x 3 m with a gallery 1 m deep along one wall: a slab 10 cm thick, its top 1.5 m up.
-  // Two scanners on the gallery, 0.5 m from its edge: around their blind cones the hall floor,
-  // seen beyond the edge on a ring twice as wide, holds more columns than the gallery's own. The
-  // prior takes the gallery as the floor the tripods stand on and infers no air in its slab.
-  const GridGeometry g(Eigen::Vector3i(162, 62, 80), Eigen::Vector3d(-kS, -kS, -2 * kS), kS);
-  auto truth = std::make_shared<VoxelModel>(g, kHard);
-  for (int z = 2; z < 78; ++z)
-    for (int y = 1; y <= 60; ++y)
-      for (int x = 1; x <= 160; ++x) {
-        const bool slab = y <= 20 && z >= 30 && z < 32;
-        if (!slab) truth->at(x, y, z) = kAir;
-      }
-  const std::vector<ScanCloud> scans = scan(truth, scanner(0.2), {{0.525, 0.525, 1.5 + 1.525}, {7.525, 0.375, 1.5 + 1.525}});
-  const CarvedModel carved = carveAll(truth->geometry(), scans);
-  const CompletedModel done = complete(carved.model, evidenceStations(scans));
-  ASSERT_EQ(done.stats.stations.size(), 2u);
-  for (const StationPrior& p : done.stats.stations) {
-    ASSERT_TRUE(p.applied) << p.name << ": " << p.why;
-    EXPECT_NEAR(p.floorZ, 1.5, 1e-9) << p.name;
-  }
-  EXPECT_GT(done.stats.priorFloor + done.stats.inferredFloor, 100u);
-  const CarvingEvaluation ev = evaluateCarving(done.model, *truth);
-  EXPECT_EQ(ev.airInferredHard, 0u);
-  EXPECT_EQ(ev.hardInferredTransparent, 0u);
-}
-
 TEST(EvidenceCompletion, FloorInferencePutsNoFloorBesideAFloorsEdge) {
   // A carved model made by hand (voxel units): floor voxels in layer 4 for y < 20, carved air above
   // them and beyond the edge, except one row of unknown voxels beyond it one layer down (y = 20,

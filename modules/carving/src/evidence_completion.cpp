@@ -172,18 +172,9 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
       if (rho >= edge - 1.0 && rho <= edge + w) ++votes[surface];
     }
   }
-  // The tripod stands on the highest height whose ring holds enough floor (a quarter of its
-  // circumference, below): a lower floor seen around the cone is seen beyond an edge, a gallery's or
-  // a stairwell's, and its ring, twice as far out, can hold more columns than the one the tripod
-  // stands on. Without such a height, the most voted one (refused below).
-  auto neededAt = [&](int z) {
-    const double edge = (p.z() - (z + 1)) * tanCone;
-    return std::max(4.0, 0.25 * 2.0 * kPi * std::max(edge, 1.0));
-  };
   int floorZ = -1, best = 0;
   for (const auto& [z, n] : votes) {
-    const bool enough = n >= neededAt(z), bestEnough = floorZ >= 0 && best >= neededAt(floorZ);
-    if (bestEnough ? (enough && z > floorZ) : (enough || n > best || (n == best && z > floorZ))) best = n, floorZ = z;
+    if (n > best || (n == best && z > floorZ)) best = n, floorZ = z;
   }
   if (floorZ < 0) {
     r.why = "no floor observed around the blind cone";
@@ -191,7 +182,8 @@ StationPrior stationPrior(const Grid& B, const EvidenceStation& st, std::vector<
   }
   const double h = p.z() - (floorZ + 1);
   const double coneR = h * tanCone;
-  if (best < neededAt(floorZ)) {
+  const double needed = std::max(4.0, 0.25 * 2.0 * kPi * std::max(coneR, 1.0));
+  if (best < needed) {
     r.why = "too little floor observed around the blind cone (" + std::to_string(best) + " columns)";
     return r;
   }
