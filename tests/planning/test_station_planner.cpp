@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "planning_worlds.h"
 
@@ -174,4 +175,94 @@ TEST(StationPlanner, BadParameterNamesClassAndParameter) {
 }
 
 }  // namespace
+}  // namespace voxnav
+
+namespace voxnav {
+namespace {
+
+/// The plain reference of overlapOrder: each first station tried, then after every addition every
+/// member scanned from the start for the first admissible one.
+std::vector<std::size_t> overlapOrderReference(const PlanTargets& t, const Visibility& v, const std::vector<std::size_t>& set,
+                                               double overlap) {
+  if (overlapHolds(t, v, set, overlap)) return set;
+  for (std::size_t first = 0; first < set.size(); ++first) {
+    std::vector<std::uint8_t> mark(t.size(), 0), used(set.size(), 0);
+    std::vector<std::size_t> result{set[first]};
+    used[first] = 1;
+    for (std::uint32_t x : v.seen[set[first]]) mark[x] = 1;
+    for (bool progress = true; progress && result.size() < set.size();) {
+      progress = false;
+      for (std::size_t k = 0; k < set.size() && !progress; ++k) {
+        if (used[k]) continue;
+        std::size_t surf = 0, shared = 0;
+        for (std::uint32_t x : v.seen[set[k]]) {
+          if (t.isFloor(x)) continue;
+          ++surf;
+          shared += mark[x];
+        }
+        if (surf == 0 ? overlap > 0.0 : static_cast<double>(shared) < overlap * static_cast<double>(surf) - 1e-9) continue;
+        used[k] = 1;
+        result.push_back(set[k]);
+        for (std::uint32_t x : v.seen[set[k]]) mark[x] = 1;
+        progress = true;
+      }
+    }
+    if (result.size() == set.size()) return result;
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST(StationPlanner, OverlapOrderEqualsThePlainReferenceOnRandomWorlds) {
+  // Random worlds: 300 targets (the first 60 floor cells), 40 candidates each seeing a window of
+  // surface targets around its own place on a line (neighbours share more), some floor cells, and
+  // now and then no surface at all. Random sets of 2-12 candidates in random order; overlaps from
+  // 0 to 0.6, so that some orders hold, some need reordering and some cannot be ordered at all.
+  std::mt19937 rng(7);
+  std::size_t reordered = 0, impossible = 0, held = 0;
+  for (int world = 0; world < 30; ++world) {
+    PlanTargets t;
+    t.point.assign(300, Eigen::Vector3f::Zero());
+    t.floorCells = 60;
+    Visibility v;
+    std::vector<std::pair<int, std::size_t>> centres;
+    for (int c = 0; c < 40; ++c) {
+      std::vector<std::uint32_t> s;
+      const int centre = 60 + static_cast<int>(rng() % 240), half = 5 + static_cast<int>(rng() % 30);
+      centres.emplace_back(centre, static_cast<std::size_t>(c));
+      const bool blind = rng() % 10 == 0;
+      for (int x = 0; x < 300; ++x) {
+        const bool floor = x < 60 && rng() % 4 == 0;
+        const bool surface = !blind && x >= 60 && std::abs(x - centre) <= half && rng() % 3 != 0;
+        if (floor || surface) s.push_back(static_cast<std::uint32_t>(x));
+      }
+      v.seen.push_back(std::move(s));
+    }
+    std::sort(centres.begin(), centres.end());
+    std::vector<std::size_t> byCentre;
+    for (const auto& [centre, c] : centres) byCentre.push_back(c);
+    for (int trial = 0; trial < 40; ++trial) {
+      // A run of candidates neighbouring on the line (or any, every fourth trial), shuffled.
+      std::vector<std::size_t> set;
+      const std::size_t n = 2 + rng() % 11, from = rng() % (40 - n);
+      for (std::size_t k = 0; k < n; ++k) set.push_back(trial % 4 == 0 ? rng() % 40 : byCentre[from + k]);
+      std::sort(set.begin(), set.end());
+      set.erase(std::unique(set.begin(), set.end()), set.end());
+      std::shuffle(set.begin(), set.end(), rng);
+      const double overlap = 0.1 * static_cast<double>(rng() % 7);
+      const std::vector<std::size_t> got = overlapOrder(t, v, set, overlap);
+      ASSERT_EQ(got, overlapOrderReference(t, v, set, overlap)) << "world " << world << ", trial " << trial;
+      if (got.empty()) ++impossible;
+      else if (got == set) ++held;
+      else ++reordered;
+      if (!got.empty()) EXPECT_TRUE(overlapHolds(t, v, got, overlap));
+    }
+  }
+  // Measured: 366 held, 162 reordered, 672 impossible.
+  EXPECT_GT(reordered, 50u);
+  EXPECT_GT(impossible, 50u);
+  EXPECT_GT(held, 50u);
+}
+
 }  // namespace voxnav

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <stdexcept>
 
 namespace voxnav {
@@ -161,40 +162,8 @@ class Planner {
     }
   }
 
-  /// An order of `set` that satisfies the overlap constraint: `set` itself when it does, else built
-  /// greedily (each first station tried; then always the earliest admissible one). Empty when none found.
   [[nodiscard]] std::vector<std::size_t> admissibleOrder(const std::vector<std::size_t>& set) const {
-    if (overlapHolds(t_, v_, set, o_.overlap)) return set;
-    std::vector<std::uint8_t> mark(t_.size(), 0);
-    for (std::size_t first = 0; first < set.size(); ++first) {
-      std::fill(mark.begin(), mark.end(), 0);
-      std::vector<std::size_t> result{set[first]};
-      std::vector<std::uint8_t> used(set.size(), 0);
-      used[first] = 1;
-      for (std::uint32_t x : v_.seen[set[first]]) mark[x] = 1;
-      bool progress = true;
-      while (result.size() < set.size() && progress) {
-        progress = false;
-        for (std::size_t k = 0; k < set.size(); ++k) {
-          if (used[k]) continue;
-          std::size_t surf = 0, shared = 0;
-          for (std::uint32_t x : v_.seen[set[k]]) {
-            if (t_.isFloor(x)) continue;
-            ++surf;
-            shared += mark[x];
-          }
-          const bool ok = surf == 0 ? o_.overlap <= 0.0 : static_cast<double>(shared) >= o_.overlap * static_cast<double>(surf) - 1e-9;
-          if (!ok) continue;
-          used[k] = 1;
-          result.push_back(set[k]);
-          for (std::uint32_t x : v_.seen[set[k]]) mark[x] = 1;
-          progress = true;
-          break;
-        }
-      }
-      if (result.size() == set.size()) return result;
-    }
-    return {};
+    return overlapOrder(t_, v_, set, o_.overlap);
   }
 
   void reverseDelete() {
@@ -421,6 +390,79 @@ bool overlapHolds(const PlanTargets& targets, const Visibility& visibility, cons
     for (std::uint32_t x : seen) mark[x] = 1;
   }
   return true;
+}
+
+// overlapOrder (station_planner.h). Admissibility only grows as stations join, so the earliest
+// admissible station is the smallest of those that have become admissible: each member keeps its
+// count of shared surfaces, raised when a surface it sees is first marked (through the set's own
+// target -> members index). That is O(surface pairs of the set) per first station, where scanning
+// every member after every addition was O(n^2) seen lists (it kept the office's full-dome
+// selection from finishing).
+std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v, const std::vector<std::size_t>& set, double overlap) {
+  if (overlapHolds(t, v, set, overlap)) return set;
+  constexpr std::uint32_t kNoId = 0xffffffffu;
+  const std::size_t n = set.size();
+  std::vector<std::uint32_t> localId(t.size(), kNoId);
+  // The set's surface targets, numbered locally, and for each the members that see it (CSR).
+  std::vector<std::uint32_t> targets, start(1, 0), surf(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::uint32_t x : v.seen[set[k]]) {
+      if (t.isFloor(x)) continue;
+      ++surf[k];
+      if (localId[x] == kNoId) {
+        localId[x] = static_cast<std::uint32_t>(targets.size());
+        targets.push_back(x);
+        start.push_back(0);
+      }
+      ++start[localId[x] + 1];
+    }
+  }
+  const std::size_t L = targets.size();
+  for (std::size_t l = 0; l < L; ++l) start[l + 1] += start[l];
+  std::vector<std::uint32_t> members(start[L]);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::uint32_t x : v.seen[set[k]]) {
+        if (!t.isFloor(x)) members[fill[localId[x]]++] = static_cast<std::uint32_t>(k);
+      }
+    }
+  }
+  auto admissibleWith = [&](std::size_t k, std::uint32_t shared) {
+    return surf[k] == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf[k]) - 1e-9;
+  };
+  std::vector<std::size_t> result;
+  for (std::size_t first = 0; first < n && result.size() < n; ++first) {
+    result.clear();
+    std::vector<std::uint8_t> marked(L, 0), used(n, 0);
+    std::vector<std::uint32_t> shared(n, 0);
+    std::set<std::size_t> ready;  // admissible and not yet used
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k != first && admissibleWith(k, 0)) ready.insert(k);
+    }
+    auto join = [&](std::size_t k) {
+      used[k] = 1;
+      result.push_back(set[k]);
+      for (std::uint32_t x : v.seen[set[k]]) {
+        if (t.isFloor(x)) continue;
+        const std::uint32_t l = localId[x];
+        if (marked[l]) continue;
+        marked[l] = 1;
+        for (std::uint32_t i = start[l]; i < start[l + 1]; ++i) {
+          const std::uint32_t m = members[i];
+          if (!used[m] && admissibleWith(m, ++shared[m])) ready.insert(m);
+        }
+      }
+    };
+    join(first);
+    while (!ready.empty()) {
+      const std::size_t k = *ready.begin();
+      ready.erase(ready.begin());
+      if (!used[k]) join(k);
+    }
+  }
+  if (result.size() == n) return result;
+  return {};
 }
 
 void planStations(const PlanTargets& targets, const Visibility& visibility, const PlanOptions& options, StationPlan& out) {

@@ -96,6 +96,13 @@ void planStations(const PlanTargets& targets, const Visibility& visibility, cons
 [[nodiscard]] bool overlapHolds(const PlanTargets& targets, const Visibility& visibility,
                                 const std::vector<std::size_t>& order, double overlap);
 
+/// An order of the stations `set` (candidate indices) that satisfies the overlap constraint: `set`
+/// itself when it does, else the order built by trying each station as the first and then always
+/// adding the earliest (in `set`) station that is admissible; empty when no first station leads to
+/// an order of all. O(T + n (P + n log n)) for T targets, n stations and P surface pairs.
+[[nodiscard]] std::vector<std::size_t> overlapOrder(const PlanTargets& targets, const Visibility& visibility,
+                                                    const std::vector<std::size_t>& set, double overlap);
+
 /// The operator (core/operator.h): targets and visibility in, a plan out.
 class StationPlanner : public Operator {
  public:
