@@ -431,8 +431,13 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
   auto admissibleWith = [&](std::size_t k, std::uint32_t shared) {
     return surf[k] == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf[k]) - 1e-9;
   };
+  // A first station that lies in the set reached from an earlier, failed first cannot succeed
+  // either: starting from it marks no more than that run had marked when it joined, so everything
+  // it reaches the earlier run reached. Those are skipped; the first that succeeds is the same.
+  std::vector<std::uint8_t> reachedByFailure(n, 0);
   std::vector<std::size_t> result;
   for (std::size_t first = 0; first < n && result.size() < n; ++first) {
+    if (reachedByFailure[first]) continue;
     result.clear();
     std::vector<std::uint8_t> marked(L, 0), used(n, 0);
     std::vector<std::uint32_t> shared(n, 0);
@@ -459,6 +464,9 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
       const std::size_t k = *ready.begin();
       ready.erase(ready.begin());
       if (!used[k]) join(k);
+    }
+    if (result.size() < n) {
+      for (std::size_t k = 0; k < n; ++k) reachedByFailure[k] = reachedByFailure[k] | used[k];
     }
   }
   if (result.size() == n) return result;
