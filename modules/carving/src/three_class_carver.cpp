@@ -32,7 +32,15 @@
 // interleaved per thread to overlap their dependency chains (3x slower: the lanes' state spills to
 // the stack and the per-lane "done?" tests mispredict), and two passes per scan (all walks marking
 // transparent with plain stores, then all end voxels hard) instead of the compare-and-swap (12 %
-// slower: every return is converted twice).
+// slower: every return is converted twice). Also tried, exact and measured slower: known-space
+// skipping (2026-12-18). A chessboard distance to the nearest unknown voxel, built before each
+// scan and again after a sparse pass over every 16th beam, let a walk jump out of cubes of known
+// cells and restore the step-by-step walk's state exactly. It passed the brute-force reference
+// bit for bit. At 0.1 degrees it skipped 72 % of the cells with 5.7 jumps per beam, yet took
+// 8.6 s against 6.9 s for the seven terrestrial scans on 2 threads. A jump costs about five
+// steps, and most of the cells left to visit lie near surfaces, where the unknown inside a wall
+// keeps the cubes small. At 0.5 degrees the two distance fields per scan alone cost more than
+// the whole walk.
 //
 // Cost: O(sum over beams of the voxels they cross), about range / voxel size * 1.5 steps per beam,
 // a few nanoseconds each; no memory beyond the grid (1 byte per voxel). OctoMap instead collects
