@@ -44,7 +44,8 @@ struct WalkGrid {
 /// Every crossing time comes from one formula, t = (plane - a) * inv with inv = 1 / (b - a) on
 /// the axis, never from a running sum (whose rounding grows with the steps): the time of any
 /// crossing can be computed on its own, and the one after the next is computed ahead, off the
-/// step's dependency chain (6 % faster than the running sum at 0.1 degrees, bench_carving).
+/// step's dependency chain, which keeps the step as fast as the running sum's (bench_carving at
+/// 0.1 degrees: 6.9 s against 7.3 s minutes apart, within this machine's noise).
 struct Walk {
   std::ptrdiff_t idx = 0;
   double tx = 0, ty = 0, tz = 0;     // t of the next crossing per axis (infinity: axis done)
