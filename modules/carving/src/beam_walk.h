@@ -39,21 +39,12 @@ struct WalkGrid {
                static_cast<std::ptrdiff_t>(g.dims.x()) * static_cast<std::ptrdiff_t>(g.dims.y())} {}
 };
 
-/// The state of one walk: the current cell (linear index), per axis the next
-/// boundary plane to cross and the time of that crossing, the steps left per axis and in all.
-/// Every crossing time comes from one formula, t = (plane - a) * inv with inv = 1 / (b - a) on
-/// the axis, never from a running sum (whose rounding grows with the steps): the time of any
-/// crossing can be computed on its own, and the one after the next is computed ahead, off the
-/// step's dependency chain, which keeps the step as fast as the running sum's (bench_carving at
-/// 0.1 degrees: 6.9 s against 7.3 s minutes apart, within this machine's noise).
+/// The state of one walk: the current cell (linear index), the parameters of the next boundary
+/// crossing per axis, the steps left per axis and in all.
 struct Walk {
   std::ptrdiff_t idx = 0;
   double tx = 0, ty = 0, tz = 0;     // t of the next crossing per axis (infinity: axis done)
-  double nx = 0, ny = 0, nz = 0;     // t of the crossing after it (computed ahead: off the step's chain)
-  double px = 0, py = 0, pz = 0;     // the next boundary plane per axis (voxel units)
-  double ix = 0, iy = 0, iz = 0;     // 1 / (b - a) per axis; 0 for an axis that steps at once (below)
-  double ax = 0, ay = 0, az = 0;     // the segment's start (voxel units)
-  double ux = 0, uy = 0, uz = 0;     // the plane change of a step per axis (+1, -1 or 0)
+  double dtx = 0, dty = 0, dtz = 0;  // t between crossings
   std::ptrdiff_t mx = 0, my = 0, mz = 0;  // index change of a step per axis
   int rx = 0, ry = 0, rz = 0;        // steps left per axis
   std::size_t steps = 0;             // steps left in all
@@ -80,8 +71,8 @@ inline bool startWalk(const WalkGrid& g, const double a[3], const double b[3], W
   // The end cell: the one holding b when b lies in the grid (a return), else the exit cell.
   bool endInside = t1 == 1.0;
   for (int k = 0; k < 3 && endInside; ++k) endInside = b[k] >= 0.0 && std::floor(b[k]) < static_cast<double>(g.n[k]);
-  double tNext[3], plane[3], inv[3], unit[3];
-  int rem[3], step[3];
+  double tMax[3], tDelta[3];
+  int rem[3];
   std::ptrdiff_t move[3];
   w.idx = 0;
   w.endIdx = 0;
@@ -93,35 +84,25 @@ inline bool startWalk(const WalkGrid& g, const double a[3], const double b[3], W
     w.idx += static_cast<std::ptrdiff_t>(c) * g.stride[k];
     w.endIdx += static_cast<std::ptrdiff_t>(e) * g.stride[k];
     const int diff = e - c;
-    step[k] = (diff > 0) - (diff < 0);
+    const int step = (diff > 0) - (diff < 0);
     rem[k] = std::abs(diff);
-    move[k] = step[k] * g.stride[k];
-    unit[k] = static_cast<double>(step[k]);
+    move[k] = step * g.stride[k];
     w.steps += static_cast<std::size_t>(rem[k]);
-    if (step[k] == 0) {
-      tNext[k] = kAxisDone;
-      plane[k] = 0.0;
-      inv[k] = 0.0;
-    } else if ((step[k] > 0) == (d[k] > 0.0) && d[k] != 0.0) {
-      plane[k] = static_cast<double>(step[k] > 0 ? c + 1 : c);
-      inv[k] = 1.0 / d[k];
-      tNext[k] = (plane[k] - a[k]) * inv[k];
+    if (step == 0) {
+      tMax[k] = kAxisDone;
+      tDelta[k] = 0.0;
+    } else if ((step > 0) == (d[k] > 0.0) && d[k] != 0.0) {
+      const double boundary = static_cast<double>(step > 0 ? c + 1 : c);
+      tMax[k] = (boundary - a[k]) / d[k];
+      tDelta[k] = static_cast<double>(step) / d[k];
     } else {
-      // Rounding put the end cell on the other side of a face the segment runs along: step at
-      // once (its one step is taken at t0; the axis is then done).
-      plane[k] = 0.0;
-      inv[k] = 0.0;
-      tNext[k] = t0;
+      // Rounding put the end cell on the other side of a face the segment runs along: step at once.
+      tMax[k] = t0;
+      tDelta[k] = 0.0;
     }
   }
-  w.tx = tNext[0]; w.ty = tNext[1]; w.tz = tNext[2];
-  w.nx = (plane[0] + unit[0] - a[0]) * inv[0];
-  w.ny = (plane[1] + unit[1] - a[1]) * inv[1];
-  w.nz = (plane[2] + unit[2] - a[2]) * inv[2];
-  w.px = plane[0]; w.py = plane[1]; w.pz = plane[2];
-  w.ix = inv[0]; w.iy = inv[1]; w.iz = inv[2];
-  w.ax = a[0]; w.ay = a[1]; w.az = a[2];
-  w.ux = unit[0]; w.uy = unit[1]; w.uz = unit[2];
+  w.tx = tMax[0]; w.ty = tMax[1]; w.tz = tMax[2];
+  w.dtx = tDelta[0]; w.dty = tDelta[1]; w.dtz = tDelta[2];
   w.mx = move[0]; w.my = move[1]; w.mz = move[2];
   w.rx = rem[0]; w.ry = rem[1]; w.rz = rem[2];
   w.endInside = endInside;
@@ -139,16 +120,9 @@ inline void stepWalk(Walk& w) {
   w.rx -= sx;
   w.ry -= sy;
   w.rz -= sz;
-  w.px += sx ? w.ux : 0.0;
-  w.py += sy ? w.uy : 0.0;
-  w.pz += sz ? w.uz : 0.0;
-  // The stepped axis's next time was computed ahead; the one after it now, for a later step.
-  w.tx = w.rx == 0 ? kAxisDone : (sx ? w.nx : w.tx);
-  w.ty = w.ry == 0 ? kAxisDone : (sy ? w.ny : w.ty);
-  w.tz = w.rz == 0 ? kAxisDone : (sz ? w.nz : w.tz);
-  w.nx = sx ? (w.px + w.ux - w.ax) * w.ix : w.nx;
-  w.ny = sy ? (w.py + w.uy - w.ay) * w.iy : w.ny;
-  w.nz = sz ? (w.pz + w.uz - w.az) * w.iz : w.nz;
+  w.tx = w.rx == 0 ? kAxisDone : w.tx + (sx ? w.dtx : 0.0);
+  w.ty = w.ry == 0 ? kAxisDone : w.ty + (sy ? w.dty : 0.0);
+  w.tz = w.rz == 0 ? kAxisDone : w.tz + (sz ? w.dtz : 0.0);
   --w.steps;
 }
 

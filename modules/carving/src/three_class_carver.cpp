@@ -37,7 +37,9 @@
 // scan and again after a sparse pass over every 16th beam, let a walk jump out of cubes of known
 // cells and restore the step-by-step walk's state exactly. It passed the brute-force reference
 // bit for bit. At 0.1 degrees it skipped 72 % of the cells with 5.7 jumps per beam, yet took
-// 8.6 s against 6.9 s for the seven terrestrial scans on 2 threads. A jump costs about five
+// 8.6 s against 6.9 s for the seven terrestrial scans on 2 threads (its walk took each crossing
+// time from t = (plane - a) / d, the next one computed ahead; alone, that walk ran as fast as the
+// running sum kept here: 6.92 against 6.75 s in alternating runs). A jump costs about five
 // steps, and most of the cells left to visit lie near surfaces, where the unknown inside a wall
 // keeps the cubes small. At 0.5 degrees the two distance fields per scan alone cost more than
 // the whole walk.
