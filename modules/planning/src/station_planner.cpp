@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 namespace voxnav {
 namespace {
@@ -374,9 +375,17 @@ bool visibilityFits(const PlanTargets& t, const Visibility& v) {
 
 bool overlapHolds(const PlanTargets& targets, const Visibility& visibility, const std::vector<std::size_t>& order,
                   double overlap) {
-  std::vector<std::uint8_t> mark(targets.size(), 0);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const auto& seen = visibility.seen.at(order[k]);
+  // A per-thread mark per target, cleared after use by the same seen lists: a call costs the set's
+  // seen lists, not the targets (the swaps call it for every replacement they consider).
+  for (std::size_t c : order) {
+    if (c >= visibility.seen.size()) throw std::out_of_range("overlapHolds: candidate " + std::to_string(c) + " has no visibility");
+  }
+  thread_local std::vector<std::uint8_t> mark;
+  if (mark.size() < targets.size()) mark.resize(targets.size(), 0);
+  bool holds = true;
+  std::size_t marked = 0;  // stations whose targets are marked
+  for (std::size_t k = 0; k < order.size() && holds; ++k) {
+    const auto& seen = visibility.seen[order[k]];
     if (k > 0) {
       std::size_t surf = 0, shared = 0;
       for (std::uint32_t x : seen) {
@@ -384,12 +393,16 @@ bool overlapHolds(const PlanTargets& targets, const Visibility& visibility, cons
         ++surf;
         shared += mark[x];
       }
-      const bool ok = surf == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf) - 1e-9;
-      if (!ok) return false;
+      holds = surf == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf) - 1e-9;
+      if (!holds) break;
     }
     for (std::uint32_t x : seen) mark[x] = 1;
+    marked = k + 1;
   }
-  return true;
+  for (std::size_t k = 0; k < marked; ++k) {
+    for (std::uint32_t x : visibility.seen[order[k]]) mark[x] = 0;
+  }
+  return holds;
 }
 
 // overlapOrder (station_planner.h). Admissibility only grows as stations join, so the earliest
@@ -402,7 +415,8 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
   if (overlapHolds(t, v, set, overlap)) return set;
   constexpr std::uint32_t kNoId = 0xffffffffu;
   const std::size_t n = set.size();
-  std::vector<std::uint32_t> localId(t.size(), kNoId);
+  thread_local std::vector<std::uint32_t> localId;  // kNoId but for this call's targets (reset below)
+  if (localId.size() < t.size()) localId.resize(t.size(), kNoId);
   // The set's surface targets, numbered locally, and for each the members that see it (CSR).
   std::vector<std::uint32_t> targets, start(1, 0), surf(n, 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -469,6 +483,7 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
       for (std::size_t k = 0; k < n; ++k) reachedByFailure[k] = reachedByFailure[k] | used[k];
     }
   }
+  for (std::uint32_t x : targets) localId[x] = kNoId;
   if (result.size() == n) return result;
   return {};
 }

@@ -99,7 +99,8 @@ void planStations(const PlanTargets& targets, const Visibility& visibility, cons
 /// An order of the stations `set` (candidate indices) that satisfies the overlap constraint: `set`
 /// itself when it does, else the order built by trying each station as the first and then always
 /// adding the earliest (in `set`) station that is admissible; empty when no first station leads to
-/// an order of all. O(T + n (P + n log n)) for T targets, n stations and P surface pairs.
+/// an order of all. O(n (P + n log n)) for n stations and P surface pairs (per-thread scratch of one
+/// word per target, allocated once).
 [[nodiscard]] std::vector<std::size_t> overlapOrder(const PlanTargets& targets, const Visibility& visibility,
                                                     const std::vector<std::size_t>& set, double overlap);
 
