@@ -197,6 +197,11 @@ class Planner {
     }
   }
 
+  /// A pair is given up after this many replacements that make up its losses and join the rest but
+  /// for which no admissible order is found: on the office's full dome (a hundred stations, 5,000
+  /// pairs) an unbounded search of those orders did not finish in half an hour.
+  static constexpr int kOrderSearchesPerPair = 4;
+
   void swaps(std::size_t& made) {
     if (!met() || order_.size() < 2) return;
     // Inverted index: target -> the candidates that see it.
@@ -257,7 +262,9 @@ class Planner {
           }
           std::sort(touchedList.begin(), touchedList.end());
           std::size_t replacement = C;
+          int searches = 0;  // order searches for this pair (bounded: the local search's cost)
           for (std::size_t c : touchedList) {
+            if (searches == kOrderSearchesPerPair) break;
             const std::uint32_t* row = &tally[c * W];
             bool ok = true;
             for (std::size_t z = 0; z < zones_ && ok; ++z) {
@@ -265,6 +272,11 @@ class Planner {
             }
             if (ok && coveredSurf_ + row[zones_] < requiredSurf_) ok = false;
             if (!ok) continue;
+            // The replacement must overlap what the others see (a and b are removed from the
+            // counts), or it could only come first: the order search is not tried for a candidate
+            // that cannot join them (cheap; most candidates that make up the losses cannot).
+            if (!admissible(c)) continue;
+            ++searches;
             std::vector<std::size_t> next;
             for (std::size_t k = 0; k < order_.size(); ++k) {
               if (k == i) next.push_back(c);
