@@ -253,10 +253,12 @@ TEST(StationPlanner, OverlapOrderEqualsThePlainReferenceOnRandomWorlds) {
       const double overlap = 0.1 * static_cast<double>(rng() % 7);
       const std::vector<std::size_t> got = overlapOrder(t, v, set, overlap);
       ASSERT_EQ(got, overlapOrderReference(t, v, set, overlap)) << "world " << world << ", trial " << trial;
-      if (got.empty()) ++impossible;
-      else if (got == set) ++held;
-      else ++reordered;
-      if (!got.empty()) EXPECT_TRUE(overlapHolds(t, v, got, overlap));
+      if (got.empty()) {
+        ++impossible;
+      } else {
+        ++(got == set ? held : reordered);
+        EXPECT_TRUE(overlapHolds(t, v, got, overlap));
+      }
     }
   }
   // Measured: 366 held, 162 reordered, 672 impossible.
