@@ -28,6 +28,12 @@ namespace {
 
 [[noreturn]] void badPlan(const std::string& m) { throw std::invalid_argument("planStations: " + m); }
 
+/// The overlap constraint for one station: `shared` of its `surf` surface targets are seen before
+/// it (a station that sees no surface passes only when overlap is 0).
+bool overlapMet(std::size_t shared, std::size_t surf, double overlap) {
+  return surf == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf) - 1e-9;
+}
+
 class Planner {
  public:
   Planner(const PlanTargets& t, const Visibility& v, const PlanOptions& o) : t_(t), v_(v), o_(o) {
@@ -125,8 +131,7 @@ class Planner {
       ++surf;
       shared += count_[x] > 0;
     }
-    if (surf == 0) return o_.overlap <= 0.0;
-    return static_cast<double>(shared) >= o_.overlap * static_cast<double>(surf) - 1e-9;
+    return overlapMet(shared, surf, o_.overlap);
   }
 
   void greedy() {
@@ -405,7 +410,7 @@ bool overlapHolds(const PlanTargets& targets, const Visibility& visibility, cons
         ++surf;
         shared += mark[x];
       }
-      holds = surf == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf) - 1e-9;
+      holds = overlapMet(shared, surf, overlap);
       if (!holds) break;
     }
     for (std::uint32_t x : seen) mark[x] = 1;
@@ -454,9 +459,7 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
       }
     }
   }
-  auto admissibleWith = [&](std::size_t k, std::uint32_t shared) {
-    return surf[k] == 0 ? overlap <= 0.0 : static_cast<double>(shared) >= overlap * static_cast<double>(surf[k]) - 1e-9;
-  };
+  auto admissibleWith = [&](std::size_t k, std::uint32_t shared) { return overlapMet(shared, surf[k], overlap); };
   // A first station that lies in the set reached from an earlier, failed first cannot succeed
   // either: starting from it marks no more than that run had marked when it joined, so everything
   // it reaches the earlier run reached. Those are skipped; the first that succeeds is the same.
@@ -467,7 +470,7 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
     result.clear();
     std::vector<std::uint8_t> marked(L, 0), used(n, 0);
     std::vector<std::uint32_t> shared(n, 0);
-    std::set<std::size_t> ready;  // admissible and not yet used
+    std::set<std::size_t> ready;  // admissible and not yet used (a used member is never inserted)
     for (std::size_t k = 0; k < n; ++k) {
       if (k != first && admissibleWith(k, 0)) ready.insert(k);
     }
@@ -489,7 +492,7 @@ std::vector<std::size_t> overlapOrder(const PlanTargets& t, const Visibility& v,
     while (!ready.empty()) {
       const std::size_t k = *ready.begin();
       ready.erase(ready.begin());
-      if (!used[k]) join(k);
+      join(k);
     }
     if (result.size() < n) {
       for (std::size_t k = 0; k < n; ++k) reachedByFailure[k] = reachedByFailure[k] | used[k];
