@@ -158,6 +158,42 @@ TEST(StationPlanner, OverlapConstraintHoldsForEveryChosenStation) {
   }
 }
 
+TEST(StationPlanner, FinalStationsComeInGreedyOrder) {
+  // With every target required (targets 1) every uncovered target counts, so greedy order means:
+  // at each position no later station of the plan would add more weight. Overlap 0 makes every
+  // order admissible. The local search (reverse-delete, swaps) changes the set; the order must
+  // still be greedy's over the final set, so that the first k stations scanned cover the most.
+  PlanWorld w(kTwoRooms);
+  const CandidateSet cand = w.candidates(0.6);
+  const Visibility v = w.visibility(cand.stations, test::coarseScanner(3.0, -60.0));  // greedy 9, final 7
+  PlanOptions o;
+  o.floorTarget = 1.0;
+  o.surfaceTarget = 1.0;
+  o.overlap = 0.0;
+  StationPlan plan;
+  planStations(w.targets, v, o, plan);
+  ASSERT_GE(plan.stations.size(), 3u);
+  RecordProperty("greedy", static_cast<int>(plan.greedyStations));
+  RecordProperty("final", static_cast<int>(plan.stations.size()));
+  RecordProperty("swaps", static_cast<int>(plan.swaps));
+  EXPECT_TRUE(plan.greedyStations > plan.stations.size() || plan.swaps > 0) << "the local search changed nothing";
+  std::vector<std::uint8_t> covered(w.targets.size(), 0);
+  auto gain = [&](std::size_t c) {
+    double g = 0.0;
+    for (std::uint32_t x : v.seen[c]) {
+      if (!covered[x]) g += w.targets.isFloor(x) ? o.floorWeight : o.surfaceWeight;
+    }
+    return g;
+  };
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    const double here = gain(plan.stations[k].candidate);
+    for (std::size_t j = k + 1; j < plan.stations.size(); ++j) {
+      EXPECT_GE(here, gain(plan.stations[j].candidate)) << "station " << k << " before station " << j;
+    }
+    for (std::uint32_t x : v.seen[plan.stations[k].candidate]) covered[x] = 1;
+  }
+}
+
 TEST(StationPlanner, BadParameterNamesClassAndParameter) {
   PlanWorld w(kTwoRooms);
   const Visibility v;

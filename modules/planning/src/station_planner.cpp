@@ -66,6 +66,7 @@ class Planner {
       reverseDelete();
       out.afterReverseDelete = order_.size();
       swaps(out.swaps);
+      orderByGain();
     } else {
       out.afterReverseDelete = order_.size();
     }
@@ -134,38 +135,74 @@ class Planner {
     return overlapMet(shared, surf, o_.overlap);
   }
 
+  /// The greedy step over `pool`: the admissible candidate not yet `chosen` with the largest gain
+  /// (station_planner.h: primary the targets that still count, then everything new it covers, then
+  /// the lowest index), or pool.size() for none. With `anyGain` a candidate whose primary gain is
+  /// zero still qualifies (the ordering of a set that already meets the requirements).
+  [[nodiscard]] std::size_t bestOf(const std::vector<std::size_t>& pool, const std::vector<std::uint8_t>& chosen, bool anyGain) const {
+    double bestPrimary = anyGain ? -1.0 : 0.0, bestSecondary = -1.0;
+    std::size_t best = pool.size();
+    const bool surfShort = coveredSurf_ < requiredSurf_;
+    for (std::size_t k = 0; k < pool.size(); ++k) {
+      const std::size_t c = pool[k];
+      if (chosen[c]) continue;
+      double primary = 0.0, secondary = 0.0;
+      for (std::uint32_t x : v_.seen[c]) {
+        if (count_[x] != 0) continue;
+        if (t_.isFloor(x)) {
+          secondary += o_.floorWeight;
+          if (zoneShort(t_.cellZone[x]) || zoneShort(t_.cellRoom[x])) primary += o_.floorWeight;
+        } else {
+          secondary += o_.surfaceWeight;
+          if (surfShort) primary += o_.surfaceWeight;
+        }
+      }
+      if (!anyGain && primary <= 0.0) continue;
+      if (primary < bestPrimary || (primary == bestPrimary && secondary <= bestSecondary)) continue;
+      if (!admissible(c)) continue;
+      bestPrimary = primary;
+      bestSecondary = secondary;
+      best = k;
+    }
+    return best;
+  }
+
   void greedy() {
     const std::size_t limit = o_.maxStations == 0 ? v_.seen.size() : std::min(o_.maxStations, v_.seen.size());
     std::vector<std::uint8_t> chosen(v_.seen.size(), 0);
+    std::vector<std::size_t> all(v_.seen.size());
+    for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
     while (!met() && order_.size() < limit) {
-      double bestPrimary = 0.0, bestSecondary = -1.0;
-      std::size_t best = v_.seen.size();
-      const bool surfShort = coveredSurf_ < requiredSurf_;
-      for (std::size_t c = 0; c < v_.seen.size(); ++c) {
-        if (chosen[c]) continue;
-        double primary = 0.0, secondary = 0.0;
-        for (std::uint32_t x : v_.seen[c]) {
-          if (count_[x] != 0) continue;
-          if (t_.isFloor(x)) {
-            secondary += o_.floorWeight;
-            if (zoneShort(t_.cellZone[x]) || zoneShort(t_.cellRoom[x])) primary += o_.floorWeight;
-          } else {
-            secondary += o_.surfaceWeight;
-            if (surfShort) primary += o_.surfaceWeight;
-          }
-        }
-        if (primary <= 0.0) continue;
-        if (primary < bestPrimary || (primary == bestPrimary && secondary <= bestSecondary)) continue;
-        if (!admissible(c)) continue;
-        bestPrimary = primary;
-        bestSecondary = secondary;
-        best = c;
-      }
-      if (best == v_.seen.size()) break;  // nothing admissible gains anything
-      chosen[best] = 1;
-      add(best);
-      order_.push_back(best);
+      const std::size_t k = bestOf(all, chosen, false);
+      if (k == all.size()) break;  // nothing admissible gains anything
+      chosen[all[k]] = 1;
+      add(all[k]);
+      order_.push_back(all[k]);
     }
+  }
+
+  /// The final set in greedy order: the local search leaves its stations in the order the swaps
+  /// and deletions happened to produce, which makes its prefixes (the first k stations scanned)
+  /// weaker than greedy's. The same greedy step over the set alone puts the station that adds the
+  /// most first, then always the admissible one that adds the most; the set and so the plan's
+  /// coverage do not change. When no admissible station is left before the end (the overlap can
+  /// force a station that adds little to come early) the local search's order is kept.
+  void orderByGain() {
+    const std::vector<std::size_t> set = order_;
+    for (std::size_t c : set) remove(c);
+    order_.clear();
+    std::vector<std::uint8_t> chosen(v_.seen.size(), 0);
+    while (order_.size() < set.size()) {
+      const std::size_t k = bestOf(set, chosen, true);
+      if (k == set.size()) break;
+      chosen[set[k]] = 1;
+      add(set[k]);
+      order_.push_back(set[k]);
+    }
+    if (order_.size() == set.size()) return;
+    for (std::size_t c : order_) remove(c);
+    order_ = set;
+    for (std::size_t c : set) add(c);
   }
 
   [[nodiscard]] std::vector<std::size_t> admissibleOrder(const std::vector<std::size_t>& set) const {

@@ -21,8 +21,10 @@
 /// remaining stations still admit an order that satisfies the overlap constraint (the chosen order
 /// with the station left out, or else rebuilt greedily); then *2-for-1 swaps* try every pair of
 /// stations against every candidate that could replace both (found through the targets that would
-/// be lost), keeping the first replacement that satisfies everything, until none is found.
-/// The stations are reported in the final order, with what each adds.
+/// be lost), keeping the first replacement that satisfies everything, until none is found; then the
+/// final set is put in *greedy order* (the greedy step over the set alone, so that its first k
+/// stations cover as much as greedy's would; kept as the local search left it when the overlap
+/// admits no such order). The stations are reported in the final order, with what each adds.
 ///
 /// Cost: greedy O(steps * sum of |seen|); reverse-delete O(stations * sum of |seen of chosen|);
 /// a swap round O(stations^2 * (lost targets * their seers + stations * |seen|)).
