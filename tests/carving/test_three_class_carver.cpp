@@ -536,6 +536,38 @@ ScannerModel sphereScanner(double stepDeg) {
   return scanner;
 }
 
+TEST(ThreeClassCarver, GrazingReturnsOnAFloorFaceLandInTheFloorNotInTheAirAboveIt) {
+  // A floor whose top face is the lattice plane z = 30.1 m (10 cm voxels; a storey 30 m up, or a
+  // wall 30 m from the world origin, has this float precision: 2e-6 m), scanned at 0.2 degrees over
+  // the whole sphere 0.45 m above it: floor returns up to 25 m away, at grazing angles down to 1
+  // degree, each stored as float. Every hard voxel must be in the floor's top layer, none in the
+  // air layer above it: the rounding of a grazing return can put it in front of the face by more
+  // than the nudge along the beam moves it across (beam_walk.h); at 30 m it does not.
+  auto truth = std::make_shared<VoxelModel>(GridGeometry(Eigen::Vector3i(500, 500, 20), Eigen::Vector3d(-20.3, -46.25, 28.4), 0.1), kAir);
+  for (int z = 0; z <= 16; ++z)
+    for (int y = 0; y < 500; ++y)
+      for (int x = 0; x < 500; ++x) truth->at(x, y, z) = kHard;
+  ScannerModel scanner = sphereScanner(0.2);
+  scanner.maxRange = 25.0;
+  ScanSimulator sim;
+  sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
+  sim.setScanner(scanner);
+  Station st;
+  st.name = "low";
+  st.pose.position = Eigen::Vector3d(4.65, -21.85, 30.55);
+  ScanResult r;
+  sim.simulate(st, r);
+  const CarvedModel c = carve(truth->geometry(), {std::make_shared<ScanCloud>(scanCloudFrom(r))}, 2);
+  std::size_t floor = 0, other = 0;
+  for (int z = 0; z < 20; ++z)
+    for (int y = 0; y < 500; ++y)
+      for (int x = 0; x < 500; ++x) {
+        if (c.model.at(x, y, z) == kCarvedHard) ++(z == 16 ? floor : other);
+      }
+  EXPECT_EQ(other, 0u) << "hard voxels off the floor's top layer (the air above it is layer 17)";
+  EXPECT_GT(floor, 10000u);
+}
+
 TEST(ThreeClassCarver, AScanFromTheMiddleOfAClosedRoomSeesItAll) {
   // A 2 x 2 x 2 m room of 10 cm voxels inside one-voxel walls (22^3 grid, origin -0.1), scanned at
   // 1 degree over the whole sphere from its centre: every air voxel is crossed (each lies on a
