@@ -75,6 +75,7 @@ int fail(bool json, const CLI::App& app, ExitCode c, const std::string& message,
 }  // namespace
 
 int main(int argc, char** argv) {
+  voxnav::retainFreedMemory();  // scans are handled one after another (memory.h)
   CLI::App app{"voxnav: navigation in indoor voxel models (Gorte, Zlatanova & Fadli).\n"
                "Exit codes: 0 ok, 1 internal error, 2 bad usage, 3 bad input data, 4 memory limit,\n"
                "5 a scan did not converge (register; outputs written).",

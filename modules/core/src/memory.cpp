@@ -153,4 +153,13 @@ void adviseHugePages(void* data, std::size_t bytes) {
 #endif
 }
 
+void retainFreedMemory() {
+#if defined(__GLIBC__)
+  // No block gets a mapping of its own (1 GiB is more than any one allocation of a scan's), and
+  // the heap is not trimmed below its peak.
+  ::mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  ::mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+#endif
+}
+
 }  // namespace voxnav

@@ -83,6 +83,17 @@ struct AddressSpan {
 /// one per 4 KiB page. Only a hint: the contents and the result are the same either way.
 void adviseHugePages(void* data, std::size_t bytes);
 
+/// Keeps the memory the process frees for its next allocations instead of handing it back to the
+/// kernel (glibc: blocks of any size from the heap rather than from mappings of their own, and the
+/// heap never trimmed; what jemalloc and tcmalloc do by default). For programs that handle large
+/// inputs one after another, a scan at a time: a buffer freed after one scan then backs the same
+/// buffer of the next, where a fresh mapping costs a page fault per 4 KiB page written, which on a
+/// virtual machine is dear (docs/benchmarks.md: `voxnav carve` of seven terrestrial scans made 482 k
+/// faults instead of 117 k, and its projection carving took 8.2 s instead of 3.6 s). The price: the
+/// resident memory stays at its peak, plus the heap's fragmentation (12 % more peak there). Call
+/// once at the start of main, before any thread. No effect with another C library.
+void retainFreedMemory();
+
 /// v.resize(n, fill...) with its new storage advised for huge pages before anything is written to
 /// it (reserve, adviseHugePages, resize). For the buffers of a scan: tens of megabytes each.
 template <class T, class Alloc, class... Fill>
