@@ -13,17 +13,29 @@
 // vertical profiles). For each line the angle is the circular mean of its returns, and the
 // layout whose lines scatter less about their means (mean absolute angular deviation) wins. A hole
 // at (r, c) then gets the direction of (azimuth of its azimuth line, elevation of its elevation
-// line); a hole on a line without any return gets none and is dropped.
+// line); a hole on a line without any return gets none and is dropped. Azimuths are averaged
+// weighted by the cosine of the elevation (as horizontal directions): near the zenith a float
+// point's azimuth is noise, and unweighted, the zenith row moved a column's mean azimuth by up to
+// 1.5 degrees on a 2 degree lattice.
 //
-// Cost: O(width * height) time in three passes (each return's sines and cosines are made again in
-// each rather than held), four fast arctangents per return (the layouts' scatter) and one atan2
-// per line; no memory per point beyond the misses: the lattice, moved in, is compacted in place
-// into the returns.
+// The lattice also gives the scan's angular sampling (ScanCloud::sampling), which the carving's
+// evidence and the projection carver need: the median angle between neighbouring lines with
+// returns, and the elevations of the extreme elevation lines. It is stated only when the returns
+// lie on their lines (mean deviation under a quarter of a step): a pinhole camera's organised
+// cloud has rows of equal image height, not of equal elevation, and is left to estimateSampling.
+// For a terrestrial scan this replaces estimateSampling's nearest-neighbour search, a tenth of
+// `voxnav carve`'s time, and it is exact where that search is a median of nearest angles.
+//
+// Cost: O(width * height) time in two passes over every point (each return's sines and cosines
+// are made again in each rather than held), the layouts' scatter from about 131,000 points (four
+// fast arctangents each), two atan2 per line; no memory per point beyond the misses: the lattice,
+// moved in, is compacted in place into the returns.
 
 #include <voxnav/sensor/scan_cloud.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -68,6 +80,21 @@ struct LineAngles {
 /// it only compares how much two layouts scatter).
 double angularGap(double sinA, double cosA, const LineAngles::Mean& b) {
   return std::abs(fastAtan2(sinA * b.cos - cosA * b.sin, cosA * b.cos + sinA * b.sin));
+}
+
+/// The median of the angles between neighbouring lines that both hold returns (wrapped to
+/// [0, pi]); NaN with fewer than 3 such pairs.
+double medianLineStep(const std::vector<LineAngles::Mean>& mean, const std::vector<std::size_t>& count) {
+  std::vector<double> steps;
+  for (std::size_t i = 0; i + 1 < mean.size(); ++i) {
+    if (count[i] == 0 || count[i + 1] == 0) continue;
+    const LineAngles::Mean &a = mean[i], &b = mean[i + 1];
+    steps.push_back(std::abs(std::atan2(b.sin * a.cos - b.cos * a.sin, b.cos * a.cos + b.sin * a.sin)));
+  }
+  if (steps.size() < 3) return std::numeric_limits<double>::quiet_NaN();
+  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
 }
 
 }  // namespace
@@ -149,7 +176,7 @@ ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, cons
   const auto holes = static_cast<std::size_t>(std::count_if(organised.begin(), organised.end(),
                                                             [](const Eigen::Vector3f& p) { return !finite(p); }));
   if (dropped != nullptr) *dropped = 0;
-  if (holes == 0 || height <= 1 || width <= 1) {
+  if (height <= 1 || width <= 1 || holes == organised.size()) {
     if (dropped != nullptr && holes > 0) *dropped = holes;
     keepReturns();
     return out;
@@ -178,23 +205,62 @@ ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, cons
   for (std::size_t r = 0; r < H; ++r) {
     for (std::size_t c = 0; c < W; ++c) {
       if (!anglesOf(r * W + c, a)) continue;
-      rowAz.add(r, a.sinAz, a.cosAz);
+      // Azimuths weighted by the cosine of the elevation (the return's horizontal direction): near
+      // the zenith and the nadir a float point's azimuth is noise, and one such return in a
+      // column of 1,800 moved its mean by a third of a 0.1 degree step.
+      rowAz.add(r, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
       rowEl.add(r, a.sinEl, a.cosEl);
-      colAz.add(c, a.sinAz, a.cosAz);
+      colAz.add(c, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
       colEl.add(c, a.sinEl, a.cosEl);
     }
   }
   const auto rowAzMean = rowAz.means(), rowElMean = rowEl.means(), colAzMean = colAz.means(), colElMean = colEl.means();
   // Which layout: rows of one elevation (A) or rows of one azimuth (B)?
+  // (On about 131,000 lattice points evenly spread, an odd stride so that they meet every column
+  // of an even width: the layouts' scatter differs by orders of magnitude, and these four fast
+  // arctangents per point were a tenth of a terrestrial scan's carving.)
   double spreadA = 0.0, spreadB = 0.0;
-  for (std::size_t r = 0; r < H; ++r) {
-    for (std::size_t c = 0; c < W; ++c) {
-      if (!anglesOf(r * W + c, a)) continue;
-      spreadA += angularGap(a.sinEl, a.cosEl, rowElMean[r]) + angularGap(a.sinAz, a.cosAz, colAzMean[c]);
-      spreadB += angularGap(a.sinAz, a.cosAz, rowAzMean[r]) + angularGap(a.sinEl, a.cosEl, colElMean[c]);
-    }
+  std::size_t spreadCount = 0;
+  const std::size_t stride = std::max<std::size_t>(1, W * H / 131072) | 1;
+  for (std::size_t i = 0; i < W * H; i += stride) {
+    if (!anglesOf(i, a)) continue;
+    const std::size_t r = i / W, c = i % W;
+    spreadA += angularGap(a.sinEl, a.cosEl, rowElMean[r]) + a.cosEl * angularGap(a.sinAz, a.cosAz, colAzMean[c]);
+    spreadB += a.cosEl * angularGap(a.sinAz, a.cosAz, rowAzMean[r]) + angularGap(a.sinEl, a.cosEl, colElMean[c]);
+    ++spreadCount;
   }
   const bool rowsAreElevation = spreadA <= spreadB;
+  // The angular sampling, from the lattice itself: the median angle between neighbouring lines and
+  // the extreme elevation lines. Only for a spherical lattice: when the returns scatter about
+  // their lines by more than a quarter of a step (a pinhole camera's organised cloud, a scan whose
+  // rows wander), it is left to estimateSampling.
+  {
+    const LineAngles& elLines = rowsAreElevation ? rowEl : colEl;
+    const LineAngles& azLines = rowsAreElevation ? colAz : rowAz;
+    const auto& elMean = rowsAreElevation ? rowElMean : colElMean;
+    const auto& azMean = rowsAreElevation ? colAzMean : rowAzMean;
+    const double elStep = medianLineStep(elMean, elLines.count), azStep = medianLineStep(azMean, azLines.count);
+    // Mean deviation of a return from its elevation line and from its azimuth line (radians).
+    const double scatter = spreadCount == 0 ? 0.0 : 0.5 * std::min(spreadA, spreadB) / static_cast<double>(spreadCount);
+    if (std::isfinite(elStep) && std::isfinite(azStep) && elStep > 0.0 && azStep > 0.0 && scatter < 0.25 * std::min(elStep, azStep)) {
+      double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+      for (std::size_t i = 0; i < elMean.size(); ++i) {
+        if (elLines.count[i] == 0) continue;
+        lowest = std::min(lowest, elMean[i].angle);
+        highest = std::max(highest, elMean[i].angle);
+      }
+      constexpr double kDeg = 180.0 / 3.14159265358979323846;
+      out.sampling.elevationStepDeg = elStep * kDeg;
+      out.sampling.azimuthStepDeg = azStep * kDeg;
+      out.sampling.lowestElevationDeg = lowest * kDeg;
+      out.sampling.highestElevationDeg = highest * kDeg;
+      out.sampling.estimated = true;
+    }
+  }
+  if (holes == 0) {
+    keepReturns();
+    return out;
+  }
   std::size_t lost = 0;
   out.misses.reserve(holes);
   for (std::size_t r = 0; r < H; ++r) {

@@ -53,7 +53,10 @@ struct ScanCloud {
 /// beam without a return) taken from `pose`. The directions of the misses are inferred from the
 /// returns: in the scanner frame, every row of a spherical scanner has one elevation and every
 /// column one azimuth (or, for column-major scanners such as PTX's, the other way round; whichever
-/// fits the returns better is used), taken as the median over the row's / column's returns. A miss
+/// fits the returns better is used), taken as the mean over the row's / column's returns (azimuths
+/// weighted by the cosine of the elevation). The lattice's angular sampling (steps, lowest and
+/// highest elevation) becomes the scan's `sampling` when the returns lie on a spherical lattice
+/// (scan_cloud.cpp says when). A miss
 /// whose row or column holds no return gets no direction and is dropped (counted in `*dropped`).
 /// An unorganised cloud (height 1) keeps no misses. The lattice is taken by value: moved in, its
 /// storage becomes the returns (compacted in place), so a scan is never held twice.
