@@ -374,19 +374,54 @@ class BeamIndex {
       outside.fetch_add(localOutside, std::memory_order_relaxed);
     });
     outside_ = outside.load();
+    // The beams bin by bin (a counting sort), in parallel and still in the order of the scan within
+    // each bin whatever the thread count: the beams are cut into P contiguous parts, each counts
+    // its bins, and part p's beams of bin b go after those of parts 0 .. p - 1. (Done in one thread
+    // this was half of the index's time at terrestrial density.)
+    const std::size_t P = static_cast<std::size_t>(std::clamp(detail::resolveThreads(threads), 1, 8));
+    const std::size_t part = (n + P - 1) / std::max<std::size_t>(P, 1);
+    std::vector<std::uint32_t> offset(P * bins, 0);  // per part and bin: the count, then where its beams go
+    detail::parallelChunks(n, std::max<std::size_t>(part, 1), threads, [&](std::size_t begin, std::size_t end) {
+      std::uint32_t* count = &offset[begin / std::max<std::size_t>(part, 1) * bins];
+      for (std::size_t i = begin; i < end; ++i) ++count[binOf[i]];
+    });
     start_.assign(bins + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++start_[binOf[i] + 1];
-    for (std::size_t b = 0; b < bins; ++b) start_[b + 1] += start_[b];
+    {
+      std::uint32_t running = 0;
+      for (std::size_t b = 0; b < bins; ++b) {
+        start_[b] = running;
+        for (std::size_t q = 0; q < P; ++q) {
+          const std::uint32_t c = offset[q * bins + b];
+          offset[q * bins + b] = running;
+          running += c;
+        }
+      }
+      start_[bins] = running;
+    }
     beams_.resize(n);
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     levels_.assign(1, Level{nEl_, nAz_, std::vector<float>(bins, -1.0f)});
     std::vector<float>& binLongest = levels_[0].longest;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t b = binOf[i];
-      beams_[fill[b]++] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};
-      binLongest[b] = std::max(binLongest[b], length[i]);
-      longest_ = std::max(longest_, static_cast<double>(length[i]));
-    }
+    std::vector<float> sortedLength(n);
+    detail::parallelChunks(n, std::max<std::size_t>(part, 1), threads, [&](std::size_t begin, std::size_t end) {
+      std::uint32_t* slot = &offset[begin / std::max<std::size_t>(part, 1) * bins];
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::uint32_t k = slot[binOf[i]]++;
+        beams_[k] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};
+        sortedLength[k] = length[i];
+      }
+    });
+    std::vector<float> chunkLongest((bins + (1 << 16) - 1) >> 16, -1.0f);
+    detail::parallelChunks(bins, 1 << 16, threads, [&](std::size_t begin, std::size_t end) {
+      float most = -1.0f;
+      for (std::size_t b = begin; b < end; ++b) {
+        float m = -1.0f;
+        for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) m = std::max(m, sortedLength[k]);
+        binLongest[b] = m;
+        most = std::max(most, m);
+      }
+      chunkLongest[begin >> 16] = most;
+    });
+    for (const float m : chunkLongest) longest_ = std::max(longest_, static_cast<double>(m));
     while (levels_.back().rows > 1 || levels_.back().cols > 1) {
       const Level& f = levels_.back();
       Level c{(f.rows + 1) / 2, (f.cols + 1) / 2, {}};
