@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -385,6 +386,49 @@ TEST(EvidenceCompletion, TheBeamMapHoldsEachCellsShortestRangeOnAnyThreadCount) 
     ASSERT_EQ(many.range.size(), one.range.size());
     EXPECT_EQ(std::memcmp(many.range.data(), one.range.data(), one.range.size() * sizeof(float)), 0) << threads << " threads";
   }
+}
+
+TEST(EvidenceCompletion, TheBeamMapBinsBeamsAtCellBoundariesAsAsinAndAtan2Do) {
+  // Beams on and within a hair of the cells' boundaries (half a step from a row's or a column's
+  // angle, give or take 1e-9 to 1e-4 degrees), and random ones, from a tilted station: the map's
+  // fast arctangent must hand the near ones to asin and atan2 and bin every beam as they do.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ScanCloud s;
+  s.name = "boundaries";
+  s.pose = Pose::fromYawPitchRoll(Eigen::Vector3d(0.3, -0.2, 1.4), 17.0, 3.0, -2.0);
+  const double step = 0.1, toRad = M_PI / 180.0;
+  for (int i = 0; i < 200000; ++i) {
+    double el = -89.0 + 178.0 * unit(rng), az = -180.0 + 360.0 * unit(rng);
+    if (i % 2 == 0) {
+      const double hair = std::pow(10.0, -9.0 + 5.0 * unit(rng)) * (unit(rng) < 0.5 ? -1.0 : 1.0);
+      if (i % 4 == 0) el = (std::round(el / step) + 0.5) * step + hair;
+      else az = (std::round(az / step) + 0.5) * step + hair;
+    }
+    const Eigen::Vector3d local(std::cos(el * toRad) * std::cos(az * toRad), std::cos(el * toRad) * std::sin(az * toRad),
+                                std::sin(el * toRad));
+    s.points.push_back((s.pose.position + (s.pose.orientation * local) * (0.5 + 20.0 * unit(rng))).cast<float>());
+  }
+  ScanSampling sampling;
+  sampling.elevationStepDeg = sampling.azimuthStepDeg = step;
+  const BeamMap map = beamMapOf(s, sampling, 2);
+  std::vector<float> reference(map.range.size(), std::numeric_limits<float>::quiet_NaN());
+  for (const Eigen::Vector3f& p : s.points) {
+    const Eigen::Vector3d d = s.pose.orientation.normalized().conjugate() * (p.cast<double>() - s.pose.position);
+    const Eigen::Vector3d u = d / d.norm();
+    const double el = std::asin(std::clamp(u.z(), -1.0, 1.0)) * 180.0 / M_PI, az = std::atan2(u.y(), u.x()) * 180.0 / M_PI;
+    const int r = std::clamp(static_cast<int>(std::lround((el + 90.0) / map.elevationStepDeg)), 0, map.rows - 1);
+    const int c = static_cast<int>(std::lround((az + 180.0) / map.azimuthStepDeg)) % map.columns;
+    float& cell = reference[static_cast<std::size_t>(r) * static_cast<std::size_t>(map.columns) + static_cast<std::size_t>(c)];
+    const auto range = static_cast<float>(d.norm());
+    if (std::isnan(cell) || range < cell) cell = range;
+  }
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const bool same = (std::isnan(reference[i]) && std::isnan(map.range[i])) || reference[i] == map.range[i];
+    differ += same ? 0 : 1;
+  }
+  EXPECT_EQ(differ, 0u);
 }
 
 TEST(EvidenceCompletion, ParametersAreValidated) {

@@ -339,10 +339,28 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
   // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
   // the float's bits (NaN: empty), so the map is the same for any thread count.
+  // A beam's cell: the nearest row and column to its elevation (asin) and azimuth (atan2). Found
+  // with fastAtan2 first, and with asin and atan2 only when that lands within fastAtan2's error of
+  // a cell boundary (a few beams in a hundred at 0.1 degrees): the same cells, at a quarter of the
+  // time of two libm calls and two roundings per beam.
+  const double elMargin = (kFastAtan2Error + 1e-12) * 180.0 / kPi / m.elevationStepDeg;
+  const double azMargin = (kFastAtan2Error + 1e-12) * 180.0 / kPi / m.azimuthStepDeg;
+  auto cellOf = [](double u, double margin, auto exact) {
+    const double f = std::floor(u);
+    if (std::abs(u - f - 0.5) > margin) return static_cast<long>(f) + (u - f > 0.5 ? 1 : 0);
+    return std::lround(exact());
+  };
   auto put = [&](const Eigen::Vector3d& dir, float range) {
-    const double el = std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi, az = std::atan2(dir.y(), dir.x()) * 180.0 / kPi;
-    const int r = std::clamp(static_cast<int>(std::lround((el + 90.0) / m.elevationStepDeg)), 0, m.rows - 1);
-    const int c = static_cast<int>(std::lround((az + 180.0) / m.azimuthStepDeg)) % m.columns;
+    const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
+    const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;
+    const long row = cellOf((elFast + 90.0) / m.elevationStepDeg, elMargin, [&] {
+      return (std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi + 90.0) / m.elevationStepDeg;
+    });
+    const long col = cellOf((azFast + 180.0) / m.azimuthStepDeg, azMargin, [&] {
+      return (std::atan2(dir.y(), dir.x()) * 180.0 / kPi + 180.0) / m.azimuthStepDeg;
+    });
+    const int r = static_cast<int>(std::clamp<long>(row, 0, m.rows - 1));
+    const int c = static_cast<int>(col % m.columns);
     float* cell = &m.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
     float seen = 0.0f;
     __atomic_load(cell, &seen, __ATOMIC_RELAXED);
