@@ -256,6 +256,7 @@ void memoryReport(const Input& in) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  voxnav::retainFreedMemory();  // as voxnav's main does (memory.h)
   voxnav::bench::ReportFlags flags = voxnav::bench::parseReportFlags(argc, argv);
   const bool report = flags.report, benchmarks = flags.benchmarks;
   std::vector<char*>& rest = flags.rest;
