@@ -536,6 +536,19 @@ ScannerModel sphereScanner(double stepDeg) {
   return scanner;
 }
 
+/// One station's scan of `truth` (a VoxelScene) with `scanner` from `pose`.
+ScanResult scanOnce(const std::shared_ptr<const VoxelModel>& truth, const ScannerModel& scanner, const Pose& pose) {
+  ScanSimulator sim;
+  sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
+  sim.setScanner(scanner);
+  Station st;
+  st.name = "s";
+  st.pose = pose;
+  ScanResult r;
+  sim.simulate(st, r);
+  return r;
+}
+
 TEST(ThreeClassCarver, GrazingReturnsOnAFloorFaceLandInTheFloorNotInTheAirAboveIt) {
   // A floor whose top face is the lattice plane z = 30.1 m (10 cm voxels; a storey 30 m up, or a
   // wall 30 m from the world origin, has this float precision: 2e-6 m), scanned at 0.2 degrees over
@@ -549,14 +562,9 @@ TEST(ThreeClassCarver, GrazingReturnsOnAFloorFaceLandInTheFloorNotInTheAirAboveI
       for (int x = 0; x < 500; ++x) truth->at(x, y, z) = kHard;
   ScannerModel scanner = sphereScanner(0.2);
   scanner.maxRange = 25.0;
-  ScanSimulator sim;
-  sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
-  sim.setScanner(scanner);
-  Station st;
-  st.name = "low";
-  st.pose.position = Eigen::Vector3d(4.65, -21.85, 30.55);
-  ScanResult r;
-  sim.simulate(st, r);
+  Pose pose;
+  pose.position = Eigen::Vector3d(4.65, -21.85, 30.55);
+  const ScanResult r = scanOnce(truth, scanner, pose);
   const CarvedModel c = carve(truth->geometry(), {std::make_shared<ScanCloud>(scanCloudFrom(r))}, 2);
   std::size_t floor = 0, other = 0;
   for (int z = 0; z < 20; ++z)
@@ -613,14 +621,10 @@ TEST(ThreeClassCarver, CarvingARangeImageWithItsPoseEqualsCarvingTheScan) {
   truth->at(10, 10, 21) = kAir;
   ScannerModel scanner = sphereScanner(2.0);
   scanner.maxRange = 5.0;
-  ScanSimulator sim;
-  sim.setScene(std::make_shared<VoxelScene>(truth, ClassScheme::Model));
-  sim.setScanner(scanner);
   Station st;
   st.name = "s";
   st.pose = Pose::fromYawPitchRoll({1.01, 0.97, 1.03}, 30.0, 5.0, -3.0);
-  ScanResult r;
-  sim.simulate(st, r);
+  const ScanResult r = scanOnce(truth, scanner, st.pose);
   const ScanCloud fromScan = scanCloudFrom(r);
   const ScanCloud fromImage = scanCloudFromRangeImage(r.image, scanner, st.pose, "s");
   EXPECT_EQ(fromImage.points.size(), fromScan.points.size());
