@@ -28,10 +28,13 @@ PACKAGES=(
 )
 # Only for the test suite: the page of `voxnav view` opened in a real browser (tests/browser).
 TEST_PACKAGES=(chromium)
+# Only for the benchmarks: Open3D's volumetric integration, the peer of bench/open3d_integration.py.
+BENCH_PACKAGES=(python3-open3d)
 
 install_deps() {
   local missing=() wanted=("${PACKAGES[@]}")
   [ "${1:-}" = "test" ] && wanted+=("${TEST_PACKAGES[@]}")
+  [ "${1:-}" = "bench" ] && wanted+=("${BENCH_PACKAGES[@]}")
   for p in "${wanted[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$p")
@@ -114,9 +117,17 @@ case "$cmd" in
     ctest --preset debug-asan -j "$(jobs)"
     ;;
   bench)
-    install_deps
+    install_deps bench
     build bench
     for b in build/release/bench/bench_*; do [ -x "$b" ] && "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; done
+    # Open3D's integration on the apartment's seven terrestrial scans (docs/benchmarks.md).
+    v=build/release/apps/voxnav/voxnav scans=build/release/bench/terrestrial
+    if [ ! -f "$scans/ground_hall.pcd" ]; then
+      mkdir -p "$scans"
+      "$v" build boxes datasets/apartment/apartment.boxes -o "$scans/apartment.nrrd"
+      "$v" simulate "$scans/apartment.nrrd" --stations datasets/apartment/stations.csv --no-pictures -o "$scans"
+    fi
+    /usr/bin/python3 bench/open3d_integration.py "$scans"/*.pcd
     ;;
   fuzz)
     install_deps
