@@ -99,6 +99,9 @@ def main():
     ap.add_argument("--step", type=float, default=0.1, help="the scans' angular step (degrees): the faces' pixel angle")
     ap.add_argument("--depth-max", type=float, default=30.0)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--trunc", type=float, default=8.0,
+                    help="the TSDF's truncation in voxels (Open3D's trunc_voxel_multiplier): only blocks within it of a "
+                         "return are allocated and updated, so free space beyond it is not represented")
     ap.add_argument("--check", action="store_true",
                     help="check the cube faces: the surface Open3D extracts must lie on the scans' returns")
     a = ap.parse_args()
@@ -117,14 +120,17 @@ def main():
     tensors = [(o3d.t.geometry.Image(o3c.Tensor(depth)), o3c.Tensor(k, o3c.float64), o3c.Tensor(e, o3c.float64))
                for depth, k, e in faces]
     times = []
+    vbg = None
     for _ in range(a.repeat):
+        del vbg  # one grid at a time
         vbg = o3d.t.geometry.VoxelBlockGrid(attr_names=("tsdf", "weight"), attr_dtypes=(o3c.float32, o3c.float32),
                                             attr_channels=((1), (1)), voxel_size=a.voxel, block_resolution=16,
-                                            block_count=100000, device=device)
+                                            block_count=20000, device=device)
         t = time.perf_counter()
         for depth, k, e in tensors:
-            blocks = vbg.compute_unique_block_coordinates(depth, k, e, depth_scale=1.0, depth_max=a.depth_max)
-            vbg.integrate(blocks, depth, k, e, depth_scale=1.0, depth_max=a.depth_max)
+            blocks = vbg.compute_unique_block_coordinates(depth, k, e, depth_scale=1.0, depth_max=a.depth_max,
+                                                          trunc_voxel_multiplier=a.trunc)
+            vbg.integrate(blocks, depth, k, e, depth_scale=1.0, depth_max=a.depth_max, trunc_voxel_multiplier=a.trunc)
         times.append(time.perf_counter() - t)
         print(f"  integration {times[-1]:.3f} s")
     allocated = vbg.hashmap().size()
