@@ -250,6 +250,8 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
   planner.setOverlap(a.overlap);
   planner.setMaxStations(a.maxStations);
   planner.setImprove(!a.noImprove);
+  if (!a.start.empty()) planner.setStartNear(parseVec3(a.start, "--start"));
+  else if (a.keep == "seed" && !a.seedPoint.empty()) planner.setStartNear(parseVec3(a.seedPoint, "--seed-point"));
   StationPlan& plan = o.plan;
   planner.compute(plan);
   if (plan.coverableFloor == 0) {
@@ -553,6 +555,9 @@ Command addPlanCommand(CLI::App& app) {
       ->check(CLI::IsMember({"largest", "seed", "all"}))
       ->capture_default_str();
   c->add_option("--seed-point", a->seedPoint, "With --keep seed: X,Y,Z (m) in the component to keep");
+  c->add_option("--start", a->start,
+                "X,Y,Z (m) where the survey starts: the stations are ordered from one that sees the floor nearest it "
+                "(default: --seed-point with --keep seed, else the station that adds the most)");
   c->add_option("--min-area", a->minArea, "With --keep all: smallest floor area kept (m^2)")->capture_default_str();
   c->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
   return {c, [a](Context& ctx) { runPlan(ctx, *a); }};

@@ -39,6 +39,7 @@ struct PlanArgs {
   // is the tripod's).
   ActorArgs actor;
   std::string keep = "largest", seedPoint;
+  std::string start;  ///< X,Y,Z where the survey starts; empty: the seed point with keep "seed", else anywhere
   double minArea = 1.0;
   bool noVerify = false, noImprove = false, strict = false;
   // The completion by carving (pipeline::completeByCarving): off with --no-carved-completion.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "planning_worlds.h"
@@ -192,6 +193,60 @@ TEST(StationPlanner, FinalStationsComeInGreedyOrder) {
     }
     for (std::uint32_t x : v.seen[plan.stations[k].candidate]) covered[x] = 1;
   }
+}
+
+TEST(StationPlanner, TheOrderStartsAtAStationThatSeesTheFloorNearestTheStart) {
+  // The same set, ordered from the start point: in each room's far corner in turn, the first
+  // station sees the floor cell nearest it, the set is the one planned without a start, and after
+  // the first the order is greedy's (as in FinalStationsComeInGreedyOrder).
+  PlanWorld w(kTwoRooms);
+  const CandidateSet cand = w.candidates(0.6);
+  const Visibility v = w.visibility(cand.stations, test::coarseScanner(3.0, -60.0));
+  PlanOptions o;
+  o.floorTarget = 1.0;
+  o.surfaceTarget = 1.0;
+  o.overlap = 0.0;
+  StationPlan free;
+  planStations(w.targets, v, o, free);
+  std::vector<std::size_t> freeSet;
+  for (const PlannedStation& st : free.stations) freeSet.push_back(st.candidate);
+  std::sort(freeSet.begin(), freeSet.end());
+  std::size_t firstsDiffer = 0;
+  for (const Eigen::Vector3d start : {Eigen::Vector3d(0.4, 0.4, 0.1), Eigen::Vector3d(6.2, 0.4, 0.1), Eigen::Vector3d(7.0, 4.8, 0.1)}) {
+    o.startNear = start;
+    StationPlan plan;
+    planStations(w.targets, v, o, plan);
+    std::vector<std::size_t> set;
+    for (const PlannedStation& st : plan.stations) set.push_back(st.candidate);
+    std::sort(set.begin(), set.end());
+    EXPECT_EQ(set, freeSet);
+    std::size_t nearest = 0;
+    for (std::size_t x = 1; x < w.targets.floorCells; ++x) {
+      if ((w.targets.point[x].cast<double>() - start).norm() < (w.targets.point[nearest].cast<double>() - start).norm()) nearest = x;
+    }
+    const auto& first = v.seen[plan.stations[0].candidate];
+    EXPECT_TRUE(std::binary_search(first.begin(), first.end(), static_cast<std::uint32_t>(nearest))) << start.transpose();
+    firstsDiffer += plan.stations[0].candidate != free.stations[0].candidate ? 1 : 0;
+    std::vector<std::uint8_t> covered(w.targets.size(), 0);
+    auto gain = [&](std::size_t c) {
+      double g = 0.0;
+      for (std::uint32_t x : v.seen[c]) g += covered[x] ? 0.0 : (w.targets.isFloor(x) ? o.floorWeight : o.surfaceWeight);
+      return g;
+    };
+    for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+      for (std::size_t j = k + 1; j < plan.stations.size() && k > 0; ++j) {
+        EXPECT_GE(gain(plan.stations[k].candidate), gain(plan.stations[j].candidate)) << "station " << k << " before " << j;
+      }
+      for (std::uint32_t x : v.seen[plan.stations[k].candidate]) covered[x] = 1;
+    }
+  }
+  EXPECT_GE(firstsDiffer, 1u) << "the start never changed the first station";
+  o.startNear = Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0.0, 0.0);
+  StationPlanner p;
+  p.setInputTargets(w.targets);
+  p.setInputVisibility(v);
+  p.setStartNear(o.startNear);
+  EXPECT_THROW(p.validate(), std::invalid_argument);
 }
 
 TEST(StationPlanner, BadParameterNamesClassAndParameter) {

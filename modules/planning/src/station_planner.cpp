@@ -18,6 +18,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <set>
 #include <stdexcept>
@@ -192,6 +193,29 @@ class Planner {
     for (std::size_t c : set) remove(c);
     order_.clear();
     std::vector<std::uint8_t> chosen(v_.seen.size(), 0);
+    // The first station: among those that see the floor cell nearest startNear, the one that adds
+    // the most (any station may come first: the overlap binds only the later ones).
+    if (o_.startNear.allFinite() && t_.floorCells > 0) {
+      std::size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t x = 0; x < t_.floorCells; ++x) {
+        const double d = (t_.point[x].cast<double>() - o_.startNear).squaredNorm();
+        if (d < best) {
+          best = d;
+          nearest = x;
+        }
+      }
+      std::vector<std::size_t> seeing;
+      for (std::size_t c : set) {
+        if (std::binary_search(v_.seen[c].begin(), v_.seen[c].end(), static_cast<std::uint32_t>(nearest))) seeing.push_back(c);
+      }
+      const std::size_t k = bestOf(seeing, chosen, true);
+      if (k < seeing.size()) {
+        chosen[seeing[k]] = 1;
+        add(seeing[k]);
+        order_.push_back(seeing[k]);
+      }
+    }
     while (order_.size() < set.size()) {
       const std::size_t k = bestOf(set, chosen, true);
       if (k == set.size()) break;
@@ -409,6 +433,7 @@ class Planner {
 };
 
 void checkOptions(const PlanOptions& o) {
+  if (!o.startNear.allFinite() && !o.startNear.hasNaN()) badPlan("start point must be finite or NaN");
   if (!(o.floorTarget > 0.0 && o.floorTarget <= 1.0)) badPlan("floor target must lie in (0, 1]");
   if (!(o.surfaceTarget >= 0.0 && o.surfaceTarget <= 1.0)) badPlan("surface target must lie in [0, 1]");
   if (!(o.overlap >= 0.0 && o.overlap < 1.0)) badPlan("overlap must lie in [0, 1)");
@@ -563,6 +588,7 @@ void StationPlanner::validate() const {
   if (!(o.surfaceWeight >= 0.0) || !std::isfinite(o.surfaceWeight)) {
     badParameter("surfaceWeight", "must be >= 0, got " + number(o.surfaceWeight));
   }
+  if (!o.startNear.allFinite() && !o.startNear.hasNaN()) badParameter("startNear", "must be finite (or NaN: anywhere)");
   if (!visibilityFits(*targets_, *visibility_)) badParameter("visibility", "refers to targets that do not exist");
 }
 

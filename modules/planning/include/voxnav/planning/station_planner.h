@@ -23,14 +23,16 @@
 /// stations against every candidate that could replace both (found through the targets that would
 /// be lost), keeping the first replacement that satisfies everything, until none is found; then the
 /// final set is put in *greedy order* (the greedy step over the set alone, so that its first k
-/// stations cover as much as greedy's would; kept as the local search left it when the overlap
-/// admits no such order). The stations are reported in the final order, with what each adds.
+/// stations cover as much as greedy's would, from a station that sees the floor nearest
+/// `startNear` when that is given; kept as the local search left it when the overlap admits no
+/// such order). The stations are reported in the final order, with what each adds.
 ///
 /// Cost: greedy O(steps * sum of |seen|); reverse-delete O(stations * sum of |seen of chosen|);
 /// a swap round O(stations^2 * (lost targets * their seers + stations * |seen|)).
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +51,10 @@ struct PlanOptions {
   double floorWeight = 10.0;    ///< > 0
   double surfaceWeight = 1.0;   ///< >= 0
   bool improve = true;          ///< reverse-delete and 2-for-1 swaps after the greedy choice
+  /// Where the survey starts (m, world; NaN: anywhere): with `improve`, the greedy order of the
+  /// final set begins with a station that sees the floor cell nearest this point (the entrance,
+  /// the exit a study measures at), so that the first stations scanned observe it.
+  Eigen::Vector3d startNear = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 /// One chosen station, in the final order.
@@ -127,6 +133,7 @@ class StationPlanner : public Operator {
     options_.surfaceWeight = surface;
   }
   void setImprove(bool on) { options_.improve = on; }
+  void setStartNear(const Eigen::Vector3d& p) { options_.startNear = p; }
   [[nodiscard]] const PlanOptions& options() const { return options_; }
 
   /// std::logic_error without targets or visibility; std::invalid_argument naming 'floorTarget',
