@@ -249,7 +249,7 @@ ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, cons
         lowest = std::min(lowest, elMean[i].angle);
         highest = std::max(highest, elMean[i].angle);
       }
-      constexpr double kDeg = 180.0 / 3.14159265358979323846;
+      constexpr double kDeg = 180.0 / kPi;
       out.sampling.elevationStepDeg = elStep * kDeg;
       out.sampling.azimuthStepDeg = azStep * kDeg;
       out.sampling.lowestElevationDeg = lowest * kDeg;
