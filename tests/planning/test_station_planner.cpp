@@ -159,93 +159,88 @@ TEST(StationPlanner, OverlapConstraintHoldsForEveryChosenStation) {
   }
 }
 
+/// With every target required, greedy order means: from station `from` on, no later station of
+/// the plan adds more weight than an earlier one, given the stations before it.
+void expectGreedyOrder(const PlanTargets& t, const Visibility& v, const StationPlan& plan, const PlanOptions& o, std::size_t from) {
+  std::vector<std::uint8_t> covered(t.size(), 0);
+  auto gain = [&](std::size_t c) {
+    double g = 0.0;
+    for (std::uint32_t x : v.seen[c]) g += covered[x] ? 0.0 : (t.isFloor(x) ? o.floorWeight : o.surfaceWeight);
+    return g;
+  };
+  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
+    for (std::size_t j = k + 1; j < plan.stations.size() && k >= from; ++j) {
+      EXPECT_GE(gain(plan.stations[k].candidate), gain(plan.stations[j].candidate)) << "station " << k << " before " << j;
+    }
+    for (std::uint32_t x : v.seen[plan.stations[k].candidate]) covered[x] = 1;
+  }
+}
+
+/// The two rooms at 0.6 m spacing, a 3 m scanner, every target required and no overlap: the local
+/// search takes greedy's 9 stations to 7.
+struct OrderWorld {
+  PlanWorld w{kTwoRooms};
+  CandidateSet cand = w.candidates(0.6);
+  Visibility v = w.visibility(cand.stations, test::coarseScanner(3.0, -60.0));
+  PlanOptions o = [] {
+    PlanOptions p;
+    p.floorTarget = 1.0;
+    p.surfaceTarget = 1.0;
+    p.overlap = 0.0;
+    return p;
+  }();
+};
+
 TEST(StationPlanner, FinalStationsComeInGreedyOrder) {
   // With every target required (targets 1) every uncovered target counts, so greedy order means:
   // at each position no later station of the plan would add more weight. Overlap 0 makes every
   // order admissible. The local search (reverse-delete, swaps) changes the set; the order must
   // still be greedy's over the final set, so that the first k stations scanned cover the most.
-  PlanWorld w(kTwoRooms);
-  const CandidateSet cand = w.candidates(0.6);
-  const Visibility v = w.visibility(cand.stations, test::coarseScanner(3.0, -60.0));  // greedy 9, final 7
-  PlanOptions o;
-  o.floorTarget = 1.0;
-  o.surfaceTarget = 1.0;
-  o.overlap = 0.0;
+  const OrderWorld ow;
   StationPlan plan;
-  planStations(w.targets, v, o, plan);
+  planStations(ow.w.targets, ow.v, ow.o, plan);
   ASSERT_GE(plan.stations.size(), 3u);
   RecordProperty("greedy", static_cast<int>(plan.greedyStations));
   RecordProperty("final", static_cast<int>(plan.stations.size()));
   RecordProperty("swaps", static_cast<int>(plan.swaps));
   EXPECT_TRUE(plan.greedyStations > plan.stations.size() || plan.swaps > 0) << "the local search changed nothing";
-  std::vector<std::uint8_t> covered(w.targets.size(), 0);
-  auto gain = [&](std::size_t c) {
-    double g = 0.0;
-    for (std::uint32_t x : v.seen[c]) {
-      if (!covered[x]) g += w.targets.isFloor(x) ? o.floorWeight : o.surfaceWeight;
-    }
-    return g;
-  };
-  for (std::size_t k = 0; k < plan.stations.size(); ++k) {
-    const double here = gain(plan.stations[k].candidate);
-    for (std::size_t j = k + 1; j < plan.stations.size(); ++j) {
-      EXPECT_GE(here, gain(plan.stations[j].candidate)) << "station " << k << " before station " << j;
-    }
-    for (std::uint32_t x : v.seen[plan.stations[k].candidate]) covered[x] = 1;
-  }
+  expectGreedyOrder(ow.w.targets, ow.v, plan, ow.o, 0);
 }
 
 TEST(StationPlanner, TheOrderStartsAtAStationThatSeesTheFloorNearestTheStart) {
   // The same set, ordered from the start point: in each room's far corner in turn, the first
   // station sees the floor cell nearest it, the set is the one planned without a start, and after
   // the first the order is greedy's (as in FinalStationsComeInGreedyOrder).
-  PlanWorld w(kTwoRooms);
-  const CandidateSet cand = w.candidates(0.6);
-  const Visibility v = w.visibility(cand.stations, test::coarseScanner(3.0, -60.0));
-  PlanOptions o;
-  o.floorTarget = 1.0;
-  o.surfaceTarget = 1.0;
-  o.overlap = 0.0;
+  OrderWorld ow;
+  const PlanTargets& t = ow.w.targets;
   StationPlan free;
-  planStations(w.targets, v, o, free);
+  planStations(t, ow.v, ow.o, free);
   std::vector<std::size_t> freeSet;
   for (const PlannedStation& st : free.stations) freeSet.push_back(st.candidate);
   std::sort(freeSet.begin(), freeSet.end());
   std::size_t firstsDiffer = 0;
   for (const Eigen::Vector3d start : {Eigen::Vector3d(0.4, 0.4, 0.1), Eigen::Vector3d(6.2, 0.4, 0.1), Eigen::Vector3d(7.0, 4.8, 0.1)}) {
-    o.startNear = start;
+    ow.o.startNear = start;
     StationPlan plan;
-    planStations(w.targets, v, o, plan);
+    planStations(t, ow.v, ow.o, plan);
     std::vector<std::size_t> set;
     for (const PlannedStation& st : plan.stations) set.push_back(st.candidate);
     std::sort(set.begin(), set.end());
     EXPECT_EQ(set, freeSet);
     std::size_t nearest = 0;
-    for (std::size_t x = 1; x < w.targets.floorCells; ++x) {
-      if ((w.targets.point[x].cast<double>() - start).norm() < (w.targets.point[nearest].cast<double>() - start).norm()) nearest = x;
+    for (std::size_t x = 1; x < t.floorCells; ++x) {
+      if ((t.point[x].cast<double>() - start).norm() < (t.point[nearest].cast<double>() - start).norm()) nearest = x;
     }
-    const auto& first = v.seen[plan.stations[0].candidate];
+    const auto& first = ow.v.seen[plan.stations[0].candidate];
     EXPECT_TRUE(std::binary_search(first.begin(), first.end(), static_cast<std::uint32_t>(nearest))) << start.transpose();
     firstsDiffer += plan.stations[0].candidate != free.stations[0].candidate ? 1 : 0;
-    std::vector<std::uint8_t> covered(w.targets.size(), 0);
-    auto gain = [&](std::size_t c) {
-      double g = 0.0;
-      for (std::uint32_t x : v.seen[c]) g += covered[x] ? 0.0 : (w.targets.isFloor(x) ? o.floorWeight : o.surfaceWeight);
-      return g;
-    };
-    for (std::size_t k = 0; k < plan.stations.size(); ++k) {
-      for (std::size_t j = k + 1; j < plan.stations.size() && k > 0; ++j) {
-        EXPECT_GE(gain(plan.stations[k].candidate), gain(plan.stations[j].candidate)) << "station " << k << " before " << j;
-      }
-      for (std::uint32_t x : v.seen[plan.stations[k].candidate]) covered[x] = 1;
-    }
+    expectGreedyOrder(t, ow.v, plan, ow.o, 1);
   }
   EXPECT_GE(firstsDiffer, 1u) << "the start never changed the first station";
-  o.startNear = Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0.0, 0.0);
   StationPlanner p;
-  p.setInputTargets(w.targets);
-  p.setInputVisibility(v);
-  p.setStartNear(o.startNear);
+  p.setInputTargets(t);
+  p.setInputVisibility(ow.v);
+  p.setStartNear(Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0.0, 0.0));
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
 
