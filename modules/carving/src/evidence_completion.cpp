@@ -337,8 +337,6 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   resizeOnHugePages(m.range, static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.columns),
                     std::numeric_limits<float>::quiet_NaN());
   const Eigen::Quaterniond toScanner = scan.pose.orientation.normalized().conjugate();
-  // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
-  // the float's bits (NaN: empty), so the map is the same for any thread count.
   // A beam's cell: the nearest row and column to its elevation (asin) and azimuth (atan2). Found
   // with fastAtan2 first, and with asin and atan2 only when that lands within fastAtan2's error of
   // a cell boundary (a few beams in a hundred at 0.1 degrees): the same cells, at a quarter of the
@@ -350,6 +348,8 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
     if (std::abs(u - f - 0.5) > margin) return static_cast<long>(f) + (u - f > 0.5 ? 1 : 0);
     return std::lround(exact());
   };
+  // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
+  // the float's bits (NaN: empty), so the map is the same for any thread count.
   auto put = [&](const Eigen::Vector3d& dir, float range) {
     const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
     const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;

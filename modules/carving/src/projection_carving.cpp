@@ -379,10 +379,10 @@ class BeamIndex {
     // its bins, and part p's beams of bin b go after those of parts 0 .. p - 1. (Done in one thread
     // this was half of the index's time at terrestrial density.)
     const std::size_t P = static_cast<std::size_t>(std::clamp(detail::resolveThreads(threads), 1, 8));
-    const std::size_t part = (n + P - 1) / std::max<std::size_t>(P, 1);
+    const std::size_t part = std::max<std::size_t>(1, (n + P - 1) / P);  // beams per part
     std::vector<std::uint32_t> offset(P * bins, 0);  // per part and bin: the count, then where its beams go
-    detail::parallelChunks(n, std::max<std::size_t>(part, 1), threads, [&](std::size_t begin, std::size_t end) {
-      std::uint32_t* count = &offset[begin / std::max<std::size_t>(part, 1) * bins];
+    detail::parallelChunks(n, part, threads, [&](std::size_t begin, std::size_t end) {
+      std::uint32_t* count = &offset[begin / part * bins];
       for (std::size_t i = begin; i < end; ++i) ++count[binOf[i]];
     });
     start_.assign(bins + 1, 0);
@@ -402,8 +402,8 @@ class BeamIndex {
     levels_.assign(1, Level{nEl_, nAz_, std::vector<float>(bins, -1.0f)});
     std::vector<float>& binLongest = levels_[0].longest;
     std::vector<float> sortedLength(n);
-    detail::parallelChunks(n, std::max<std::size_t>(part, 1), threads, [&](std::size_t begin, std::size_t end) {
-      std::uint32_t* slot = &offset[begin / std::max<std::size_t>(part, 1) * bins];
+    detail::parallelChunks(n, part, threads, [&](std::size_t begin, std::size_t end) {
+      std::uint32_t* slot = &offset[begin / part * bins];
       for (std::size_t i = begin; i < end; ++i) {
         const std::uint32_t k = slot[binOf[i]]++;
         beams_[k] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};

@@ -168,6 +168,13 @@ class Planner {
     return best;
   }
 
+  /// Candidate c joins the order.
+  void take(std::size_t c, std::vector<std::uint8_t>& chosen) {
+    chosen[c] = 1;
+    add(c);
+    order_.push_back(c);
+  }
+
   void greedy() {
     const std::size_t limit = o_.maxStations == 0 ? v_.seen.size() : std::min(o_.maxStations, v_.seen.size());
     std::vector<std::uint8_t> chosen(v_.seen.size(), 0);
@@ -176,9 +183,7 @@ class Planner {
     while (!met() && order_.size() < limit) {
       const std::size_t k = bestOf(all, chosen, false);
       if (k == all.size()) break;  // nothing admissible gains anything
-      chosen[all[k]] = 1;
-      add(all[k]);
-      order_.push_back(all[k]);
+      take(all[k], chosen);
     }
   }
 
@@ -210,18 +215,12 @@ class Planner {
         if (std::binary_search(v_.seen[c].begin(), v_.seen[c].end(), static_cast<std::uint32_t>(nearest))) seeing.push_back(c);
       }
       const std::size_t k = bestOf(seeing, chosen, true);
-      if (k < seeing.size()) {
-        chosen[seeing[k]] = 1;
-        add(seeing[k]);
-        order_.push_back(seeing[k]);
-      }
+      if (k < seeing.size()) take(seeing[k], chosen);
     }
     while (order_.size() < set.size()) {
       const std::size_t k = bestOf(set, chosen, true);
       if (k == set.size()) break;
-      chosen[set[k]] = 1;
-      add(set[k]);
-      order_.push_back(set[k]);
+      take(set[k], chosen);
     }
     if (order_.size() == set.size()) return;
     for (std::size_t c : order_) remove(c);
