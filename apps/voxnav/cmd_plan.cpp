@@ -155,6 +155,10 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
   Stopwatch total;
   const GridGeometry& g = model->geometry();
   const Actor actor = actorFrom(a);
+  // Where the survey starts, read before minutes of visibility (a bad --start fails at once).
+  std::optional<Eigen::Vector3d> start;
+  if (!a.start.empty()) start = parseVec3(a.start, "--start");
+  else if (a.keep == "seed" && !a.seedPoint.empty()) start = parseVec3(a.seedPoint, "--seed-point");
   PlanOutcome o;
   // 1. The navigable floor.
   Stopwatch sw;
@@ -250,8 +254,7 @@ PlanOutcome makePlan(const std::shared_ptr<const VoxelModel>& model, const PlanA
   planner.setOverlap(a.overlap);
   planner.setMaxStations(a.maxStations);
   planner.setImprove(!a.noImprove);
-  if (!a.start.empty()) planner.setStartNear(parseVec3(a.start, "--start"));
-  else if (a.keep == "seed" && !a.seedPoint.empty()) planner.setStartNear(parseVec3(a.seedPoint, "--seed-point"));
+  if (start) planner.setStartNear(*start);
   StationPlan& plan = o.plan;
   planner.compute(plan);
   if (plan.coverableFloor == 0) {

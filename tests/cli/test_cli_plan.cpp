@@ -67,6 +67,10 @@ TEST(CliPlan, BadInputAndBadOptions) {
   // A bad parameter: usage (2).
   r = runCli("plan " + dir.file("l.nrrd") + kScanner + " --overlap 1.5 -o " + dir.file("p3"));
   EXPECT_EQ(r.exitCode, 2) << r.output;
+  // A start that is not a point: usage (2), naming the option, before any planning.
+  r = runCli("plan " + dir.file("l.nrrd") + kScanner + " --start 1,2 -o " + dir.file("p4"));
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--start"), std::string::npos) << r.output;
 }
 
 TEST(CliStudy, PlannedStationsAgainstHandPlacedAndRandomOnes) {
