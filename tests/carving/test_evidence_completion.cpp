@@ -388,27 +388,9 @@ TEST(EvidenceCompletion, TheBeamMapHoldsEachCellsShortestRangeOnAnyThreadCount) 
   }
 }
 
-TEST(EvidenceCompletion, TheBeamMapBinsBeamsAtCellBoundariesAsAsinAndAtan2Do) {
-  // Beams on and within a hair of the cells' boundaries (half a step from a row's or a column's
-  // angle, give or take 1e-9 to 1e-4 degrees), and random ones, from a tilted station: the map's
-  // fast arctangent must hand the near ones to asin and atan2 and bin every beam as they do.
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  ScanCloud s;
-  s.name = "boundaries";
-  s.pose = Pose::fromYawPitchRoll(Eigen::Vector3d(0.3, -0.2, 1.4), 17.0, 3.0, -2.0);
-  const double step = 0.1, toRad = M_PI / 180.0;
-  for (int i = 0; i < 200000; ++i) {
-    double el = -89.0 + 178.0 * unit(rng), az = -180.0 + 360.0 * unit(rng);
-    if (i % 2 == 0) {
-      const double hair = std::pow(10.0, -9.0 + 5.0 * unit(rng)) * (unit(rng) < 0.5 ? -1.0 : 1.0);
-      if (i % 4 == 0) el = (std::round(el / step) + 0.5) * step + hair;
-      else az = (std::round(az / step) + 0.5) * step + hair;
-    }
-    const Eigen::Vector3d local(std::cos(el * toRad) * std::cos(az * toRad), std::cos(el * toRad) * std::sin(az * toRad),
-                                std::sin(el * toRad));
-    s.points.push_back((s.pose.position + (s.pose.orientation * local) * (0.5 + 20.0 * unit(rng))).cast<float>());
-  }
+/// The number of cells in which beamMapOf(s) at `step` degrees differs from binning every beam
+/// with asin and atan2 (the nearest row and column, the shortest range per cell).
+std::size_t beamMapCellsUnlikeAsinAtan2(const ScanCloud& s, double step) {
   ScanSampling sampling;
   sampling.elevationStepDeg = sampling.azimuthStepDeg = step;
   const BeamMap map = beamMapOf(s, sampling, 2);
@@ -428,7 +410,66 @@ TEST(EvidenceCompletion, TheBeamMapBinsBeamsAtCellBoundariesAsAsinAndAtan2Do) {
     const bool same = (std::isnan(reference[i]) && std::isnan(map.range[i])) || reference[i] == map.range[i];
     differ += same ? 0 : 1;
   }
-  EXPECT_EQ(differ, 0u);
+  return differ;
+}
+
+/// A return at elevation `el` and azimuth `az` (degrees, scanner frame) of `s`, `range` m away.
+void addReturn(ScanCloud& s, double el, double az, double range) {
+  const double toRad = M_PI / 180.0;
+  const Eigen::Vector3d local(std::cos(el * toRad) * std::cos(az * toRad), std::cos(el * toRad) * std::sin(az * toRad),
+                              std::sin(el * toRad));
+  s.points.push_back((s.pose.position + (s.pose.orientation * local) * range).cast<float>());
+}
+
+/// Half a step from a lattice angle, give or take a hair of 1e-9 to 1e-4 degrees.
+double nearBoundary(double angle, double step, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double hair = std::pow(10.0, -9.0 + 5.0 * unit(rng)) * (unit(rng) < 0.5 ? -1.0 : 1.0);
+  return (std::round(angle / step) + 0.5) * step + hair;
+}
+
+TEST(EvidenceCompletion, TheBeamMapBinsBeamsAtCellBoundariesAsAsinAndAtan2Do) {
+  // Beams on and within a hair of the cells' boundaries, and random ones, from a tilted station:
+  // the map's fast arctangent must hand the near ones to asin and atan2 and bin every beam as they do.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ScanCloud s;
+  s.name = "boundaries";
+  s.pose = Pose::fromYawPitchRoll(Eigen::Vector3d(0.3, -0.2, 1.4), 17.0, 3.0, -2.0);
+  const double step = 0.1;
+  for (int i = 0; i < 200000; ++i) {
+    double el = -89.0 + 178.0 * unit(rng), az = -180.0 + 360.0 * unit(rng);
+    if (i % 2 == 0) {
+      if (i % 4 == 0) el = nearBoundary(el, step, rng);
+      else az = nearBoundary(az, step, rng);
+    }
+    addReturn(s, el, az, 0.5 + 20.0 * unit(rng));
+  }
+  EXPECT_EQ(beamMapCellsUnlikeAsinAtan2(s, step), 0u);
+}
+
+TEST(EvidenceCompletion, TheBeamMapBinsALatticeInScanOrderAsAsinAndAtan2Do) {
+  // A scan in lattice order, as scanners write them (where beamMapOf finds each cell from the last
+  // beams' by sign tests): rows of columns across the azimuth's wrap, with scatter of a tenth of a
+  // step, every seventh beam within a hair of a boundary, one in ten missing, and the rows up to
+  // the zenith. Every cell must be the one asin and atan2 give.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const double step : {0.1, 0.7}) {
+    ScanCloud s;
+    s.name = "lattice";
+    s.pose = Pose::fromYawPitchRoll(Eigen::Vector3d(-1.0, 2.0, 1.5), -40.0, 1.0, 2.0);
+    int beam = 0;
+    for (double el = 60.0; el <= 90.0 + 1e-9; el += step) {
+      for (double az = 150.0; az < 230.0; az += step) {
+        if (unit(rng) < 0.1) continue;
+        double e = el + step * 0.1 * (unit(rng) - 0.5), a = az + step * 0.1 * (unit(rng) - 0.5);
+        if (++beam % 7 == 0) (beam % 2 ? e : a) = nearBoundary(beam % 2 ? e : a, step, rng);
+        addReturn(s, std::min(e, 90.0), a > 180.0 ? a - 360.0 : a, 1.0 + 10.0 * unit(rng));
+      }
+    }
+    EXPECT_EQ(beamMapCellsUnlikeAsinAtan2(s, step), 0u) << step << " degrees";
+  }
 }
 
 TEST(EvidenceCompletion, ParametersAreValidated) {

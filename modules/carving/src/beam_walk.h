@@ -183,13 +183,15 @@ inline void toVoxelUnits(const GridGeometry& g, const Eigen::Vector3d& p, double
 /// A return lies on the surface that reflected it, often exactly on a voxel face (a floor at a
 /// multiple of the voxel size). The solid is behind the surface along the beam, so the end point is
 /// moved 1/1000 of a voxel further along the beam: a return on a face then lands in the voxel behind
-/// the face, not in the empty one in front of it.
-inline void nudgeIntoSurface(const double a[3], double b[3]) {
+/// the face, not in the empty one in front of it. Returns the nudged segment's length (voxels,
+/// up to rounding: the length before plus the nudge; 0 for a return at the scanner).
+inline double nudgeIntoSurface(const double a[3], double b[3]) {
   constexpr double kNudge = 1e-3;  // voxels
   const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  if (!(len > 0.0)) return;
+  if (!(len > 0.0)) return 0.0;
   for (int k = 0; k < 3; ++k) b[k] += d[k] / len * kNudge;
+  return len + kNudge;
 }
 
 }  // namespace voxnav::detail

@@ -55,6 +55,7 @@
 #include <voxnav/core/parallel.h>
 
 #include "beam_walk.h"
+#include "direction_bins.h"
 
 namespace voxnav {
 namespace {
@@ -350,17 +351,25 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   };
   // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
   // the float's bits (NaN: empty), so the map is the same for any thread count.
-  auto put = [&](const Eigen::Vector3d& dir, float range) {
+  // Before both: the cell by sign tests from the cells of the thread's last beams (DirectionBins,
+  // which leaves every beam within 1e-9 of a boundary to the rule above).
+  const detail::DirectionBins cells(m.elevationStepDeg * kPi / 180.0, m.rows, m.azimuthStepDeg * kPi / 180.0, m.columns);
+  auto put = [&](const Eigen::Vector3d& dir, float range, detail::BinGuess& guess) {
     const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
-    const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;
-    const long row = cellOf((elFast + 90.0) / m.elevationStepDeg, elMargin, [&] {
-      return (std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi + 90.0) / m.elevationStepDeg;
-    });
-    const long col = cellOf((azFast + 180.0) / m.azimuthStepDeg, azMargin, [&] {
-      return (std::atan2(dir.y(), dir.x()) * 180.0 / kPi + 180.0) / m.azimuthStepDeg;
-    });
-    const int r = static_cast<int>(std::clamp<long>(row, 0, m.rows - 1));
-    const int c = static_cast<int>(col % m.columns);
+    int r, c;
+    guess.next(m.columns, r, c);
+    if (!cells.find(dir.data(), horizontal, 1.0, r, c)) {
+      const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;
+      const long row = cellOf((elFast + 90.0) / m.elevationStepDeg, elMargin, [&] {
+        return (std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi + 90.0) / m.elevationStepDeg;
+      });
+      const long col = cellOf((azFast + 180.0) / m.azimuthStepDeg, azMargin, [&] {
+        return (std::atan2(dir.y(), dir.x()) * 180.0 / kPi + 180.0) / m.azimuthStepDeg;
+      });
+      r = static_cast<int>(std::clamp<long>(row, 0, m.rows - 1));
+      c = static_cast<int>(col % m.columns);
+    }
+    guess.took(r, c, m.columns);
     float* cell = &m.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
     float seen = 0.0f;
     __atomic_load(cell, &seen, __ATOMIC_RELAXED);
@@ -397,6 +406,7 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   };
   constexpr std::size_t kChunk = 1 << 14;
   detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    detail::BinGuess guess;
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d d = toScanner * (scan.points[i].cast<double>() - scan.pose.position);
       const double n = d.norm();
@@ -406,12 +416,13 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
         const double stop = stoppedAt(scan.points[i]);
         if (stop < n) range = stop;  // NaN compares false: not stopped
       }
-      put(d / n, static_cast<float>(range));
+      put(d / n, static_cast<float>(range), guess);
     }
   });
   detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    detail::BinGuess guess;
     for (std::size_t i = begin; i < end; ++i) {
-      put((toScanner * scan.misses[i].cast<double>()).normalized(), std::numeric_limits<float>::infinity());
+      put((toScanner * scan.misses[i].cast<double>()).normalized(), std::numeric_limits<float>::infinity(), guess);
     }
   });
   return m;

@@ -54,18 +54,69 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include <voxnav/core/fast_math.h>
+#include <voxnav/core/memory.h>
 #include <voxnav/core/parallel.h>
 #include <voxnav/sensor/scan_sampling.h>
 
 #include "beam_walk.h"
+#include "direction_bins.h"
 
 namespace voxnav {
+
+namespace detail {
+
+/// A beam as the walk sees it: a return's end point, or a miss's direction (world frame).
+struct IndexedBeam {
+  Eigen::Vector3f v;
+  std::uint32_t miss;
+};
+
+/// One level of the longest-segment pyramid.
+struct PyramidLevel {
+  int rows, cols;
+  std::vector<float> longest;  ///< voxels, rounded up
+};
+
+/// An array of a beam or a bin each, written whole before it is read: left uninitialised (zeroing
+/// was a tenth of the index's time at terrestrial density), and kept from scan to scan (growing by
+/// an eighth when a scan needs more), so that the next scan writes pages already mapped.
+template <class T>
+class ScanBuffer {
+ public:
+  T* get(std::size_t n) {
+    if (n > capacity_) {
+      data_.reset();
+      capacity_ = n + n / 8;
+      data_.reset(new T[capacity_]);  // default-initialised: no zeroing
+      adviseHugePages(data_.get(), capacity_ * sizeof(T));  // a fault per 2 MiB, fewer TLB misses
+    }
+    return data_.get();
+  }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  std::size_t capacity_ = 0;
+};
+
+}  // namespace detail
+
+struct ProjectionWorkspace {
+  detail::ScanBuffer<std::uint32_t> binOf, start, offset;
+  detail::ScanBuffer<float> length, sortedLength;
+  detail::ScanBuffer<detail::IndexedBeam> beams;
+  std::vector<detail::PyramidLevel> levels;
+  std::vector<std::vector<float>> spareLevels;
+};
+
+std::shared_ptr<ProjectionWorkspace> makeProjectionWorkspace() { return std::make_shared<ProjectionWorkspace>(); }
 
 namespace {
 
@@ -132,12 +183,10 @@ inline bool segmentMeetsCell(const double a[3], const double d[3], const int c[3
 /// walk's end cell (no clipping can touch it); near the grid's faces the walk's own set-up decides.
 inline bool markEnd(const WalkGrid& g, std::uint8_t* data, const double b[3], const double a[3]) {
   bool clear = true;
-  std::ptrdiff_t idx = 0;
-  for (int k = 0; k < 3; ++k) {
-    clear = clear && b[k] >= 1e-6 && b[k] <= static_cast<double>(g.n[k]) - 1e-6;
-    idx += static_cast<std::ptrdiff_t>(std::floor(b[k])) * g.stride[k];
-  }
+  for (int k = 0; k < 3; ++k) clear = clear && b[k] >= 1e-6 && b[k] <= static_cast<double>(g.n[k]) - 1e-6;
   if (clear) {
+    std::ptrdiff_t idx = 0;  // b is positive here: truncation is floor (and no libm call)
+    for (int k = 0; k < 3; ++k) idx += static_cast<std::ptrdiff_t>(b[k]) * g.stride[k];
     markHard(data + idx);
     return true;
   }
@@ -156,8 +205,9 @@ class BeamIndex {
  public:
   /// Bins the beams of `scan`; in the same pass over the returns their end voxels are made hard in
   /// `carved` (one read of the scan), and the returns ending outside the grid counted.
-  BeamIndex(const ScanCloud& scan, VoxelModel& carved, bool carveMisses, double reach, int threads)
-      : scan_(scan), geom_(carved.geometry()), carveMisses_(carveMisses), reach_(reach) {
+  /// The index's arrays live in `workspace` (reused from the scan before).
+  BeamIndex(const ScanCloud& scan, VoxelModel& carved, bool carveMisses, double reach, int threads, ProjectionWorkspace& workspace)
+      : scan_(scan), geom_(carved.geometry()), carveMisses_(carveMisses), reach_(reach), ws_(workspace), levels_(workspace.levels) {
     const GridGeometry& geom = geom_;
     toVoxelUnits(geom, scan.pose.position, a_);
     rot_ = scan.pose.orientation.normalized().toRotationMatrix();
@@ -181,18 +231,21 @@ class BeamIndex {
   [[nodiscard]] const double* origin() const { return a_; }
   [[nodiscard]] const Eigen::Matrix3d& rotation() const { return rot_; }
   [[nodiscard]] double longest() const { return longest_; }
-  [[nodiscard]] std::size_t beams() const { return beams_.size(); }
+  [[nodiscard]] std::size_t beams() const { return nBeams_; }
   [[nodiscard]] std::size_t returnsOutside() const { return outside_; }
   [[nodiscard]] int rows() const { return nEl_; }
   [[nodiscard]] int columns() const { return nAz_; }
   [[nodiscard]] double azStep() const { return azStep_; }
 
+  /// Bins are centred on the scan's lattice angles (DirectionBins), so that a lattice's beams lie
+  /// in the middle of their bins, where the sign tests decide them, rather than on the boundaries.
   [[nodiscard]] int elBin(double el) const {
-    return std::clamp(static_cast<int>(std::floor((el + kPi / 2) / elStep_)), 0, nEl_ - 1);
+    return std::clamp(static_cast<int>(std::floor((el + kPi / 2) / elStep_ + 0.5)), 0, nEl_ - 1);
   }
+  /// The column before wrapping: floor((az + pi) / azStep + 1/2).
+  [[nodiscard]] int azColumn(double az) const { return static_cast<int>(std::floor((az + kPi) / azStep_ + 0.5)); }
   [[nodiscard]] int azBin(double az) const {
-    int b = static_cast<int>(std::floor((az + kPi) / azStep_));
-    b %= nAz_;
+    const int b = azColumn(az) % nAz_;
     return b < 0 ? b + nAz_ : b;
   }
 
@@ -220,10 +273,8 @@ class BeamIndex {
   }
 
  private:
-  struct Level {
-    int rows, cols;
-    std::vector<float> longest;  ///< voxels, rounded up
-  };
+  using Level = PyramidLevel;
+  using Beam = IndexedBeam;
   struct Query {
     int r0, r1, c0, c1, rc, cc;
     const int* cell;
@@ -238,14 +289,11 @@ class BeamIndex {
   Eigen::Matrix3d rot_;
   double elStep_ = 0, azStep_ = 0;
   int nEl_ = 0, nAz_ = 0;
-  /// A beam as the walk sees it: a return's end point, or a miss's direction (world frame).
-  struct Beam {
-    Eigen::Vector3f v;
-    std::uint32_t miss;
-  };
-  std::vector<std::uint32_t> start_;  ///< CSR: bin b holds beams_[start_[b] .. start_[b + 1])
-  std::vector<Beam> beams_;           ///< bin by bin
-  std::vector<Level> levels_;         ///< the longest-segment pyramid, level 0 the bins
+  ProjectionWorkspace& ws_;
+  const std::uint32_t* start_ = nullptr;  ///< CSR: bin b holds beams_[start_[b] .. start_[b + 1])
+  const Beam* beams_ = nullptr;           ///< bin by bin
+  std::size_t nBeams_ = 0;
+  std::vector<Level>& levels_;            ///< the longest-segment pyramid, level 0 the bins
   double longest_ = 0.0;
   std::size_t outside_ = 0;
 
@@ -342,33 +390,44 @@ class BeamIndex {
     const std::size_t n = np + (carveMisses_ ? scan_.misses.size() : 0);
     if (n > 0xFFFFFFF0u) throw std::invalid_argument("carveScanByProjection: more than 4 G beams in one scan");
     const std::size_t bins = static_cast<std::size_t>(nEl_) * nAz_;
-    std::vector<std::uint32_t> binOf(n);
-    std::vector<float> length(n);
+    std::uint32_t* const binOf = ws_.binOf.get(n);
+    float* const length = ws_.length.get(n);
     const Eigen::Matrix3d toScanner = rot_.transpose();
     const WalkGrid g(geom_);
     std::uint8_t* data = carved.data();
     std::atomic<std::size_t> outside{0};
+    const DirectionBins directions(elStep_, nEl_, azStep_, nAz_);
     detail::parallelChunks(n, 1 << 14, threads, [&](std::size_t begin, std::size_t end) {
       std::size_t localOutside = 0;
+      BinGuess guess;
       for (std::size_t i = begin; i < end; ++i) {
-        double d[3];
+        double d[3], len;
         if (i < np) {
           // The end point as the walk computes it: voxel units, then the nudge into the surface.
           double b[3];
           toVoxelUnits(geom_, scan_.points[i].cast<double>(), b);
-          nudgeIntoSurface(a_, b);
+          len = nudgeIntoSurface(a_, b);
           localOutside += markEnd(g, data, b, a_) ? 0 : 1;
           for (int k = 0; k < 3; ++k) d[k] = b[k] - a_[k];
         } else {
           const Eigen::Vector3f& dir = scan_.misses[i - np];
           for (int k = 0; k < 3; ++k) d[k] = a_[k] + reach_ * dir[k] - a_[k];
+          len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         }
         const Eigen::Vector3d s = toScanner * Eigen::Vector3d(d[0], d[1], d[2]);
-        const double el = fastAtan2(s.z(), std::sqrt(s.x() * s.x() + s.y() * s.y())), az = fastAtan2(s.y(), s.x());
-        binOf[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(elBin(el)) * nAz_ + azBin(az));
+        const double h = std::sqrt(s.x() * s.x() + s.y() * s.y());
+        // The bin from the last beams' by sign tests; else (a new line of the lattice, a beam near
+        // a bin boundary) from fastAtan2, whose error the footprints allow for.
+        int row, col;
+        guess.next(nAz_, row, col);
+        if (!directions.find(s.data(), h, len, row, col)) {
+          row = elBin(fastAtan2(s.z(), h));
+          col = azBin(fastAtan2(s.y(), s.x()));
+        }
+        guess.took(row, col, nAz_);
+        binOf[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(row) * nAz_ + col);
         // Rounded up (float's rounding is within 2^-24), so a float comparison never rejects a beam
         // that reaches.
-        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         length[i] = static_cast<float>(len) * (1.0f + 0x1p-20f) + 1e-6f;
       }
       outside.fetch_add(localOutside, std::memory_order_relaxed);
@@ -380,33 +439,60 @@ class BeamIndex {
     // this was half of the index's time at terrestrial density.)
     const std::size_t P = static_cast<std::size_t>(std::clamp(detail::resolveThreads(threads), 1, 8));
     const std::size_t part = std::max<std::size_t>(1, (n + P - 1) / P);  // beams per part
-    std::vector<std::uint32_t> offset(P * bins, 0);  // per part and bin: the count, then where its beams go
+    std::uint32_t* const offset = ws_.offset.get(P * bins);  // per part and bin: the count, then where its beams go
+    std::fill(offset, offset + P * bins, 0u);
     detail::parallelChunks(n, part, threads, [&](std::size_t begin, std::size_t end) {
       std::uint32_t* count = &offset[begin / part * bins];
       for (std::size_t i = begin; i < end; ++i) ++count[binOf[i]];
     });
-    start_.assign(bins + 1, 0);
+    std::uint32_t* const start = ws_.start.get(bins + 1);
+    start_ = start;
     {
-      std::uint32_t running = 0;
-      for (std::size_t b = 0; b < bins; ++b) {
-        start_[b] = running;
-        for (std::size_t q = 0; q < P; ++q) {
-          const std::uint32_t c = offset[q * bins + b];
-          offset[q * bins + b] = running;
-          running += c;
+      // The prefix sums over (bin, part) in two parallel passes over runs of bins: each run's
+      // total, then each run's sums from the totals of the runs before it.
+      constexpr std::size_t kRun = 1 << 16;
+      const std::size_t runs = (bins + kRun - 1) / kRun;
+      std::vector<std::uint32_t> runStart(runs + 1, 0);
+      detail::parallelChunks(bins, kRun, threads, [&](std::size_t begin, std::size_t end) {
+        std::uint32_t total = 0;
+        for (std::size_t q = 0; q < P; ++q)
+          for (std::size_t b = begin; b < end; ++b) total += offset[q * bins + b];
+        runStart[begin / kRun + 1] = total;
+      });
+      for (std::size_t r = 0; r < runs; ++r) runStart[r + 1] += runStart[r];
+      detail::parallelChunks(bins, kRun, threads, [&](std::size_t begin, std::size_t end) {
+        std::uint32_t running = runStart[begin / kRun];
+        for (std::size_t b = begin; b < end; ++b) {
+          start[b] = running;
+          for (std::size_t q = 0; q < P; ++q) {
+            const std::uint32_t c = offset[q * bins + b];
+            offset[q * bins + b] = running;
+            running += c;
+          }
         }
-      }
-      start_[bins] = running;
+      });
+      start[bins] = runStart[runs];
     }
-    beams_.resize(n);
-    levels_.assign(1, Level{nEl_, nAz_, std::vector<float>(bins, -1.0f)});
+    Beam* const beams = ws_.beams.get(n);
+    beams_ = beams;
+    nBeams_ = n;
+    // The pyramid's levels keep their vectors' memory from the scan before.
+    std::vector<std::vector<float>>& spare = ws_.spareLevels;  // the coarser levels' arrays, largest last
+    while (levels_.size() > 1) {
+      spare.push_back(std::move(levels_.back().longest));
+      levels_.pop_back();
+    }
+    levels_.resize(1);
+    levels_[0].rows = nEl_;
+    levels_[0].cols = nAz_;
+    levels_[0].longest.resize(bins);  // every bin written below
     std::vector<float>& binLongest = levels_[0].longest;
-    std::vector<float> sortedLength(n);
+    float* const sortedLength = ws_.sortedLength.get(n);
     detail::parallelChunks(n, part, threads, [&](std::size_t begin, std::size_t end) {
       std::uint32_t* slot = &offset[begin / part * bins];
       for (std::size_t i = begin; i < end; ++i) {
         const std::uint32_t k = slot[binOf[i]]++;
-        beams_[k] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};
+        beams[k] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};
         sortedLength[k] = length[i];
       }
     });
@@ -425,13 +511,19 @@ class BeamIndex {
     while (levels_.back().rows > 1 || levels_.back().cols > 1) {
       const Level& f = levels_.back();
       Level c{(f.rows + 1) / 2, (f.cols + 1) / 2, {}};
-      c.longest.assign(static_cast<std::size_t>(c.rows) * c.cols, -1.0f);
-      for (int r = 0; r < f.rows; ++r) {
-        for (int col = 0; col < f.cols; ++col) {
-          float& m = c.longest[static_cast<std::size_t>(r / 2) * c.cols + col / 2];
-          m = std::max(m, f.longest[static_cast<std::size_t>(r) * f.cols + col]);
-        }
+      if (!spare.empty()) {
+        c.longest = std::move(spare.back());
+        spare.pop_back();
       }
+      c.longest.assign(static_cast<std::size_t>(c.rows) * c.cols, -1.0f);
+      detail::parallelChunks(static_cast<std::size_t>(c.rows), 64, threads, [&](std::size_t begin, std::size_t end) {
+        for (auto r = static_cast<int>(2 * begin); r < std::min(f.rows, static_cast<int>(2 * end)); ++r) {
+          for (int col = 0; col < f.cols; ++col) {
+            float& m = c.longest[static_cast<std::size_t>(r / 2) * c.cols + col / 2];
+            m = std::max(m, f.longest[static_cast<std::size_t>(r) * f.cols + col]);
+          }
+        }
+      });
       levels_.push_back(std::move(c));
     }
   }
@@ -478,9 +570,8 @@ Footprint footprintOf(const BeamIndex& index, const Eigen::Vector3d& centre, dou
   }
   const double sinBeta2 = kRho * kRho / r2;
   const double beta = std::sqrt(sinBeta2 / (1.0 - sinBeta2)) + margin;
-  const double azStep = index.azStep();
-  const int cLo = static_cast<int>(std::floor((azc - beta + kPi) / azStep)) - 1;
-  const int cHi = static_cast<int>(std::floor((azc + beta + kPi) / azStep)) + 1;
+  const int cLo = index.azColumn(azc - beta) - 1;
+  const int cHi = index.azColumn(azc + beta) + 1;
   if (cHi - cLo + 1 >= n) {
     f.c0 = 0;
     f.c1 = n - 1;
@@ -494,7 +585,7 @@ Footprint footprintOf(const BeamIndex& index, const Eigen::Vector3d& centre, dou
 }  // namespace
 
 void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
-                           CarvingStats& stats) {
+                           CarvingStats& stats, ProjectionWorkspace* workspace) {
   if (carved.empty()) throw std::invalid_argument("carveScanByProjection: the carved model is empty");
   const bool carveMisses = policy == MissPolicy::CarveToMaxRange && !scan.misses.empty();
   if (carveMisses && !(maxRange > 0.0)) {
@@ -506,7 +597,9 @@ void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy
   const WalkGrid g(geom);
   std::uint8_t* data = carved.data();
   // 1. and 2.: the beams binned, the returns' end voxels hard.
-  const BeamIndex index(scan, carved, carveMisses, maxRange / geom.voxelSize, threads);
+  std::optional<ProjectionWorkspace> ownWorkspace;
+  if (workspace == nullptr) workspace = &ownWorkspace.emplace();
+  const BeamIndex index(scan, carved, carveMisses, maxRange / geom.voxelSize, threads, *workspace);
   const double* a = index.origin();
 
   // 3. The scanner's own voxel: every segment starts in it, whatever its direction (a direction

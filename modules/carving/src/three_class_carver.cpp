@@ -280,10 +280,16 @@ GridGeometry ThreeClassCarver::resolveGeometry() const {
 }
 
 void ThreeClassCarver::carveInputs(CarvedModel& out) const {
+  std::unique_lock<std::mutex> holding(projection_.busy, std::try_to_lock);
+  ProjectionWorkspace* workspace = nullptr;
+  if (method_ == CarvingMethod::Projection && holding.owns_lock()) {
+    if (!projection_.workspace) projection_.workspace = makeProjectionWorkspace();
+    workspace = projection_.workspace.get();
+  }
   for (const auto& s : scans_) {
     const double range = maxRange_ > 0.0 ? maxRange_ : s->maxRange;
     if (method_ == CarvingMethod::Projection) {
-      carveScanByProjection(*s, out.model, missPolicy_, range, threads_, out.stats);
+      carveScanByProjection(*s, out.model, missPolicy_, range, threads_, out.stats, workspace);
     } else {
       carveScan(*s, out.model, missPolicy_, range, threads_, out.stats, extent_);
     }

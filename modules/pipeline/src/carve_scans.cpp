@@ -95,6 +95,7 @@ void ScanCarving::add(ScanCloud& scan) {
 }
 
 CarvedScans ScanCarving::finish() && {
+  carver_.releaseWorkspace();  // the last scan's binned beams go before the evidence's buffers come
   if (!settings_.completes()) return std::move(out_);
   // EvidenceCompletion allocates its work buffers without asking the budget: besides the carved
   // model, the completed one and up to three more byte copies of the grid (the observed classes,

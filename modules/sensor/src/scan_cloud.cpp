@@ -26,10 +26,10 @@
 // For a terrestrial scan this replaces estimateSampling's nearest-neighbour search, a tenth of
 // `voxnav carve`'s time, and it is exact where that search is a median of nearest angles.
 //
-// Cost: O(width * height) time in two passes over every point (each return's sines and cosines
-// are made again in each rather than held), the layouts' scatter from about 131,000 points (four
-// fast arctangents each), two atan2 per line; no memory per point beyond the misses: the lattice,
-// moved in, is compacted in place into the returns.
+// Cost: O(width * height) time in two passes over every point, the first on every core (each
+// return's sines and cosines are made again in each rather than held), the layouts' scatter from
+// about 131,000 points (four fast arctangents each), two atan2 per line; no memory per point beyond
+// the misses: the lattice, moved in, is compacted in place into the returns.
 
 #include <voxnav/sensor/scan_cloud.h>
 
@@ -40,6 +40,7 @@
 #include <vector>
 
 #include <voxnav/core/fast_math.h>
+#include <voxnav/core/parallel.h>
 
 namespace voxnav {
 
@@ -60,6 +61,13 @@ struct LineAngles {
     sinSum[line] += sinA;
     cosSum[line] += cosA;
     ++count[line];
+  }
+  void add(const LineAngles& o) {
+    for (std::size_t i = 0; i < count.size(); ++i) {
+      sinSum[i] += o.sinSum[i];
+      cosSum[i] += o.cosSum[i];
+      count[i] += o.count[i];
+    }
   }
   /// The mean of every line, once: (sine, cosine) of the mean and the mean itself.
   struct Mean {
@@ -199,21 +207,34 @@ ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, cons
     a = {d.y() / r, d.x() / r, std::clamp(d.z() / len, -1.0, 1.0), r / len};
     return true;
   };
-  // Per row and per column: azimuth and elevation means (both layouts at once).
+  // Per row and per column: azimuth and elevation means (both layouts at once). In parallel over
+  // a fixed number of blocks of rows, each with its own column sums, added in block order: the
+  // same sums for any thread count. (One thread: a tenth of a terrestrial `voxnav carve`.)
   LineAngles rowAz(H), rowEl(H), colAz(W), colEl(W);
-  Angles a{};
-  for (std::size_t r = 0; r < H; ++r) {
-    for (std::size_t c = 0; c < W; ++c) {
-      if (!anglesOf(r * W + c, a)) continue;
-      // Azimuths weighted by the cosine of the elevation (the return's horizontal direction): near
-      // the zenith and the nadir a float point's azimuth is noise, and one such return in a
-      // column of 1,800 moved its mean by a third of a 0.1 degree step.
-      rowAz.add(r, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
-      rowEl.add(r, a.sinEl, a.cosEl);
-      colAz.add(c, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
-      colEl.add(c, a.sinEl, a.cosEl);
+  constexpr std::size_t kBlocks = 8;
+  const std::size_t blockRows = (H + kBlocks - 1) / kBlocks;
+  std::vector<LineAngles> blockAz(kBlocks, LineAngles(W)), blockEl(kBlocks, LineAngles(W));
+  detail::parallelChunks(H, blockRows, 0, [&](std::size_t begin, std::size_t end) {
+    LineAngles &cAz = blockAz[begin / blockRows], &cEl = blockEl[begin / blockRows];
+    Angles a{};
+    for (std::size_t r = begin; r < end; ++r) {
+      for (std::size_t c = 0; c < W; ++c) {
+        if (!anglesOf(r * W + c, a)) continue;
+        // Azimuths weighted by the cosine of the elevation (the return's horizontal direction):
+        // near the zenith and the nadir a float point's azimuth is noise, and one such return in
+        // a column of 1,800 moved its mean by a third of a 0.1 degree step.
+        rowAz.add(r, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
+        rowEl.add(r, a.sinEl, a.cosEl);
+        cAz.add(c, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
+        cEl.add(c, a.sinEl, a.cosEl);
+      }
     }
+  });
+  for (std::size_t b = 0; b < kBlocks; ++b) {
+    colAz.add(blockAz[b]);
+    colEl.add(blockEl[b]);
   }
+  Angles a{};
   const auto rowAzMean = rowAz.means(), rowElMean = rowEl.means(), colAzMean = colAz.means(), colElMean = colEl.means();
   // Which layout: rows of one elevation (A) or rows of one azimuth (B)?
   // (On about 131,000 lattice points evenly spread, an odd stride so that they meet every column

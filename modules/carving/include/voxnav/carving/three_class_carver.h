@@ -35,6 +35,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,8 @@ struct CarvedModel {
 };
 
 /// The operator (core/operator.h): scans in, a carved model out.
+struct ProjectionWorkspace;
+
 class ThreeClassCarver : public Operator {
  public:
   using Ptr = std::shared_ptr<ThreeClassCarver>;
@@ -169,6 +172,10 @@ class ThreeClassCarver : public Operator {
   /// surfaces of all scans whatever their order (compute() does both itself). Throws as validate().
   void addSurfaces(CarvedModel& out) const;
 
+  /// Frees the projection's per-scan arrays, which the carver keeps from one addScans() call to
+  /// the next (CarvingMethod::Projection: a scan reuses the memory of the one before).
+  void releaseWorkspace() { projection_.workspace.reset(); }
+
   /// The geometry compute() would make for the current inputs (setGeometry or their bounds).
   [[nodiscard]] GridGeometry resolveGeometry() const;
   [[nodiscard]] const char* className() const override { return "ThreeClassCarver"; }
@@ -184,6 +191,16 @@ class ThreeClassCarver : public Operator {
   int threads_ = 0;
   CarvingMethod method_ = CarvingMethod::Walk;
   BeamExtent extent_ = BeamExtent::ThroughSurfaces;
+  /// The projection's workspace. A copy of the carver starts without one; a call made while
+  /// another call holds it carves with a workspace of its own.
+  struct WorkspaceSlot {
+    std::shared_ptr<ProjectionWorkspace> workspace;
+    std::mutex busy;
+    WorkspaceSlot() = default;
+    WorkspaceSlot(const WorkspaceSlot&) {}
+    WorkspaceSlot& operator=(const WorkspaceSlot&) { return *this; }
+  };
+  mutable WorkspaceSlot projection_;
 
   void carveInputs(CarvedModel& out) const;
   void prepare(CarvedModel& out) const;
@@ -211,8 +228,15 @@ void markReturns(const ScanCloud& scan, VoxelModel& carved, int threads);
 /// scanner frame, at the scan's own angular steps). Same parameters and stats as carveScan (the
 /// stats count voxelsAsked and voxelTests instead of voxelSteps); the grid is written by one
 /// thread per voxel row, so `carved` must not be carved by another call at the same time.
+/// `workspace` (makeProjectionWorkspace): the per-scan arrays (binned beams, bins, pyramid), kept
+/// by a caller that carves scans one after another, so that each scan reuses the memory of the one
+/// before instead of faulting in fresh pages (at terrestrial density 460 MB a scan); null: made and
+/// freed in the call. One workspace serves one call at a time.
 void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
-                           CarvingStats& stats);
+                           CarvingStats& stats, ProjectionWorkspace* workspace = nullptr);
+
+/// A workspace for carveScanByProjection (opaque).
+[[nodiscard]] std::shared_ptr<ProjectionWorkspace> makeProjectionWorkspace();
 
 /// The voxels a segment from `from` to `to` (m) crosses, in walk order, the voxel holding `to` last
 /// when it lies in the grid (the traversal carveScan uses; for tests and pictures).
