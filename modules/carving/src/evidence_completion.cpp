@@ -349,12 +349,12 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
     if (std::abs(u - f - 0.5) > margin) return static_cast<long>(f) + (u - f > 0.5 ? 1 : 0);
     return std::lround(exact());
   };
-  // The shortest range per cell, whichever thread bins which beam: a compare-and-swap minimum on
-  // the float's bits (NaN: empty), so the map is the same for any thread count.
   // Before both: the cell by sign tests from the cells of the thread's last beams (DirectionBins,
   // which leaves every beam within 1e-9 of a boundary to the rule above).
   const detail::DirectionBins cells(m.elevationStepDeg * kPi / 180.0, m.rows, m.azimuthStepDeg * kPi / 180.0, m.columns);
-  auto put = [&](const Eigen::Vector3d& dir, float range, detail::BinGuess& guess) {
+  // The shortest range per cell into `map` (NaN: empty; NaN compares false, so an empty cell takes
+  // the range).
+  auto put = [&](float* map, const Eigen::Vector3d& dir, float range, detail::BinGuess& guess) {
     const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
     int r, c;
     guess.next(m.columns, r, c);
@@ -370,13 +370,8 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
       c = static_cast<int>(col % m.columns);
     }
     guess.took(r, c, m.columns);
-    float* cell = &m.range[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
-    float seen = 0.0f;
-    __atomic_load(cell, &seen, __ATOMIC_RELAXED);
-    // NaN compares false: an empty cell takes the range. A failed exchange reloads `seen`.
-    while (!(seen <= range)) {
-      if (__atomic_compare_exchange(cell, &seen, &range, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return;
-    }
+    float& cell = map[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
+    if (!(cell <= range)) cell = range;
   };
   // With `surfaces`: the centre of the first hard voxel after the scanner's that the beam meets
   // before its end (the walk carveScan makes with BeamExtent::ToFirstSurface), else NaN.
@@ -404,27 +399,43 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
     if (!stopped) return std::numeric_limits<double>::quiet_NaN();
     return (surfaces->geometry().center(surfaces->geometry().coords(stop)) - scan.pose.position).norm();
   };
-  constexpr std::size_t kChunk = 1 << 14;
-  detail::parallelChunks(scan.points.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
+  // The beams (returns, then misses) in one contiguous part per thread, each part binned into a
+  // map of its own and the maps merged by a minimum per cell: the same map for any thread count,
+  // without an atomic compare-and-swap per beam (which was a third of the binning's time).
+  const std::size_t np = scan.points.size(), n = np + scan.misses.size();
+  const std::size_t parts = std::min<std::size_t>(static_cast<std::size_t>(std::clamp(detail::resolveThreads(threads), 1, 4)),
+                                                  std::max<std::size_t>(1, n / (1 << 16)));
+  const std::size_t part = std::max<std::size_t>(1, (n + parts - 1) / parts);
+  std::vector<std::vector<float>> partMaps(parts - 1);
+  for (std::vector<float>& pm : partMaps) resizeOnHugePages(pm, m.range.size(), std::numeric_limits<float>::quiet_NaN());
+  detail::parallelChunks(n, part, threads, [&](std::size_t begin, std::size_t end) {
+    float* map = begin == 0 ? m.range.data() : partMaps[begin / part - 1].data();
     detail::BinGuess guess;
     for (std::size_t i = begin; i < end; ++i) {
+      if (i >= np) {
+        put(map, (toScanner * scan.misses[i - np].cast<double>()).normalized(), std::numeric_limits<float>::infinity(), guess);
+        continue;
+      }
       const Eigen::Vector3d d = toScanner * (scan.points[i].cast<double>() - scan.pose.position);
-      const double n = d.norm();
-      if (!(n > 0.0)) continue;
-      double range = n;
+      const double len = d.norm();
+      if (!(len > 0.0)) continue;
+      double range = len;
       if (surfaces) {
         const double stop = stoppedAt(scan.points[i]);
-        if (stop < n) range = stop;  // NaN compares false: not stopped
+        if (stop < len) range = stop;  // NaN compares false: not stopped
       }
-      put(d / n, static_cast<float>(range), guess);
+      put(map, d / len, static_cast<float>(range), guess);
     }
   });
-  detail::parallelChunks(scan.misses.size(), kChunk, threads, [&](std::size_t begin, std::size_t end) {
-    detail::BinGuess guess;
-    for (std::size_t i = begin; i < end; ++i) {
-      put((toScanner * scan.misses[i].cast<double>()).normalized(), std::numeric_limits<float>::infinity(), guess);
-    }
-  });
+  if (!partMaps.empty()) {
+    detail::parallelChunks(m.range.size(), 1 << 16, threads, [&](std::size_t begin, std::size_t end) {
+      for (const std::vector<float>& pm : partMaps) {
+        for (std::size_t c = begin; c < end; ++c) {
+          if (!(m.range[c] <= pm[c]) && !std::isnan(pm[c])) m.range[c] = pm[c];
+        }
+      }
+    });
+  }
   return m;
 }
 
