@@ -105,7 +105,9 @@ struct BinGuess {
   /// The guess for the next beam (row -1 before the first).
   void next(int columns, int& r, int& c) const {
     r = row < 0 ? -1 : row + dRow;
-    c = row < 0 ? -1 : ((col + dCol) % columns + columns) % columns;
+    c = col + dCol;  // |dCol| <= columns / 2: one wrap at most (no division)
+    if (c < 0) c += columns;
+    else if (c >= columns) c -= columns;
   }
   void took(int r, int c, int columns) {
     if (row >= 0) {

@@ -354,11 +354,13 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   const detail::DirectionBins cells(m.elevationStepDeg * kPi / 180.0, m.rows, m.azimuthStepDeg * kPi / 180.0, m.columns);
   // The shortest range per cell into `map` (NaN: empty; NaN compares false, so an empty cell takes
   // the range).
-  auto put = [&](float* map, const Eigen::Vector3d& dir, float range, detail::BinGuess& guess) {
-    const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
+  // `d`: the beam's direction, of length `len` > 0 (normalised only where the rules above need it).
+  auto put = [&](float* map, const Eigen::Vector3d& d, double len, float range, detail::BinGuess& guess) {
     int r, c;
     guess.next(m.columns, r, c);
-    if (!cells.find(dir.data(), horizontal, 1.0, r, c)) {
+    if (!cells.find(d.data(), std::sqrt(d.x() * d.x() + d.y() * d.y()), len, r, c)) {
+      const Eigen::Vector3d dir = d / len;
+      const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
       const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;
       const long row = cellOf((elFast + 90.0) / m.elevationStepDeg, elMargin, [&] {
         return (std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi + 90.0) / m.elevationStepDeg;
@@ -413,7 +415,9 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
     detail::BinGuess guess;
     for (std::size_t i = begin; i < end; ++i) {
       if (i >= np) {
-        put(map, (toScanner * scan.misses[i - np].cast<double>()).normalized(), std::numeric_limits<float>::infinity(), guess);
+        const Eigen::Vector3d d = toScanner * scan.misses[i - np].cast<double>();
+        const double len = d.norm();
+        if (len > 0.0) put(map, d, len, std::numeric_limits<float>::infinity(), guess);
         continue;
       }
       const Eigen::Vector3d d = toScanner * (scan.points[i].cast<double>() - scan.pose.position);
@@ -424,7 +428,7 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
         const double stop = stoppedAt(scan.points[i]);
         if (stop < len) range = stop;  // NaN compares false: not stopped
       }
-      put(map, d / len, static_cast<float>(range), guess);
+      put(map, d, len, static_cast<float>(range), guess);
     }
   });
   if (!partMaps.empty()) {

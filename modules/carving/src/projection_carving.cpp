@@ -24,8 +24,10 @@
 //     over whole (behind walls, under floors, outside the building: most of a grid).
 //  5. Every unknown voxel of the other blocks: its footprint, the bins of every direction from the
 //     scanner that meets the voxel, from the sphere around it (a cap of directions around the
-//     centre's, footprintOf). Directions are binned with an arctangent whose error
-//     is below kAngleError, and the footprint is widened by that error and one bin, so no beam that
+//     centre's, footprintOf). A beam's bin is found by sign tests against the bins' boundaries
+//     from the bins of the beams before it (DirectionBins: exact, away from a boundary), else by
+//     an arctangent whose error is below kAngleError; the bins are centred on the lattice's angles,
+//     so a lattice's beams lie mid-bin. The footprint is widened by that error and one bin, so no beam that
 //     meets the voxel can lie outside it. Bins and pyramid cells whose longest beam ends before the
 //     voxel's nearest point are skipped. The beams of the remaining bins, the ones towards the
 //     voxel's centre first, are tested with the exact predicate: does the segment meet the
@@ -42,10 +44,12 @@
 // this is an option (CarvingMethod::Projection) and not a silent replacement of the walk.
 //
 // Cost: O(beams) for binning and hard voxels, plus O(blocks within reach) and O(voxels of the blocks
-// a beam reaches x beams tested each). Measured on the apartment's seven stations (docs/carving.md):
-// at a terrestrial scanner's 0.1 degrees (45 M beams) 1.8 times faster than the walk, with the
-// binning and the hard voxels, O(beams), now half of the time; at the demo's 0.5 degrees (1.5 M
-// beams for 4.9 M voxels) 3.5 times slower. Memory: 24 bytes per beam and about 5 per bin.
+// a beam reaches x beams tested each). Measured on the apartment's seven stations (docs/carving.md,
+// docs/benchmarks.md): at a terrestrial scanner's 0.1 degrees (45 M beams) about 4.5 times faster
+// than the walk, about half of it O(beams) work; at the demo's 0.5 degrees (1.5 M beams for 4.9 M
+// voxels) slower than the walk. Memory: 28 bytes per beam and 4 (P + 2) per bin for P parts (about
+// 0.3 GB for a 3600 x 1800 scan), in a ProjectionWorkspace that a caller carving scan after scan
+// keeps, so that only the first scan's pages are faulted in (on huge pages where the kernel allows).
 
 #include <voxnav/carving/three_class_carver.h>
 
