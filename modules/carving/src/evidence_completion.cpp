@@ -352,25 +352,28 @@ BeamMap beamMapOf(const ScanCloud& scan, const ScanSampling& sampling, int threa
   // Before both: the cell by sign tests from the cells of the thread's last beams (DirectionBins,
   // which leaves every beam within 1e-9 of a boundary to the rule above).
   const detail::DirectionBins cells(m.elevationStepDeg * kPi / 180.0, m.rows, m.azimuthStepDeg * kPi / 180.0, m.columns);
+  // The rules above, for the beams the sign tests leave (out of line: a few in a hundred).
+  // `d`: the beam's direction, of length `len` > 0.
+  auto exactCell = [&](const Eigen::Vector3d& d, double len, int& r, int& c) __attribute__((noinline)) {
+    const Eigen::Vector3d dir = d / len;
+    const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
+    const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;
+    const long row = cellOf((elFast + 90.0) / m.elevationStepDeg, elMargin, [&] {
+      return (std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi + 90.0) / m.elevationStepDeg;
+    });
+    const long col = cellOf((azFast + 180.0) / m.azimuthStepDeg, azMargin, [&] {
+      return (std::atan2(dir.y(), dir.x()) * 180.0 / kPi + 180.0) / m.azimuthStepDeg;
+    });
+    r = static_cast<int>(std::clamp<long>(row, 0, m.rows - 1));
+    c = static_cast<int>(col % m.columns);
+  };
   // The shortest range per cell into `map` (NaN: empty; NaN compares false, so an empty cell takes
   // the range).
-  // `d`: the beam's direction, of length `len` > 0 (normalised only where the rules above need it).
-  auto put = [&](float* map, const Eigen::Vector3d& d, double len, float range, detail::BinGuess& guess) {
+  auto put = [&](float* map, const Eigen::Vector3d& d, double len, float range, detail::BinGuess& guess)
+                 __attribute__((always_inline)) {
     int r, c;
     guess.next(m.columns, r, c);
-    if (!cells.find(d.data(), std::sqrt(d.x() * d.x() + d.y() * d.y()), len, r, c)) {
-      const Eigen::Vector3d dir = d / len;
-      const double horizontal = std::sqrt(dir.x() * dir.x() + dir.y() * dir.y());
-      const double elFast = fastAtan2(dir.z(), horizontal) * 180.0 / kPi, azFast = fastAtan2(dir.y(), dir.x()) * 180.0 / kPi;
-      const long row = cellOf((elFast + 90.0) / m.elevationStepDeg, elMargin, [&] {
-        return (std::asin(std::clamp(dir.z(), -1.0, 1.0)) * 180.0 / kPi + 90.0) / m.elevationStepDeg;
-      });
-      const long col = cellOf((azFast + 180.0) / m.azimuthStepDeg, azMargin, [&] {
-        return (std::atan2(dir.y(), dir.x()) * 180.0 / kPi + 180.0) / m.azimuthStepDeg;
-      });
-      r = static_cast<int>(std::clamp<long>(row, 0, m.rows - 1));
-      c = static_cast<int>(col % m.columns);
-    }
+    if (!cells.find(d.data(), std::sqrt(d.x() * d.x() + d.y() * d.y()), len, r, c)) exactCell(d, len, r, c);
     guess.took(r, c, m.columns);
     float& cell = map[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.columns) + static_cast<std::size_t>(c)];
     if (!(cell <= range)) cell = range;

@@ -218,16 +218,29 @@ ScanCloud scanCloudFromOrganised(PointSet organised, int width, int height, cons
     LineAngles &cAz = blockAz[begin / blockRows], &cEl = blockEl[begin / blockRows];
     Angles a{};
     for (std::size_t r = begin; r < end; ++r) {
+      // The row's sums in registers, added in the same order as one at a time.
+      double azSin = 0.0, azCos = 0.0, elSin = 0.0, elCos = 0.0;
+      std::size_t n = 0;
       for (std::size_t c = 0; c < W; ++c) {
         if (!anglesOf(r * W + c, a)) continue;
         // Azimuths weighted by the cosine of the elevation (the return's horizontal direction):
         // near the zenith and the nadir a float point's azimuth is noise, and one such return in
         // a column of 1,800 moved its mean by a third of a 0.1 degree step.
-        rowAz.add(r, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
-        rowEl.add(r, a.sinEl, a.cosEl);
-        cAz.add(c, a.sinAz * a.cosEl, a.cosAz * a.cosEl);
+        const double hs = a.sinAz * a.cosEl, hc = a.cosAz * a.cosEl;
+        azSin += hs;
+        azCos += hc;
+        elSin += a.sinEl;
+        elCos += a.cosEl;
+        ++n;
+        cAz.add(c, hs, hc);
         cEl.add(c, a.sinEl, a.cosEl);
       }
+      rowAz.sinSum[r] = azSin;
+      rowAz.cosSum[r] = azCos;
+      rowAz.count[r] = n;
+      rowEl.sinSum[r] = elSin;
+      rowEl.cosSum[r] = elCos;
+      rowEl.count[r] = n;
     }
   });
   for (std::size_t b = 0; b < kBlocks; ++b) {
