@@ -89,7 +89,17 @@ struct BitWriter {
 struct OutField {
   std::string xml;  // the prototype element
   int bits = 0;     // per record
-  BitWriter stream;
+  BitWriter stream;  // the values, bit-packed (none for a Float coordinate: see `direct`)
+  /// A Float coordinate (axis 0-2): its whole little-endian bytes are made packet by packet from
+  /// the records as the section is written, not held as a stream.
+  bool direct = false;
+  int axis = 0;
+  /// The bytes of the stream before record r (all of them from the last record on).
+  [[nodiscard]] std::size_t boundary(std::size_t r, std::size_t records) const {
+    if (direct) return std::min(r, records) * static_cast<std::size_t>(bits / 8);
+    if (r >= records) return stream.bytes.size();
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(bits)) / 8u);
+  }
 };
 
 /// The records of one scan, returns first, then (with writeMisses) misses: local coordinates, made
@@ -134,6 +144,9 @@ class Records {
   std::vector<Eigen::Vector3d> spherical_;
 };
 
+/// The section's fields: their prototype elements, and the streams of the bit-packed ones (a
+/// ScaledInteger coordinate, the invalid state); a Float coordinate's bytes are made as its
+/// packets are written (Impl::writeSection).
 std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
   static const char* const kCartesian[] = {"cartesianX", "cartesianY", "cartesianZ"};
   static const char* const kSpherical[] = {"sphericalRange", "sphericalAzimuth", "sphericalElevation"};
@@ -162,25 +175,8 @@ std::vector<OutField> encode(const Records& r, const E57WriteOptions& o) {
       f.bits = o.doublePrecision ? 64 : 32;
       // No minimum / maximum: optional for Floats (they default to the type's range).
       f.xml = "<" + name + " type=\"Float\"" + (o.doublePrecision ? "" : " precision=\"single\"") + "/>";
-      // Whole bytes, little-endian, written straight into the stream (the stream starts empty, so
-      // byte-aligned: what BitWriter::put would write, value by value).
-      const std::size_t width = o.doublePrecision ? 8 : 4;
-      resizeOnHugePages(f.stream.bytes, r.size() * width);
-      std::uint8_t* out = f.stream.bytes.data();
-      for (std::size_t i = 0; i < r.size(); ++i, out += width) {
-        const double x = r.value(i)[a];
-        std::uint64_t raw = 0;
-        if (o.doublePrecision) {
-          std::memcpy(&raw, &x, sizeof x);
-        } else {
-          const auto single = static_cast<float>(x);
-          std::uint32_t raw32;
-          std::memcpy(&raw32, &single, sizeof raw32);
-          raw = raw32;
-        }
-        for (std::size_t b = 0; b < width; ++b) out[b] = static_cast<std::uint8_t>(raw >> (8 * b));
-      }
-      f.stream.bits = static_cast<std::uint64_t>(r.size()) * static_cast<std::uint64_t>(f.bits);
+      f.direct = true;
+      f.axis = a;
     }
   }
   OutField& s = fields[3];
@@ -197,51 +193,6 @@ void align4(std::vector<std::uint8_t>& L) {
   while (L.size() % 4 != 0) L.push_back(0);
 }
 
-/// Appends one CompressedVector section to L, whose first byte is at logical offset `base` (a
-/// multiple of 4); returns the section's physical offset.
-std::uint64_t appendSection(std::vector<std::uint8_t>& L, std::uint64_t base, std::vector<OutField>& fields,
-                            std::size_t records) {
-  align4(L);
-  const std::size_t start = L.size();
-  L.resize(start + kSectionHeaderSize, 0);
-  L[start] = kCompressedVectorSection;
-  std::uint64_t bitsPerRecord = 0;
-  for (const OutField& f : fields) bitsPerRecord += static_cast<std::uint64_t>(f.bits);
-  const std::size_t perPacket = static_cast<std::size_t>(
-      std::max<std::uint64_t>(1, (60000ull * 8ull) / std::max<std::uint64_t>(1, bitsPerRecord)));
-  auto boundary = [&](const OutField& f, std::size_t r) -> std::size_t {
-    if (r >= records) return f.stream.bytes.size();
-    return static_cast<std::size_t>((static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(f.bits)) / 8u);
-  };
-  std::size_t streamBytes = 0;
-  for (const OutField& f : fields) streamBytes += f.stream.bytes.size();
-  L.reserve(L.size() + streamBytes + (records / perPacket + 1) * (8 + 2 * fields.size()));
-  adviseHugePages(L.data(), L.capacity());
-  const std::size_t firstPacket = L.size();
-  std::size_t r0 = 0;
-  do {
-    const std::size_t r1 = std::min(records, r0 + perPacket);
-    const std::size_t packetStart = L.size();
-    L.push_back(kDataPacket);
-    L.push_back(0);
-    putLE<std::uint16_t>(L, 0);  // length - 1, set below
-    putLE<std::uint16_t>(L, static_cast<std::uint16_t>(fields.size()));
-    for (const OutField& f : fields)
-      putLE<std::uint16_t>(L, static_cast<std::uint16_t>(boundary(f, r1) - boundary(f, r0)));
-    for (const OutField& f : fields) {
-      L.insert(L.end(), f.stream.bytes.begin() + static_cast<std::ptrdiff_t>(boundary(f, r0)),
-               f.stream.bytes.begin() + static_cast<std::ptrdiff_t>(boundary(f, r1)));
-    }
-    align4(L);
-    setLE<std::uint16_t>(L, packetStart + 2, static_cast<std::uint16_t>(L.size() - packetStart - 1));
-    r0 = r1;
-  } while (r0 < records);
-  setLE<std::uint64_t>(L, start + 8, static_cast<std::uint64_t>(L.size() - start));
-  setLE<std::uint64_t>(L, start + 16, logicalToPhysical(base + firstPacket));
-  setLE<std::uint64_t>(L, start + 24, 0);  // no index packet
-  return logicalToPhysical(base + start);
-}
-
 std::string guidFor(const std::string& path, std::size_t i) {
   const std::size_t h =
       std::hash<std::string>{}(std::filesystem::path(path).filename().string() + "#" + std::to_string(i));
@@ -250,16 +201,18 @@ std::string guidFor(const std::string& path, std::size_t i) {
   return buf;
 }
 
-/// Logical bytes as checked pages: 1020 bytes each and their CRC-32C.
-std::vector<std::uint8_t> toPages(const std::uint8_t* logical, std::size_t size) {
+/// Logical bytes as checked pages into `physical` (its memory kept from call to call): 1020 bytes
+/// each and their CRC-32C; the last page padded with zeros.
+void toPages(const std::uint8_t* logical, std::size_t size, std::vector<std::uint8_t>& physical) {
   const std::size_t pages = (size + kLogicalPage - 1) / kLogicalPage;
-  std::vector<std::uint8_t> physical(pages * kPhysicalPage, 0);
+  physical.resize(pages * kPhysicalPage);
   for (std::size_t p = 0; p < pages; ++p) {
-    const std::size_t from = p * kLogicalPage;
-    std::memcpy(physical.data() + p * kPhysicalPage, logical + from, std::min<std::size_t>(kLogicalPage, size - from));
+    const std::size_t from = p * kLogicalPage, n = std::min<std::size_t>(kLogicalPage, size - from);
+    std::uint8_t* page = physical.data() + p * kPhysicalPage;
+    std::memcpy(page, logical + from, n);
+    std::memset(page + n, 0, kPhysicalPage - n);
   }
   fixE57PageChecksums(physical);
-  return physical;
 }
 
 }  // namespace
@@ -285,12 +238,103 @@ struct E57Writer::Impl {
     // A thousand pages at a time: the checked copy stays a megabyte, not the size of a scan.
     constexpr std::size_t kPagesAtATime = 1024;
     for (std::size_t done = 0; done < bytes; done += kPagesAtATime * kLogicalPage) {
-      const std::vector<std::uint8_t> physical =
-          toPages(pending.data() + done, std::min<std::size_t>(kPagesAtATime * kLogicalPage, bytes - done));
+      toPages(pending.data() + done, std::min<std::size_t>(kPagesAtATime * kLogicalPage, bytes - done), physical);
       sink.write(physical.data(), physical.size());
     }
     pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(bytes));
     flushed += pages * kLogicalPage;
+  }
+
+  /// The logical offset of the next byte.
+  [[nodiscard]] std::uint64_t position() const { return flushed + pending.size(); }
+
+  /// Writes the whole pages out once a megabyte of logical bytes is pending.
+  void maybeFlush() {
+    if (pending.size() >= kFlushBytes) flush(false);
+  }
+
+  /// Appends one CompressedVector section of the records `r` with `fields` and returns its
+  /// physical offset. The packets are made one at a time into `pending`, which is written out a
+  /// megabyte at a time: no copy of the section, nor of a Float coordinate's stream, is held. Every
+  /// size the headers state is known before a byte is written (packets hold whole records' bytes of
+  /// each stream, so their lengths follow from the record ranges).
+  std::uint64_t writeSection(const Records& r, const std::vector<OutField>& fields) {
+    const std::size_t records = r.size();
+    while (position() % 4 != 0) pending.push_back(0);
+    const std::uint64_t start = position();
+    std::uint64_t bitsPerRecord = 0;
+    for (const OutField& f : fields) bitsPerRecord += static_cast<std::uint64_t>(f.bits);
+    const std::size_t perPacket = static_cast<std::size_t>(
+        std::max<std::uint64_t>(1, (60000ull * 8ull) / std::max<std::uint64_t>(1, bitsPerRecord)));
+    // Packet k: records [k * perPacket, ...); at least one packet (for zero records too).
+    const std::size_t packets = std::max<std::size_t>(1, (records + perPacket - 1) / perPacket);
+    auto packetBytes = [&](std::size_t r0, std::size_t r1) {
+      std::size_t n = 6 + 2 * fields.size();
+      for (const OutField& f : fields) n += f.boundary(r1, records) - f.boundary(r0, records);
+      return (n + 3) / 4 * 4;
+    };
+    std::uint64_t sectionLength = kSectionHeaderSize;
+    for (std::size_t k = 0; k < packets; ++k) {
+      sectionLength += packetBytes(k * perPacket, std::min(records, (k + 1) * perPacket));
+    }
+    const std::size_t headerAt = pending.size();
+    pending.resize(headerAt + kSectionHeaderSize, 0);
+    pending[headerAt] = kCompressedVectorSection;
+    setLE<std::uint64_t>(pending, headerAt + 8, sectionLength);
+    setLE<std::uint64_t>(pending, headerAt + 16, logicalToPhysical(start + kSectionHeaderSize));
+    setLE<std::uint64_t>(pending, headerAt + 24, 0);  // no index packet
+    std::vector<Eigen::Vector3d> values;               // a packet's records, for the Float coordinates
+    for (std::size_t k = 0; k < packets; ++k) {
+      const std::size_t r0 = k * perPacket, r1 = std::min(records, r0 + perPacket);
+      const std::size_t packetStart = pending.size(), length = packetBytes(r0, r1);
+      pending.push_back(kDataPacket);
+      pending.push_back(0);
+      putLE<std::uint16_t>(pending, static_cast<std::uint16_t>(length - 1));
+      putLE<std::uint16_t>(pending, static_cast<std::uint16_t>(fields.size()));
+      for (const OutField& f : fields) {
+        putLE<std::uint16_t>(pending, static_cast<std::uint16_t>(f.boundary(r1, records) - f.boundary(r0, records)));
+      }
+      values.clear();
+      for (const OutField& f : fields) {
+        if (!f.direct) {
+          pending.insert(pending.end(), f.stream.bytes.begin() + static_cast<std::ptrdiff_t>(f.boundary(r0, records)),
+                         f.stream.bytes.begin() + static_cast<std::ptrdiff_t>(f.boundary(r1, records)));
+          continue;
+        }
+        if (values.empty()) {
+          for (std::size_t i = r0; i < r1; ++i) values.push_back(r.value(i));
+        }
+        appendFloats(values, f.axis, f.bits == 64);
+      }
+      pending.resize(packetStart + length, 0);  // to a multiple of 4
+      maybeFlush();
+    }
+    return logicalToPhysical(start);
+  }
+
+ private:
+  static constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
+  std::vector<std::uint8_t> physical;  ///< the checked pages being written (reused)
+
+  /// Coordinate `axis` of `values` as little-endian Floats (8 or 4 bytes each).
+  void appendFloats(const std::vector<Eigen::Vector3d>& values, int axis, bool doublePrecision) {
+    const std::size_t width = doublePrecision ? 8 : 4, at = pending.size();
+    pending.resize(at + values.size() * width);
+    std::uint8_t* out = pending.data() + at;
+    for (const Eigen::Vector3d& v : values) {
+      const double x = v[axis];
+      std::uint64_t raw = 0;
+      if (doublePrecision) {
+        std::memcpy(&raw, &x, sizeof x);
+      } else {
+        const auto single = static_cast<float>(x);
+        std::uint32_t raw32;
+        std::memcpy(&raw32, &single, sizeof raw32);
+        raw = raw32;
+      }
+      for (std::size_t b = 0; b < width; ++b) out[b] = static_cast<std::uint8_t>(raw >> (8 * b));
+      out += width;
+    }
   }
 };
 
@@ -309,12 +353,13 @@ void E57Writer::add(const ScanCloud& scan) {
   const std::size_t i = w.scans++;
   std::vector<OutField> fields;
   std::size_t records = 0;
+  std::uint64_t offset = 0;
   {
     const Records r(scan, w.options);
     records = r.size();
     fields = encode(r, w.options);
+    offset = w.writeSection(r, fields);
   }
-  const std::uint64_t offset = appendSection(w.pending, w.flushed, fields, records);
   std::string prototype;
   for (const OutField& f : fields) prototype += "          " + f.xml + "\n";
   fields.clear();
@@ -374,7 +419,8 @@ void E57Writer::close() {
   w.flush(true);
   if (w.firstPage.size() >= kFileHeaderSize) {  // page 0 was written with a blank header: again, with it
     std::copy(header.begin(), header.end(), w.firstPage.begin());
-    const std::vector<std::uint8_t> page = toPages(w.firstPage.data(), w.firstPage.size());
+    std::vector<std::uint8_t> page;
+    toPages(w.firstPage.data(), w.firstPage.size(), page);
     w.sink.writeAt(0, page.data(), kPhysicalPage);
   }
   w.sink.close();
