@@ -15,12 +15,20 @@
 // has at least one data packet (libE57Format's reader expects one even for zero records). The
 // logical bytes are then cut into 1020-byte pages, each followed by its CRC-32C, big-endian.
 //
-// Streaming (E57Writer): each scan's section is cut into pages and written as soon as it is
-// encoded, so only one scan's records and streams are in memory at a time; the header on page 0
-// (which needs the XML's offset) is filled in by close(), which rewrites that page with its CRC.
+// Streaming (E57Writer): each scan's section is made packet by packet into a megabyte of pending
+// logical bytes, which are cut into checked pages and written out as they fill (every length the
+// section and packet headers state follows from the record ranges, so nothing is patched after it
+// is written). A Float coordinate's bytes are made from the records packet by packet; only the
+// bit-packed streams (the invalid state, ScaledInteger coordinates) are held whole. The header on
+// page 0 (which needs the XML's offset) is filled in by close(), which rewrites that page with its
+// CRC.
 //
-// Cost: O(points) time; per scan about 55 bytes a record while it is encoded (the records in
-// double, the bit streams, the section's logical bytes), nothing of the scans before it.
+// Cost: O(points) time; per scan about 1/4 byte a record (the invalid-state stream; 4-8 bytes a
+// coordinate a record more with ScaledInteger, 24 with spherical coordinates, which are held),
+// plus two megabytes of pages; nothing of the scans before it. Why: holding each field's stream
+// and the section's logical bytes (about 30 bytes a record, 160 MB for a 3600 x 1800 scan, freshly
+// mapped) and copying them twice capped the writer at 220 MB/s; streamed it writes about 1 GB/s
+// (docs/benchmarks.md).
 //
 // Reference: ASTM E2807-11; libE57Format's CheckedFile.cpp and Packet.cpp for the page checksum
 // byte order and the packet layout.
