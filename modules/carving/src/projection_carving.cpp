@@ -271,6 +271,9 @@ class BeamIndex {
       left.c1 = nAz_ - 1;
       right.c0 = 0;
       right.c1 = c1 - nAz_;
+      // The part holding the centre's bin first: its beams are the likeliest to meet the voxel
+      // (searching the other part first cost voxels near azimuth 180 degrees hundreds of tests).
+      if (cc <= right.c1) return anyMeetsIn(right, tests) || anyMeetsIn(left, tests);
       return anyMeetsIn(left, tests) || anyMeetsIn(right, tests);
     }
     return anyMeetsIn(q, tests);
