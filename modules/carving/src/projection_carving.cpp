@@ -47,8 +47,8 @@
 // a beam reaches x beams tested each). Measured on the apartment's seven stations (docs/carving.md,
 // docs/benchmarks.md): at a terrestrial scanner's 0.1 degrees (45 M beams) about 4.5 times faster
 // than the walk, about half of it O(beams) work; at the demo's 0.5 degrees (1.5 M beams for 4.9 M
-// voxels) slower than the walk. Memory: 28 bytes per beam and 4 (P + 2) per bin for P parts (about
-// 0.3 GB for a 3600 x 1800 scan), in a ProjectionWorkspace that a caller carving scan after scan
+// voxels) slower than the walk. Memory: 12 bytes per beam and 4 (P + 2) per bin for P parts (about
+// 0.2 GB for a 3600 x 1800 scan), in a ProjectionWorkspace that a caller carving scan after scan
 // keeps, so that only the first scan's pages are faulted in (on huge pages where the kernel allows).
 
 #include <voxnav/carving/three_class_carver.h>
@@ -76,12 +76,6 @@
 namespace voxnav {
 
 namespace detail {
-
-/// A beam as the walk sees it: a return's end point, or a miss's direction (world frame).
-struct IndexedBeam {
-  Eigen::Vector3f v;
-  std::uint32_t miss;
-};
 
 /// One level of the longest-segment pyramid.
 struct PyramidLevel {
@@ -114,8 +108,8 @@ class ScanBuffer {
 
 struct ProjectionWorkspace {
   detail::ScanBuffer<std::uint32_t> binOf, start, offset;
-  detail::ScanBuffer<float> length, sortedLength;
-  detail::ScanBuffer<detail::IndexedBeam> beams;
+  detail::ScanBuffer<float> length;
+  detail::ScanBuffer<std::uint32_t> beams;
   std::vector<detail::PyramidLevel> levels;
   std::vector<std::vector<float>> spareLevels;
 };
@@ -281,7 +275,6 @@ class BeamIndex {
 
  private:
   using Level = PyramidLevel;
-  using Beam = IndexedBeam;
   struct Query {
     int r0, r1, c0, c1, rc, cc;
     const int* cell;
@@ -298,21 +291,24 @@ class BeamIndex {
   int nEl_ = 0, nAz_ = 0;
   ProjectionWorkspace& ws_;
   const std::uint32_t* start_ = nullptr;  ///< CSR: bin b holds beams_[start_[b] .. start_[b + 1])
-  const Beam* beams_ = nullptr;           ///< bin by bin
+  /// Bin by bin, each beam as its index in the scan: a return i < points.size(), else the miss
+  /// i - points.size() (4 bytes a beam rather than a 16-byte copy of its point; the scan is in
+  /// memory anyway, and a bin's beams are near each other in it).
+  const std::uint32_t* beams_ = nullptr;
   std::size_t nBeams_ = 0;
   std::vector<Level>& levels_;            ///< the longest-segment pyramid, level 0 the bins
   double longest_ = 0.0;
   std::size_t outside_ = 0;
 
   /// The segment of `beam` in voxel units, a + d, as the walk computes it.
-  void segment(const Beam& beam, double d[3]) const {
-    if (!beam.miss) {
+  void segment(std::uint32_t beam, double d[3]) const {
+    if (beam < scan_.points.size()) {
       double b[3];
-      toVoxelUnits(geom_, beam.v.cast<double>(), b);
+      toVoxelUnits(geom_, scan_.points[beam].cast<double>(), b);
       nudgeIntoSurface(a_, b);
       for (int k = 0; k < 3; ++k) d[k] = b[k] - a_[k];
     } else {
-      const Eigen::Vector3f& dir = beam.v;
+      const Eigen::Vector3f& dir = scan_.misses[beam - scan_.points.size()];
       const double b[3] = {a_[0] + reach_ * dir.x(), a_[1] + reach_ * dir.y(), a_[2] + reach_ * dir.z()};
       for (int k = 0; k < 3; ++k) d[k] = b[k] - a_[k];
     }
@@ -480,7 +476,7 @@ class BeamIndex {
       });
       start[bins] = runStart[runs];
     }
-    Beam* const beams = ws_.beams.get(n);
+    std::uint32_t* const beams = ws_.beams.get(n);
     beams_ = beams;
     nBeams_ = n;
     // The pyramid's levels keep their vectors' memory from the scan before.
@@ -494,13 +490,11 @@ class BeamIndex {
     levels_[0].cols = nAz_;
     levels_[0].longest.resize(bins);  // every bin written below
     std::vector<float>& binLongest = levels_[0].longest;
-    float* const sortedLength = ws_.sortedLength.get(n);
     detail::parallelChunks(n, part, threads, [&](std::size_t begin, std::size_t end) {
       std::uint32_t* slot = &offset[begin / part * bins];
       for (std::size_t i = begin; i < end; ++i) {
         const std::uint32_t k = slot[binOf[i]]++;
-        beams[k] = i < np ? Beam{scan_.points[i], 0u} : Beam{scan_.misses[i - np], 1u};
-        sortedLength[k] = length[i];
+        beams[k] = static_cast<std::uint32_t>(i);
       }
     });
     std::vector<float> chunkLongest((bins + (1 << 16) - 1) >> 16, -1.0f);
@@ -508,7 +502,7 @@ class BeamIndex {
       float most = -1.0f;
       for (std::size_t b = begin; b < end; ++b) {
         float m = -1.0f;
-        for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) m = std::max(m, sortedLength[k]);
+        for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) m = std::max(m, length[beams[k]]);
         binLongest[b] = m;
         most = std::max(most, m);
       }
