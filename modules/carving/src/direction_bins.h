@@ -57,7 +57,7 @@ class DirectionBins {
   /// Whether direction s (scanner frame, any length n > 0; h = its horizontal length) is decided
   /// to lie in a cell reached from (row, col) in at most kMoves steps per axis; then (row, col) is
   /// that cell. On false, (row, col) are meaningless.
-  bool find(const double s[3], double h, double n, int& row, int& col) const {
+  __attribute__((always_inline)) bool find(const double s[3], double h, double n, int& row, int& col) const {
     constexpr int kMoves = 3;
     if (row < 0 || row >= rows_ || col < 0 || col >= columns_ || columns_ < 3) return false;
     const double elTol = kAmbiguous * n, azTol = kAmbiguous * h;
