@@ -1,7 +1,7 @@
 # owned by the io module
 # NRRD grids (zlib), point clouds and organised scans (our own PCD and PLY codecs; PCL only for
 # its LZF codec in src/pcd_file.cpp), meshes (assimp: only src/mesh_import.cpp), scanner stations,
-# images and range images (OpenCV codecs: only src/image_file.cpp), text files, route GeoJSON/CSV
+# images and range images (OpenCV codecs: only src/image_file.cpp, through the plugin of plugin/image_codecs.cpp), text files, route GeoJSON/CSV
 # (nlohmann_json: only src/routes_file.cpp), IFC models per element (IFC++ and carve: only
 # src/ifc_import.cpp), atomic outputs. Every file voxnav reads or writes goes
 # through this module, every output through its atomic writer. io depends on sensor (Eigen-only
@@ -30,8 +30,21 @@ voxnav_add_module(io
     src/routes_file.cpp
     src/gltf.cpp
   PUBLIC_DEPS voxnav::core voxnav::sensor
-  PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs
-    nlohmann_json::nlohmann_json ${IFCPP_LIBRARY} ${IFCPP_CARVE_LIBRARY})
+  PRIVATE_DEPS ZLIB::ZLIB ${PCL_LIBRARIES} assimp::assimp opencv_core opencv_imgproc
+    nlohmann_json::nlohmann_json ${IFCPP_LIBRARY} ${IFCPP_CARVE_LIBRARY} ${CMAKE_DL_LIBS})
+# OpenCV's imread / imwrite live in a plugin that image_file.cpp loads on first use
+# (plugin/image_codecs.cpp: libopencv_imgcodecs brings GDAL and ~110 libraries, which cost every
+# process start 0.15 s when linked). Built with io, found by image_file.cpp in the build tree or
+# where it is installed.
+add_library(voxnav_image_codecs MODULE plugin/image_codecs.cpp)
+target_link_libraries(voxnav_image_codecs PRIVATE opencv_core opencv_imgcodecs voxnav_sanitize)
+target_compile_options(voxnav_image_codecs PRIVATE $<TARGET_PROPERTY:voxnav_warnings,INTERFACE_COMPILE_OPTIONS>)
+set_target_properties(voxnav_image_codecs PROPERTIES CXX_VISIBILITY_PRESET hidden)
+add_dependencies(voxnav_io voxnav_image_codecs)
+target_compile_definitions(voxnav_io PRIVATE
+  VOXNAV_IMAGE_CODECS_BUILD="$<TARGET_FILE:voxnav_image_codecs>"
+  VOXNAV_IMAGE_CODECS_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/voxnav/libvoxnav_image_codecs.so")
+install(TARGETS voxnav_image_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/voxnav)
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps
 # PCL's own warnings out of our warning-clean build.
 target_include_directories(voxnav_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,5 +1,5 @@
-// Image files through OpenCV's codecs: the only translation unit of voxnav that includes
-// opencv2/imgcodecs.hpp.
+// Image files through OpenCV's codecs: the only translation unit of voxnav's modules that uses
+// opencv2/imgcodecs.hpp (with the plugin that implements it).
 //
 // Reading: decodeImage() is the single reader (existence, directory, decoding, each an InputError
 // naming the file); the typed readers convert its cv::Mat (any depth and channel count as stored)
@@ -10,6 +10,11 @@
 // Writing: encodeImage() hands a cv::Mat to imwrite under the temporary name of writeAtomically,
 // which keeps the real extension last (OpenCV picks the encoder from it) and removes the
 // temporary when imwrite fails. Cost: linear in pixels, plus zlib for PNG.
+//
+// imread and imwrite are reached through the image codecs plugin (plugin/image_codecs.cpp says
+// why), loaded once, on the first image read or written, from the first of: $VOXNAV_PLUGIN_DIR,
+// the running program's folder and its ../lib/voxnav, the build tree's copy, the installed copy.
+// This file only includes opencv2/imgcodecs.hpp for its flag constants; nothing links its library.
 
 #include <voxnav/io/image_file.h>
 #include <voxnav/sensor/range_image_check.h>
@@ -17,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -27,12 +33,82 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <voxnav/core/errors.h>
 #include <voxnav/core/memory.h>
 #include <voxnav/io/atomic_file.h>
 
 namespace voxnav::io {
 namespace {
+
+/// The plugin's entry points (plugin/image_codecs.cpp).
+struct Codecs {
+  bool (*read)(const std::string& path, int flags, cv::Mat& out, std::string& error) = nullptr;
+  bool (*write)(const std::string& path, const cv::Mat& image, const std::vector<int>& params, bool& written,
+                std::string& error) = nullptr;
+};
+
+constexpr const char* kPluginFile = "libvoxnav_image_codecs.so";
+
+/// Where the plugin may be, in the order tried.
+std::vector<std::string> pluginCandidates() {
+  std::vector<std::string> out;
+  if (const char* dir = std::getenv("VOXNAV_PLUGIN_DIR"); dir != nullptr && *dir != '\0') {
+    out.push_back(std::string(dir) + "/" + kPluginFile);
+  }
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && exe.has_parent_path()) {
+    out.push_back((exe.parent_path() / kPluginFile).string());
+    out.push_back((exe.parent_path() / ".." / "lib" / "voxnav" / kPluginFile).string());
+  }
+#ifdef VOXNAV_IMAGE_CODECS_BUILD
+  out.emplace_back(VOXNAV_IMAGE_CODECS_BUILD);
+#endif
+#ifdef VOXNAV_IMAGE_CODECS_INSTALL
+  out.emplace_back(VOXNAV_IMAGE_CODECS_INSTALL);
+#endif
+  return out;
+}
+
+Codecs loadCodecs() {
+  std::string tried;
+  for (const std::string& path : pluginCandidates()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) continue;
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* why = dlerror();
+      tried += "\n  " + path + ": " + (why != nullptr ? why : "dlopen failed");
+      continue;
+    }
+    using Version = const char* (*)();
+    const auto version = reinterpret_cast<Version>(dlsym(handle, "voxnav_image_codecs_opencv"));
+    Codecs c;
+    c.read = reinterpret_cast<decltype(c.read)>(dlsym(handle, "voxnav_image_read"));
+    c.write = reinterpret_cast<decltype(c.write)>(dlsym(handle, "voxnav_image_write"));
+    if (version == nullptr || c.read == nullptr || c.write == nullptr) {
+      tried += "\n  " + path + ": not voxnav's image codecs plugin (missing entry points)";
+      continue;
+    }
+    if (std::string(version()) != CV_VERSION) {
+      tried += "\n  " + path + ": built with OpenCV " + version() + ", this program with " + CV_VERSION;
+      continue;
+    }
+    return c;  // the handle stays open for the process
+  }
+  throw std::runtime_error(std::string("cannot load voxnav's image codecs (") + kPluginFile +
+                           ", OpenCV imgcodecs)" + (tried.empty() ? std::string(": not found") : ":" + tried) +
+                           "; set VOXNAV_PLUGIN_DIR to the folder that holds it");
+}
+
+/// The plugin, loaded on first use (thread-safe: a function-local static).
+const Codecs& codecs() {
+  static const Codecs c = loadCodecs();
+  return c;
+}
 
 inline unsigned over(unsigned c, unsigned a) { return (c * a + 255u * (255u - a) + 127u) / 255u; }
 inline std::uint8_t luminance(unsigned r, unsigned g, unsigned b) {
@@ -45,11 +121,8 @@ cv::Mat decodeImage(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "cannot open the image: no such file");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "cannot read the image: it is a directory");
   cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot read the image: ") + e.what());
-  }
+  std::string error;
+  if (!codecs().read(path, cv::IMREAD_UNCHANGED, m, error)) throw InputError(path, "cannot read the image: " + error);
   if (m.empty() || m.dims != 2) throw InputError(path, "cannot read the image (not an image format OpenCV reads, or damaged)");
   return m;
 }
@@ -58,10 +131,9 @@ cv::Mat decodeImage(const std::string& path) {
 void encodeImage(const std::string& path, const cv::Mat& m, const char* who, const std::vector<int>& params = {}) {
   writeAtomically(path, [&](const std::string& tmp) {
     bool ok = false;
-    try {
-      ok = cv::imwrite(tmp, m, params);
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + e.what());
+    std::string error;
+    if (!codecs().write(tmp, m, params, ok, error)) {
+      throw std::runtime_error(std::string(who) + ": cannot write '" + path + "': " + error);
     }
     if (!ok) throw std::runtime_error(std::string(who) + ": cannot write '" + path + "'");
   });
