@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -48,9 +49,34 @@ std::string carveArgs(const TempDir& dir, const std::string& out) {
          dir.file(out);
 }
 
+/// For the sanitizer build: AddressSanitizer keeps freed blocks in a quarantine (256 MB by
+/// default), resident but not the program's, so a child's peak would measure ASan as much as the
+/// carve's budget. Set for the children of one test, restored after it.
+class NoAsanQuarantine {
+ public:
+  NoAsanQuarantine() {
+    const char* old = std::getenv("ASAN_OPTIONS");
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    const std::string next = (had_ && !old_.empty() ? old_ + ":" : std::string()) + "quarantine_size_mb=0";
+    ::setenv("ASAN_OPTIONS", next.c_str(), 1);
+  }
+  ~NoAsanQuarantine() {
+    if (had_) ::setenv("ASAN_OPTIONS", old_.c_str(), 1);
+    else ::unsetenv("ASAN_OPTIONS");
+  }
+  NoAsanQuarantine(const NoAsanQuarantine&) = delete;
+  NoAsanQuarantine& operator=(const NoAsanQuarantine&) = delete;
+
+ private:
+  bool had_ = false;
+  std::string old_;
+};
+
 }  // namespace
 
 TEST(CliLimits, MaxMemoryBoundsThePeakOfTheWholeCarveOrStopsItEarly) {
+  const NoAsanQuarantine noQuarantine;
   TempDir dir;
   simulateRoom(dir);
   // Without a limit (75% of physical memory): the peak this carve needs.
