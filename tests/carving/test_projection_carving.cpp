@@ -162,6 +162,26 @@ TEST(ProjectionCarving, EqualsTheWalkOnRandomScansInRandomWorlds) {
   }
 }
 
+TEST(ProjectionCarving, ScansOfOtherSizesReuseTheWorkspaceExactly) {
+  // One carver keeps the projection's arrays and pyramid from scan to scan: a scan with more bins
+  // (more pyramid levels) after a coarse one, then a coarser one after it, must carve as the walk
+  // does, whatever the last scan left in the workspace.
+  std::mt19937 rng(31);
+  const GridGeometry g(Eigen::Vector3i(28, 24, 18), Eigen::Vector3d(-0.11, 0.07, 0.02), 0.1);
+  std::vector<ScanCloudConstPtr> scans;
+  const double steps[] = {4.0, 1.0, 6.0, 2.0};
+  for (int s = 0; s < 4; ++s) {
+    scans.push_back(randomScan(rng, Eigen::Vector3d(0.6 + 0.5 * s, 0.8 + 0.3 * s, 0.9), randomOrientation(rng, 8.0), steps[s],
+                               3.0, 8));
+  }
+  for (MissPolicy policy : {MissPolicy::Ignore, MissPolicy::CarveToMaxRange}) {
+    const CarvedModel walk = carveWith(CarvingMethod::Walk, g, scans, 2, policy, 2.0);
+    const CarvedModel projected = carveWith(CarvingMethod::Projection, g, scans, 2, policy, 2.0);
+    EXPECT_EQ(differences(walk.model, projected.model), 0u);
+    EXPECT_GT(countClasses(walk.model).transparent, 0u);
+  }
+}
+
 TEST(ProjectionCarving, IsTheSameForAnyThreadCountAndScanOrder) {
   std::mt19937 rng(99);
   const GridGeometry g(Eigen::Vector3i(30, 26, 20), Eigen::Vector3d(0.03, -0.02, 0.01), 0.1);

@@ -28,6 +28,8 @@
 #include <cmath>
 #include <vector>
 
+#include <voxnav/core/fast_math.h>
+
 namespace voxnav::detail {
 
 class DirectionBins {
@@ -38,17 +40,16 @@ class DirectionBins {
 
   DirectionBins(double elStepRad, int rows, double azStepRad, int columns)
       : rows_(rows), columns_(columns), elCos_(rows + 1), elSin_(rows + 1), azCos_(columns + 1), azSin_(columns + 1) {
-    constexpr double kPiHere = 3.14159265358979323846;
     for (int k = 1; k < rows; ++k) {  // boundary k: between rows k - 1 and k
       // A boundary past the zenith (a last row that only rounding could reach) is the zenith:
       // nothing is above it, and the sign test holds only for boundaries within [-pi/2, pi/2].
-      const double e = std::min(-kPiHere / 2 + (k - 0.5) * elStepRad, kPiHere / 2);
+      const double e = std::min(-kPi / 2 + (k - 0.5) * elStepRad, kPi / 2);
       elCos_[k] = std::cos(e);
       elSin_[k] = std::sin(e);
     }
     for (int j = 0; j <= columns; ++j) {  // boundary j: between columns j - 1 and j (0 and `columns`: the wrap)
-      const double a = (j == 0 || j == columns) ? std::min(-kPiHere + (columns - 0.5) * azStepRad, kPiHere)
-                                                : -kPiHere + (j - 0.5) * azStepRad;
+      const double a = (j == 0 || j == columns) ? std::min(-kPi + (columns - 0.5) * azStepRad, kPi)
+                                                : -kPi + (j - 0.5) * azStepRad;
       azCos_[j] = std::cos(a);
       azSin_[j] = std::sin(a);
     }
@@ -104,7 +105,11 @@ struct BinGuess {
   int row = -1, col = -1, dRow = 0, dCol = 0;
   /// The guess for the next beam (row -1 before the first).
   void next(int columns, int& r, int& c) const {
-    r = row < 0 ? -1 : row + dRow;
+    if (row < 0) {
+      r = c = -1;
+      return;
+    }
+    r = row + dRow;
     c = col + dCol;  // |dCol| <= columns / 2: one wrap at most (no division)
     if (c < 0) c += columns;
     else if (c >= columns) c -= columns;

@@ -111,7 +111,6 @@ struct ProjectionWorkspace {
   detail::ScanBuffer<float> length;
   detail::ScanBuffer<std::uint32_t> beams;
   std::vector<detail::PyramidLevel> levels;
-  std::vector<std::vector<float>> spareLevels;
 };
 
 std::shared_ptr<ProjectionWorkspace> makeProjectionWorkspace() { return std::make_shared<ProjectionWorkspace>(); }
@@ -233,7 +232,6 @@ class BeamIndex {
   [[nodiscard]] std::size_t returnsOutside() const { return outside_; }
   [[nodiscard]] int rows() const { return nEl_; }
   [[nodiscard]] int columns() const { return nAz_; }
-  [[nodiscard]] double azStep() const { return azStep_; }
 
   /// Bins are centred on the scan's lattice angles (DirectionBins), so that a lattice's beams lie
   /// in the middle of their bins, where the sign tests decide them, rather than on the boundaries.
@@ -480,12 +478,7 @@ class BeamIndex {
     beams_ = beams;
     nBeams_ = n;
     // The pyramid's levels keep their vectors' memory from the scan before.
-    std::vector<std::vector<float>>& spare = ws_.spareLevels;  // the coarser levels' arrays, largest last
-    while (levels_.size() > 1) {
-      spare.push_back(std::move(levels_.back().longest));
-      levels_.pop_back();
-    }
-    levels_.resize(1);
+    if (levels_.empty()) levels_.emplace_back();
     levels_[0].rows = nEl_;
     levels_[0].cols = nAz_;
     levels_[0].longest.resize(bins);  // every bin written below
@@ -509,13 +502,13 @@ class BeamIndex {
       chunkLongest[begin >> 16] = most;
     });
     for (const float m : chunkLongest) longest_ = std::max(longest_, static_cast<double>(m));
-    while (levels_.back().rows > 1 || levels_.back().cols > 1) {
-      const Level& f = levels_.back();
-      Level c{(f.rows + 1) / 2, (f.cols + 1) / 2, {}};
-      if (!spare.empty()) {
-        c.longest = std::move(spare.back());
-        spare.pop_back();
-      }
+    std::size_t count = 1;  // levels made for this scan; the ones past them are the last scan's
+    for (; levels_[count - 1].rows > 1 || levels_[count - 1].cols > 1; ++count) {
+      if (levels_.size() == count) levels_.emplace_back();
+      const Level& f = levels_[count - 1];
+      Level& c = levels_[count];
+      c.rows = (f.rows + 1) / 2;
+      c.cols = (f.cols + 1) / 2;
       c.longest.assign(static_cast<std::size_t>(c.rows) * c.cols, -1.0f);
       detail::parallelChunks(static_cast<std::size_t>(c.rows), 64, threads, [&](std::size_t begin, std::size_t end) {
         for (auto r = static_cast<int>(2 * begin); r < std::min(f.rows, static_cast<int>(2 * end)); ++r) {
@@ -525,8 +518,8 @@ class BeamIndex {
           }
         }
       });
-      levels_.push_back(std::move(c));
     }
+    levels_.resize(count);
   }
 };
 

@@ -174,7 +174,10 @@ class ThreeClassCarver : public Operator {
 
   /// Frees the projection's per-scan arrays, which the carver keeps from one addScans() call to
   /// the next (CarvingMethod::Projection: a scan reuses the memory of the one before).
-  void releaseWorkspace() { projection_.workspace.reset(); }
+  void releaseWorkspace() {
+    const std::lock_guard<std::mutex> holding(projection_.busy);
+    projection_.workspace.reset();
+  }
 
   /// The geometry compute() would make for the current inputs (setGeometry or their bounds).
   [[nodiscard]] GridGeometry resolveGeometry() const;
@@ -230,7 +233,7 @@ void markReturns(const ScanCloud& scan, VoxelModel& carved, int threads);
 /// thread per voxel row, so `carved` must not be carved by another call at the same time.
 /// `workspace` (makeProjectionWorkspace): the per-scan arrays (binned beams, bins, pyramid), kept
 /// by a caller that carves scans one after another, so that each scan reuses the memory of the one
-/// before instead of faulting in fresh pages (at terrestrial density 460 MB a scan); null: made and
+/// before instead of faulting in fresh pages (at terrestrial density about 0.2 GB a scan); null: made and
 /// freed in the call. One workspace serves one call at a time.
 void carveScanByProjection(const ScanCloud& scan, VoxelModel& carved, MissPolicy policy, double maxRange, int threads,
                            CarvingStats& stats, ProjectionWorkspace* workspace = nullptr);
