@@ -1,11 +1,11 @@
 # owned by the io module
 # NRRD grids (zlib), point clouds and organised scans (our own PCD and PLY codecs; PCL only for
 # its LZF codec in src/pcd_file.cpp), meshes (assimp: only src/mesh_import.cpp), scanner stations,
-# images and range images (OpenCV codecs: only src/image_file.cpp, through the plugin of plugin/image_codecs.cpp), text files, route GeoJSON/CSV
-# (nlohmann_json: only src/routes_file.cpp), IFC models per element (IFC++ and carve: only
-# src/ifc_import.cpp), atomic outputs. Every file voxnav reads or writes goes
-# through this module, every output through its atomic writer. io depends on sensor (Eigen-only
-# value types: Station, Pose, ScanResult, ScanCloud).
+# images and range images (OpenCV codecs: only src/image_file.cpp, through the plugin of
+# plugin/image_codecs.cpp), text files, route GeoJSON/CSV (nlohmann_json: only
+# src/routes_file.cpp), IFC models per element (IFC++ and carve: only src/ifc_import.cpp), atomic
+# outputs. Every file voxnav reads or writes goes through this module, every output through its
+# atomic writer. io depends on sensor (Eigen-only value types: Station, Pose, ScanResult, ScanCloud).
 voxnav_add_module(io
   SOURCES
     src/atomic_file.cpp
@@ -42,8 +42,9 @@ target_compile_options(voxnav_image_codecs PRIVATE $<TARGET_PROPERTY:voxnav_warn
 set_target_properties(voxnav_image_codecs PROPERTIES CXX_VISIBILITY_PRESET hidden)
 add_dependencies(voxnav_io voxnav_image_codecs)
 target_compile_definitions(voxnav_io PRIVATE
-  VOXNAV_IMAGE_CODECS_BUILD="$<TARGET_FILE:voxnav_image_codecs>"
-  VOXNAV_IMAGE_CODECS_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/voxnav/libvoxnav_image_codecs.so")
+  VOXNAV_IMAGE_CODECS_FILE="$<TARGET_FILE_NAME:voxnav_image_codecs>"
+  VOXNAV_IMAGE_CODECS_BUILD_DIR="$<TARGET_FILE_DIR:voxnav_image_codecs>"
+  VOXNAV_IMAGE_CODECS_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/voxnav")
 install(TARGETS voxnav_image_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/voxnav)
 # PCL's headers and definitions stay on this target, and only its TUs pay for them. SYSTEM keeps
 # PCL's own warnings out of our warning-clean build.

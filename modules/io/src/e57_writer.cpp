@@ -268,7 +268,7 @@ struct E57Writer::Impl {
   /// each stream, so their lengths follow from the record ranges).
   std::uint64_t writeSection(const Records& r, const std::vector<OutField>& fields) {
     const std::size_t records = r.size();
-    while (position() % 4 != 0) pending.push_back(0);
+    align4(pending);  // `flushed` is a multiple of 1020, so of 4: the logical offset is aligned too
     const std::uint64_t start = position();
     std::uint64_t bitsPerRecord = 0;
     for (const OutField& f : fields) bitsPerRecord += static_cast<std::uint64_t>(f.bits);

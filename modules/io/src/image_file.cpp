@@ -34,7 +34,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <voxnav/core/errors.h>
 #include <voxnav/core/memory.h>
@@ -50,7 +49,7 @@ struct Codecs {
                 std::string& error) = nullptr;
 };
 
-constexpr const char* kPluginFile = "libvoxnav_image_codecs.so";
+constexpr const char* kPluginFile = VOXNAV_IMAGE_CODECS_FILE;  // the plugin target's file name (CMake)
 
 /// Where the plugin may be, in the order tried.
 std::vector<std::string> pluginCandidates() {
@@ -64,12 +63,8 @@ std::vector<std::string> pluginCandidates() {
     out.push_back((exe.parent_path() / kPluginFile).string());
     out.push_back((exe.parent_path() / ".." / "lib" / "voxnav" / kPluginFile).string());
   }
-#ifdef VOXNAV_IMAGE_CODECS_BUILD
-  out.emplace_back(VOXNAV_IMAGE_CODECS_BUILD);
-#endif
-#ifdef VOXNAV_IMAGE_CODECS_INSTALL
-  out.emplace_back(VOXNAV_IMAGE_CODECS_INSTALL);
-#endif
+  out.push_back(std::string(VOXNAV_IMAGE_CODECS_BUILD_DIR) + "/" + kPluginFile);
+  out.push_back(std::string(VOXNAV_IMAGE_CODECS_INSTALL_DIR) + "/" + kPluginFile);
   return out;
 }
 
@@ -91,10 +86,12 @@ Codecs loadCodecs() {
     c.write = reinterpret_cast<decltype(c.write)>(dlsym(handle, "voxnav_image_write"));
     if (version == nullptr || c.read == nullptr || c.write == nullptr) {
       tried += "\n  " + path + ": not voxnav's image codecs plugin (missing entry points)";
+      dlclose(handle);
       continue;
     }
     if (std::string(version()) != CV_VERSION) {
       tried += "\n  " + path + ": built with OpenCV " + version() + ", this program with " + CV_VERSION;
+      dlclose(handle);
       continue;
     }
     return c;  // the handle stays open for the process

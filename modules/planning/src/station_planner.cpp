@@ -18,8 +18,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
